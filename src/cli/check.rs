@@ -1,5 +1,6 @@
 //! `hatbox check`: the whole uniformity family on directions written by any program.
 
+use super::stdout::say;
 use super::Outcome;
 use hatbox::checks::uniformity::{with_threads, FamilySpec, UniformityFamily};
 use hatbox::real::Precision;
@@ -158,21 +159,25 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             },
             "max_cell_probability_error": result.max_cell_probability_error,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        println!(
+        say!(
             "{} directions ({}) against {} at alpha {} (Holm)",
             result.n,
             precision.name(),
             result.target,
             args.alpha
         );
-        println!(
+        say!(
             "{:<28} {:>14} {:>8} {:>12} {:>10}  result",
-            "test", "statistic", "dof", "p-value", "threshold"
+            "test",
+            "statistic",
+            "dof",
+            "p-value",
+            "threshold"
         );
         for r in &verdict.rows {
-            println!(
+            say!(
                 "{:<28} {:>14.4} {:>8} {:>12} {:>10.2e}  {}",
                 r.name,
                 r.statistic,
@@ -183,13 +188,13 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             );
         }
         for (n, why) in &verdict.skipped {
-            println!("{n:<28} skipped: {why}");
+            say!("{n:<28} skipped: {why}");
         }
         for f in &verdict.vector_failures {
-            println!("vector check failed: {f}");
+            say!("vector check failed: {f}");
         }
-        println!("max |norm - 1| = {:.3e}", result.vectors.max_norm_error);
-        println!("{}", verdict.one_line());
+        say!("max |norm - 1| = {:.3e}", result.vectors.max_norm_error);
+        say!("{}", verdict.one_line());
     }
     Ok(if verdict.passed {
         Outcome::Pass

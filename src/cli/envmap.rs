@@ -11,6 +11,7 @@
 //! first, and the count is reported. An all-zero map converts (its power, 0, is preserved);
 //! only sampling refuses it.
 
+use super::stdout::say;
 use super::Outcome;
 use hatbox::envmap::io;
 use hatbox::envmap::resample::{default_size, resample, ResampleOptions, ResampleReport};
@@ -113,7 +114,7 @@ pub fn run(args: &EnvmapArgs) -> anyhow::Result<Outcome> {
                 return Err(HatboxError::input(&a.input, "texels", b.to_string()).into());
             }
             io::write_png_preview(&map, &a.output, a.exposure)?;
-            println!(
+            say!(
                 "wrote {} ({} {}x{})",
                 a.output.display(),
                 map.parametrization().name(),
@@ -160,10 +161,10 @@ fn convert(a: &ConvertArgs) -> anyhow::Result<Outcome> {
         report,
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         let r = &out.report;
-        println!(
+        say!(
             "{} ({} {}x{}) -> {} ({} {}x{}) by {}",
             a.input.display(),
             r.from.name(),
@@ -175,12 +176,15 @@ fn convert(a: &ConvertArgs) -> anyhow::Result<Outcome> {
             r.height,
             r.method
         );
-        println!(
+        say!(
             "luminance power {:.12e} -> {:.12e} (relative change {:.1e}; as written {:.9e})",
-            r.power_in, r.power_out, out.relative_power_change, out.power_written
+            r.power_in,
+            r.power_out,
+            out.relative_power_change,
+            out.power_written
         );
         if replaced > 0 {
-            println!("{replaced} NaN, infinite or negative channels were replaced by 0");
+            say!("{replaced} NaN, infinite or negative channels were replaced by 0");
         }
     }
     Ok(Outcome::Pass)

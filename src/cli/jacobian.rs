@@ -1,5 +1,6 @@
 //! `hatbox jacobian [--json] [--map NAME]...`: the area-element check, as a table or JSON.
 
+use super::stdout::{say, say_raw};
 use super::Outcome;
 use hatbox::checks::distortion::{default_grid, texel_distortion};
 use hatbox::checks::jacobian::{
@@ -37,15 +38,20 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<Outcome> {
     if args.json {
         let mut v = serde_json::to_value(&report)?;
         v["distortion"] = serde_json::to_value(&shapes)?;
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        say!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("Texel shape (informational): anisotropy sigma_max / sigma_min of [dF/du / W, dF/dv / H] at texel centres");
-        println!(
+        say!("Texel shape (informational): anisotropy sigma_max / sigma_min of [dF/du / W, dF/dv / H] at texel centres");
+        say!(
             "{:<24} {:>9} {:>10} {:>14} {:>8} {:>8}",
-            "map", "grid", "max", "at theta", "median", "> 4"
+            "map",
+            "grid",
+            "max",
+            "at theta",
+            "median",
+            "> 4"
         );
         for d in &shapes {
-            println!(
+            say!(
                 "{:<24} {:>9} {:>10.2} {:>10.2} deg {:>8.3} {:>7.1}%",
                 d.map,
                 format!("{}x{}", d.width, d.height),
@@ -55,8 +61,8 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<Outcome> {
                 100.0 * d.fraction_above_4
             );
         }
-        println!();
-        print!("{}", table(&report));
+        say!();
+        say_raw!("{}", table(&report));
     }
     Ok(if report.passed {
         Outcome::Pass

@@ -5,6 +5,7 @@
 //! read its info; one that fails to build is listed with the error and makes the exit code 1,
 //! since the registry itself is then broken.
 
+use super::stdout::say;
 use super::Outcome;
 use hatbox::samplers::{SamplerParams, Uniforms};
 
@@ -186,28 +187,32 @@ fn uniforms(u: Option<Uniforms>) -> String {
 pub fn run(args: &ListArgs) -> anyhow::Result<Outcome> {
     let l = listing();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&l)?);
+        say!("{}", serde_json::to_string_pretty(&l)?);
     } else {
-        println!("Maps:");
+        say!("Maps:");
         for m in &l.maps {
-            println!("  {:<24} {}", m.name, m.summary);
+            say!("  {:<24} {}", m.name, m.summary);
         }
-        println!(
+        say!(
             "\nSamplers (every one in f32 and f64; cones listed at theta_max = {LIST_THETA_MAX}):"
         );
-        println!(
+        say!(
             "  {:<28} {:<10} {:<14} {:<16} {:<6} map",
-            "name", "precisions", "uniforms", "target", "defect"
+            "name",
+            "precisions",
+            "uniforms",
+            "target",
+            "defect"
         );
         if l.samplers.is_empty() {
-            println!("  (none in the catalog)");
+            say!("  (none in the catalog)");
         }
         for s in &l.samplers {
             if let Some(err) = &s.error {
-                println!("  {:<28} error: {err}", s.name);
+                say!("  {:<28} error: {err}", s.name);
                 continue;
             }
-            println!(
+            say!(
                 "  {:<28} {:<10} {:<14} {:<16} {:<6} {}",
                 s.name,
                 s.precisions.join(","),
@@ -217,31 +222,31 @@ pub fn run(args: &ListArgs) -> anyhow::Result<Outcome> {
                 s.map.unwrap_or("-"),
             );
             if let Some(d) = &s.true_density {
-                println!("  {:<28} true density: {d}", "");
+                say!("  {:<28} true density: {d}", "");
             }
             if let Some(d) = s.defect {
-                println!("  {:<28} models: {d}", "");
+                say!("  {:<28} models: {d}", "");
             }
         }
-        println!("\nTargets: {}", l.targets.join(", "));
-        println!("\nTests, as a suite's `tests` list names them (suites/README.md):");
+        say!("\nTargets: {}", l.targets.join(", "));
+        say!("\nTests, as a suite's `tests` list names them (suites/README.md):");
         for t in &l.tests {
-            println!("  {:<12} {}", t.kind, t.forms.join(", "));
+            say!("  {:<12} {}", t.kind, t.forms.join(", "));
         }
-        println!("\nEnvironment-map scenes (the scenes of an envmap check):");
+        say!("\nEnvironment-map scenes (the scenes of an envmap check):");
         for sc in &l.scenes {
-            println!("  {:<20} {}", sc.name, sc.summary);
+            say!("  {:<20} {}", sc.name, sc.summary);
         }
-        println!("\nEnvironment-map samplers:");
+        say!("\nEnvironment-map samplers:");
         for e in &l.envmap_samplers {
-            println!(
+            say!(
                 "  {:<32} map {:<24} {}",
                 e.name,
                 e.parametrization.unwrap_or("any"),
                 e.warp_ops
             );
             if let Some(d) = e.defect {
-                println!("  {:<32} models: {d}", "");
+                say!("  {:<32} models: {d}", "");
             }
         }
     }

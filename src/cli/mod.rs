@@ -1,6 +1,8 @@
 //! The commands. Each subcommand lives in its own file, takes its clap `Args` struct and
 //! returns an [`Outcome`]; adding one is a variant in [`Command`] and an arm in [`run`].
 
+mod stdout;
+
 mod check;
 mod envmap;
 mod jacobian;

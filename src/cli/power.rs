@@ -1,5 +1,6 @@
 //! `hatbox power`: the samples-needed-to-reject table for every known defect.
 
+use super::stdout::{say, say_raw};
 use super::Outcome;
 use hatbox::checks::power::{samples_to_reject, PowerRow};
 use hatbox::real::Precision;
@@ -85,7 +86,7 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
         )?);
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        say!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
         let mut tests: Vec<String> = Vec::new();
         for r in &rows {
@@ -95,22 +96,22 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
                 }
             }
         }
-        println!(
+        say!(
             "Smallest N (power of 2) at which each test rejects, alpha = {} (Holm within the family), N up to 2^{}; '-' = not rejected.",
             args.alpha, args.max_log2
         );
-        print!("| defect | target | family | vectors |");
+        say_raw!("| defect | target | family | vectors |");
         for t in &tests {
-            print!(" {t} |");
+            say_raw!(" {t} |");
         }
-        println!();
-        print!("|---|---|---|---|");
+        say!();
+        say_raw!("|---|---|---|---|");
         for _ in &tests {
-            print!("---|");
+            say_raw!("---|");
         }
-        println!();
+        say!();
         for r in &rows {
-            print!(
+            say_raw!(
                 "| {} | {} | {} | {} |",
                 r.sampler,
                 r.target,
@@ -119,9 +120,9 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
             );
             for t in &tests {
                 let n = r.tests.iter().find(|(x, _)| x == t).and_then(|(_, n)| *n);
-                print!(" {} |", fmt_n(n));
+                say_raw!(" {} |", fmt_n(n));
             }
-            println!();
+            say!();
         }
     }
     Ok(if rows.iter().all(|r| r.family.is_some()) {

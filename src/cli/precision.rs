@@ -1,5 +1,6 @@
 //! `hatbox precision [--json]`: the precision sweep of every map and sampler in f32 and f64.
 
+use super::stdout::{say, say_raw};
 use hatbox::checks::precision::{
     precision_sweep, AngleStats, ConeRow, MapRow, PrecisionConfig, PrecisionReport, SamplerRow,
 };
@@ -31,9 +32,9 @@ pub fn run(args: &PrecisionArgs) -> anyhow::Result<super::Outcome> {
     };
     let report = precision_sweep(&config)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print!("{}", render(&report));
+        say_raw!("{}", render(&report));
     }
     Ok(if report.passed {
         super::Outcome::Pass

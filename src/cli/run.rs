@@ -1,5 +1,6 @@
 //! `hatbox run SUITE.toml`: plan a suite, run it, write the report.
 
+use super::stdout::{say, say_raw};
 use super::Outcome;
 use anyhow::Context;
 use clap::Args;
@@ -46,7 +47,7 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
         },
     )?;
     if args.dry_run {
-        print!("{}", plan.render());
+        say_raw!("{}", plan.render());
         return Ok(Outcome::Pass);
     }
     let dir = args
@@ -56,13 +57,13 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
     let progress = hatbox::progress::for_stderr();
     let out = hatbox::report::execute(&plan, kinds, &dir, progress.as_ref())
         .with_context(|| format!("running suite {}", args.suite.display()))?;
-    println!(
+    say!(
         "{}; report in {}",
         hatbox::progress::verdict_line(&out.results),
         dir.join(hatbox::report::html::FILE).display()
     );
     for c in &out.results.claims {
-        println!("  {} {:?}: {}", c.id, c.verdict, c.measured);
+        say!("  {} {:?}: {}", c.id, c.verdict, c.measured);
     }
     Ok(match out.results.verdict {
         Verdict::Pass => Outcome::Pass,

@@ -25,7 +25,11 @@ pub fn load(path: &Path) -> Result<Suite, HatboxError> {
 
 /// Validates suite text; `file` names it in errors.
 pub fn parse_str(src: &str, file: &Path) -> Result<Suite, HatboxError> {
-    let at = Source { src, file };
+    let at = Source {
+        src,
+        file,
+        line_starts: line_starts(src),
+    };
     let raw: RawSuite = toml::from_str(src).map_err(|e| at.toml_error(&e))?;
     at.suite(raw)
 }
@@ -39,22 +43,41 @@ pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// Byte offsets at which each line starts, so that a place is found by binary search: a suite
+/// of thousands of checks names each check's line, and a scan from the start for each would be
+/// quadratic in the file's length.
+fn line_starts(src: &str) -> Vec<usize> {
+    std::iter::once(0)
+        .chain(src.match_indices('\n').map(|(i, _)| i + 1))
+        .collect()
+}
+
 const EXPECTS: [&str; 2] = ["accept", "reject"];
 const PRECISIONS: [&str; 2] = ["f32", "f64"];
 
 struct Source<'a> {
     src: &'a str,
     file: &'a Path,
+    line_starts: Vec<usize>,
 }
 
 impl Source<'_> {
+    /// 1-based line and column (in characters) of a byte offset, as [`line_col`].
+    fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.src.len());
+        let line = self.line_starts.partition_point(|&s| s <= offset);
+        let start = self.line_starts[line - 1];
+        let col = self.src.get(start..offset).map_or(0, |l| l.chars().count());
+        (line, col + 1)
+    }
+
     fn place(&self, span: &Range<usize>) -> String {
-        let (line, col) = line_col(self.src, span.start);
+        let (line, col) = self.line_col(span.start);
         format!("line {line}, column {col}")
     }
 
     fn line(&self, span: &Range<usize>) -> usize {
-        line_col(self.src, span.start).0
+        self.line_col(span.start).0
     }
 
     fn err(&self, span: &Range<usize>, message: impl Into<String>) -> HatboxError {
@@ -140,15 +163,19 @@ impl Source<'_> {
             }
         }
         for kind in Kind::ALL {
-            let unnamed: Vec<usize> = (0..raw.len())
-                .filter(|&i| raw[i].id.is_none() && checks[i].kind == kind)
-                .collect();
             let of_kind = checks.iter().filter(|c| c.kind == kind).count();
-            for &i in &unnamed {
+            let mut position = 0;
+            for i in 0..raw.len() {
+                if checks[i].kind != kind {
+                    continue;
+                }
+                position += 1;
+                if raw[i].id.is_some() {
+                    continue;
+                }
                 let id = if of_kind == 1 {
                     kind.name().to_string()
                 } else {
-                    let position = checks[..i].iter().filter(|c| c.kind == kind).count() + 1;
                     format!("{}-{position}", kind.name())
                 };
                 if !taken.insert(id.clone()) {
