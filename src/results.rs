@@ -80,8 +80,14 @@ pub struct ClaimResult {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
+    /// Every gate held, on all the evidence the suite asked for.
     Pass,
+    /// A gate failed.
     Fail,
+    /// No gate failed, but evidence the suite asked for is missing: a test of a correct
+    /// sampler was skipped (too few samples, say), a known defect's family had no test that
+    /// ran, or nothing was tested at all. Never a pass (exit code 1).
+    Inconclusive,
 }
 
 /// The whole of results.json.

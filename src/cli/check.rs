@@ -142,7 +142,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             .collect();
         let v = &result.vectors;
         let out = serde_json::json!({
-            "verdict": if verdict.passed { "pass" } else { "fail" },
+            "verdict": verdict.name(),
             "summary": verdict.one_line(),
             "n": result.n,
             "target": result.target,

@@ -67,6 +67,6 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
     }
     Ok(match out.results.verdict {
         Verdict::Pass => Outcome::Pass,
-        Verdict::Fail => Outcome::Fail,
+        Verdict::Fail | Verdict::Inconclusive => Outcome::Fail,
     })
 }

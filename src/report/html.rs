@@ -94,6 +94,7 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
     let (class, verdict) = match results.verdict {
         Verdict::Pass => ("pass", "PASS"),
         Verdict::Fail => ("fail", "FAIL"),
+        Verdict::Inconclusive => ("fail", "INCONCLUSIVE"),
     };
     let _ = write!(
         s,

@@ -68,11 +68,19 @@ pub fn to_string(results: &Results) -> String {
         .filter(counted)
         .filter(|r| !r.passed)
         .count();
+    // A skipped row that leaves the gate undecided is a failure to a CI that reads only this
+    // file: the evidence asked for is missing (crate::suite::gate::missing_evidence).
+    let missing: Vec<&str> = crate::suite::gate::missing_evidence(&results.checks)
+        .iter()
+        .map(|r| r.id.as_str())
+        .collect();
+    let failures = failures + missing.len();
     let skipped = results
         .checks
         .iter()
         .filter(|r| r.outcome == Outcome::Skipped)
-        .count();
+        .count()
+        - missing.len();
     let time: f64 = results.checks.iter().map(|r| r.seconds).sum();
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -111,7 +119,15 @@ pub fn to_string(results: &Results) -> String {
                 .get("skip_reason")
                 .and_then(|v| v.as_str())
                 .unwrap_or("skipped");
-            let _ = write!(s, r#"<skipped message="{}"/>"#, escape(reason));
+            if missing.contains(&r.id.as_str()) {
+                let _ = write!(
+                    s,
+                    r#"<failure message="{}" type="inconclusive"/>"#,
+                    escape(&format!("inconclusive: the test did not run: {reason}"))
+                );
+            } else {
+                let _ = write!(s, r#"<skipped message="{}"/>"#, escape(reason));
+            }
         } else if counted(&r) && !r.passed {
             let _ = write!(
                 s,

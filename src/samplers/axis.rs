@@ -26,7 +26,7 @@ pub(crate) fn theta_max(
     })?;
     if !(THETA_MAX_MIN..=std::f64::consts::PI).contains(&t) {
         return Err(HatboxError::Invalid(format!(
-            "sampler '{name}': theta_max {t} is outside [{THETA_MAX_MIN:e}, pi] (radians)"
+            "sampler '{name}': theta_max {t:e} is outside [{THETA_MAX_MIN:e}, pi] (radians)"
         )));
     }
     Ok(t)
@@ -38,7 +38,7 @@ pub(crate) fn no_theta_max(name: &str, params: &SamplerParams) -> Result<(), Hat
     match params.theta_max {
         None => Ok(()),
         Some(t) => Err(HatboxError::Invalid(format!(
-            "sampler '{name}' takes no theta_max (got {t})"
+            "sampler '{name}' takes no theta_max (got {t:e})"
         ))),
     }
 }

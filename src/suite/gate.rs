@@ -102,13 +102,36 @@ fn family(r: &CheckResult) -> String {
         .to_string()
 }
 
-/// `pass` when every row that counts passed.
+/// `fail` when a row that counts failed; else `inconclusive` when evidence the suite asked
+/// for is missing ([`missing_evidence`]) or no row counts at all; else `pass`. A gate passes
+/// only on the evidence it was asked for.
 pub fn verdict(results: &[CheckResult]) -> Verdict {
-    if results.iter().filter(|r| counts(r)).all(|r| r.passed) {
-        Verdict::Pass
-    } else {
+    if results.iter().any(|r| counts(r) && !r.passed) {
         Verdict::Fail
+    } else if !results.iter().any(counts) || !missing_evidence(results).is_empty() {
+        Verdict::Inconclusive
+    } else {
+        Verdict::Pass
     }
+}
+
+/// The skipped rows that leave a gate undecided: a skipped test of a sampler believed correct
+/// (it was asked for and did not run), and a skipped test of a known defect that no other test
+/// of its family caught. Rows marked `metrics.gate = false` are informational and never count.
+pub fn missing_evidence(results: &[CheckResult]) -> Vec<&CheckResult> {
+    let caught: std::collections::BTreeSet<String> = results
+        .iter()
+        .filter(|r| counts(r) && r.expect == Expect::Reject && r.passed)
+        .map(family)
+        .collect();
+    results
+        .iter()
+        .filter(|r| {
+            r.outcome == Outcome::Skipped
+                && r.metrics.get(GATE) != Some(&serde_json::Value::Bool(false))
+                && !(r.expect == Expect::Reject && caught.contains(&family(r)))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -184,8 +207,32 @@ mod tests {
         assert!(!rows[0].passed);
         assert!(rows[1].passed, "a failed vector check catches a defect");
         assert!(!counts(&rows[2]));
-        assert_eq!(verdict(&rows[1..]), Verdict::Pass);
+        assert_eq!(verdict(&rows[1..2]), Verdict::Pass);
+        // A correct sampler's test that did not run leaves the gate undecided, never held.
+        assert_eq!(verdict(&rows[1..]), Verdict::Inconclusive);
         assert_eq!(verdict(&rows), Verdict::Fail);
+    }
+
+    #[test]
+    fn nothing_tested_is_inconclusive_and_a_caught_defect_may_skip_a_test() {
+        assert_eq!(verdict(&[]), Verdict::Inconclusive);
+        let mut only_skipped = row("s/all", "s", None, Expect::Accept);
+        only_skipped.outcome = Outcome::Skipped;
+        let mut rows = vec![only_skipped.clone()];
+        apply(&mut rows, 1e-3);
+        assert_eq!(verdict(&rows), Verdict::Inconclusive);
+
+        let mut skipped_defect_test = row("d/t2", "d", None, Expect::Reject);
+        skipped_defect_test.outcome = Outcome::Skipped;
+        let mut rows = vec![
+            row("d/t1", "d", Some(1e-12), Expect::Reject),
+            skipped_defect_test.clone(),
+        ];
+        apply(&mut rows, 1e-3);
+        assert_eq!(verdict(&rows), Verdict::Pass, "t1 caught the defect");
+        let mut rows = vec![skipped_defect_test];
+        apply(&mut rows, 1e-3);
+        assert_eq!(verdict(&rows), Verdict::Inconclusive, "nothing caught it");
     }
 
     #[test]

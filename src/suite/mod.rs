@@ -64,6 +64,16 @@ impl Kind {
     /// The budget of a check that gives no `samples`: directions drawn (uniformity), points of
     /// the finite-difference grid (jacobian), points compared (precision), samples timed
     /// (timing), samples per estimate (envmap).
+    /// The largest budget a check of this kind takes, after `--scale`: 2^53 (where a float
+    /// budget stops being exact) for the streaming kinds; 2^36 samples for timing, whose
+    /// per-batch times are kept (2^20 batches of 2^16, hours of timing already).
+    pub fn max_samples(self) -> u64 {
+        match self {
+            Kind::Timing => 1 << 36,
+            _ => schema::MAX_BUDGET,
+        }
+    }
+
     pub fn default_samples(self) -> u64 {
         match self {
             Kind::Uniformity => 1_000_000,

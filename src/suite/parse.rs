@@ -109,7 +109,7 @@ impl Source<'_> {
             return Err(self.err(
                 &raw.name.span(),
                 format!(
-                    "name '{name}' is also the report directory: use letters, digits, '.', '_' and '-' only, starting with a letter or digit"
+                    "name '{name}' is also the report directory: use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit"
                 ),
             ));
         }
@@ -198,7 +198,7 @@ impl Source<'_> {
                 return Err(self.err(
                     &id.span(),
                     format!(
-                        "check id '{}' must use letters, digits, '.', '_' and '-' only, starting with a letter or digit",
+                        "check id '{}' must use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit",
                         id.get_ref()
                     ),
                 ))
@@ -389,27 +389,29 @@ impl Source<'_> {
         let Some(raw) = raw else { return Ok(p) };
         if let Some(t) = &raw.theta_max {
             let v = *t.get_ref();
-            if !(v > 0.0 && v <= std::f64::consts::PI) {
+            let min = crate::samplers::THETA_MAX_MIN;
+            if !(min..=std::f64::consts::PI).contains(&v) {
                 return Err(self.err(
                     &t.span(),
-                    format!("theta_max is in radians and must lie in (0, pi], got {v}"),
+                    format!("theta_max is in radians and must lie in [{min:e}, pi], got {v:e}"),
                 ));
             }
             p.theta_max = Some(v);
         }
         if let Some(a) = &raw.axis {
             let v = a.get_ref();
-            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if v.len() != 3
-                || !v.iter().all(|x| x.is_finite())
-                || norm.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-            {
+            // Scaled by the largest component first, so that [1e200, 0, 0] is the x axis
+            // rather than an overflow to inf and a zero axis.
+            let big = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            if v.len() != 3 || !v.iter().all(|x| x.is_finite()) || big == 0.0 {
                 return Err(self.err(
                     &a.span(),
                     format!("axis must be three finite numbers, not all zero, got {v:?}"),
                 ));
             }
-            p.axis = [v[0] / norm, v[1] / norm, v[2] / norm];
+            let w = [v[0] / big, v[1] / big, v[2] / big];
+            let norm = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+            p.axis = [w[0] / norm, w[1] / norm, w[2] / norm];
         }
         Ok(p)
     }
@@ -453,9 +455,14 @@ impl Source<'_> {
     }
 }
 
+/// The longest suite name or check id: both become parts of file names (the report directory,
+/// a unit's plot files), which most file systems cap at 255 bytes.
+pub const MAX_NAME_LEN: usize = 100;
+
 /// A name that is safe as a file name and as one segment of an id.
 pub fn is_safe_name(s: &str) -> bool {
-    s.chars().next().is_some_and(|c| c.is_ascii_alphanumeric())
+    s.len() <= MAX_NAME_LEN
+        && s.chars().next().is_some_and(|c| c.is_ascii_alphanumeric())
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
 }

@@ -3,7 +3,7 @@
 //! list of what the run has to build (samplers, maps, partitions, scenes), so nothing else is.
 
 use super::test_spec::TestSpec;
-use super::{cost, select, Kind, Suite};
+use super::{cost, select, CheckSpec, Kind, Suite};
 use crate::error::HatboxError;
 use crate::real::Precision;
 use crate::results::{CheckResult, Expect, Outcome};
@@ -164,8 +164,14 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
             "--scale must be a positive number, got {scale}"
         )));
     }
-    if opts.threads == Some(0) {
-        return Err(HatboxError::Invalid("--threads must be at least 1".into()));
+    match opts.threads {
+        Some(0) => return Err(HatboxError::Invalid("--threads must be at least 1".into())),
+        Some(t) if t > MAX_THREADS => {
+            return Err(HatboxError::Invalid(format!(
+                "--threads must be at most {MAX_THREADS}, got {t}"
+            )))
+        }
+        _ => {}
     }
     let threads = opts
         .threads
@@ -205,7 +211,7 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
                     .collect()
             }
         };
-        let samples = ((check.samples as f64 * scale).round() as u64).max(1);
+        let samples = scaled_budget(suite, check, scale)?;
         for subject in subjects {
             for &precision in &check.precision {
                 // A precision check may name a sampler and a map alike (the note's map is
@@ -229,6 +235,7 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
                     envmap: check.envmap,
                     estimate_seconds: 0.0,
                 };
+                validate_unit(suite, check, &unit)?;
                 unit.estimate_seconds = cost::unit_seconds(&unit, threads);
                 units.push(unit);
             }
@@ -254,6 +261,55 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
         units,
         needs,
     })
+}
+
+/// The most worker threads a run starts: a count far past the machine's cores only costs
+/// memory and scheduling, and a mistyped `--threads 100000` would start that many.
+pub const MAX_THREADS: usize = 1024;
+
+/// The check's budget times `scale`, rounded, at least 1; an error above the kind's
+/// [`Kind::max_samples`], where the plain product would saturate.
+fn scaled_budget(suite: &Suite, check: &CheckSpec, scale: f64) -> Result<u64, HatboxError> {
+    let scaled = (check.samples as f64 * scale).round();
+    let max = check.kind.max_samples();
+    if scaled > max as f64 {
+        return Err(at_check(
+            suite,
+            check,
+            format!(
+                "samples {} x --scale {scale:e} = {scaled:e} is above the largest budget of a {} check, {max}",
+                check.samples,
+                check.kind.name()
+            ),
+        ));
+    }
+    Ok((scaled as u64).max(1))
+}
+
+/// An error about `check`, placed at its line of the suite file.
+fn at_check(suite: &Suite, check: &CheckSpec, message: String) -> HatboxError {
+    HatboxError::input(
+        &suite.file,
+        format!("line {} (check '{}')", check.line, check.id),
+        message,
+    )
+}
+
+/// Everything a unit's run would refuse about its subject and parameters, found before
+/// anything runs, so that `--dry-run` accepts exactly what the run accepts: the sampler is
+/// built with the check's parameters (a `theta_max` out of range, or given to a sampler that
+/// takes none, an axis given to a whole-sphere sampler), and an envmap unit's samplers are
+/// chosen.
+fn validate_unit(suite: &Suite, check: &CheckSpec, unit: &PlannedUnit) -> Result<(), HatboxError> {
+    let result = match (&unit.subject, unit.kind) {
+        // A precision check's theta_max is the sweep's cone, not a parameter of its samplers.
+        (Subject::Sampler(name), Kind::Uniformity | Kind::Timing) => {
+            crate::samplers::build(name, &unit.params).map(drop)
+        }
+        (Subject::Scene { .. }, Kind::Envmap) => super::kinds::envmap::samplers_of(unit).map(drop),
+        _ => Ok(()),
+    };
+    result.map_err(|e| at_check(suite, check, e.to_string()))
 }
 
 fn needs_of(units: &[PlannedUnit]) -> Needs {

@@ -19,8 +19,11 @@ pub struct GateRow {
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct FamilyVerdict {
     pub alpha: f64,
-    /// True when the vector checks held and no test rejected.
+    /// True when the vector checks held, every test of the family ran, and none rejected.
     pub passed: bool,
+    /// True when nothing failed but a test of the family did not run (too few directions,
+    /// say) or none ran: the evidence asked for is missing, so the gate does not pass.
+    pub inconclusive: bool,
     pub rows: Vec<GateRow>,
     pub skipped: Vec<(String, String)>,
     pub vector_failures: Vec<String>,
@@ -48,16 +51,18 @@ impl FamilyResult {
                 rejected: d.reject,
             })
             .collect();
-        let skipped = self
+        let skipped: Vec<(String, String)> = self
             .tests
             .iter()
             .filter_map(|t| t.result.as_ref().err().map(|r| (t.name.clone(), r.clone())))
             .collect();
         let vector_failures = self.vectors.failures();
-        let passed = vector_failures.is_empty() && rows.iter().all(|r| !r.rejected);
+        let failed = !vector_failures.is_empty() || rows.iter().any(|r| r.rejected);
+        let inconclusive = !failed && (rows.is_empty() || !skipped.is_empty());
         FamilyVerdict {
             alpha,
-            passed,
+            passed: !failed && !inconclusive,
+            inconclusive,
             rows,
             skipped,
             vector_failures,
@@ -66,18 +71,34 @@ impl FamilyResult {
 }
 
 impl FamilyVerdict {
-    /// One line: `PASS: 12 tests held at alpha 0.001 (Holm), 0 skipped` or what failed.
+    /// `pass`, `fail` or `inconclusive`, as `hatbox check --json` and results.json say it.
+    pub fn name(&self) -> &'static str {
+        if self.passed {
+            "pass"
+        } else if self.inconclusive {
+            "inconclusive"
+        } else {
+            "fail"
+        }
+    }
+
+    /// One line: `PASS: 12 tests held at alpha 0.001 (Holm)`, what failed, or which tests
+    /// did not run and why.
     pub fn one_line(&self) -> String {
         if self.passed {
             format!(
-                "PASS: {} tests held at alpha {} (Holm){}",
+                "PASS: {} tests held at alpha {} (Holm)",
                 self.rows.len(),
-                self.alpha,
-                if self.skipped.is_empty() {
-                    String::new()
-                } else {
-                    format!(", {} skipped", self.skipped.len())
-                }
+                self.alpha
+            )
+        } else if self.inconclusive {
+            let names: Vec<&str> = self.skipped.iter().map(|(n, _)| n.as_str()).collect();
+            format!(
+                "INCONCLUSIVE: {} of {} tests did not run ({}), mostly for want of directions; {} held, and a gate passes only on all the evidence it was asked for",
+                self.skipped.len(),
+                self.skipped.len() + self.rows.len(),
+                if names.is_empty() { "no test ran".to_string() } else { names.join(", ") },
+                self.rows.len()
             )
         } else {
             let mut why: Vec<String> = self.vector_failures.clone();

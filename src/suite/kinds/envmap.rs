@@ -85,7 +85,7 @@ pub fn short_name(k: EnvSamplerKind) -> &'static str {
 }
 
 /// The samplers a unit runs (see the module doc).
-fn samplers_of(unit: &PlannedUnit) -> Result<Vec<EnvSamplerKind>, HatboxError> {
+pub(crate) fn samplers_of(unit: &PlannedUnit) -> Result<Vec<EnvSamplerKind>, HatboxError> {
     let param = unit.subject.map().map(Parametrization::parse).transpose()?;
     Ok(match (unit.expect, param) {
         (Expect::Accept, Some(p)) => vec![correct_sampler(p)],

@@ -1,6 +1,6 @@
 //! The check kinds a suite runs: adapters from the checks (which return data) to result rows.
 
-mod envmap;
+pub(crate) mod envmap;
 mod jacobian;
 mod precision;
 mod timing;
