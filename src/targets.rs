@@ -61,7 +61,8 @@ impl Target {
     /// The names `parse` accepts, for error messages.
     pub const NAMES: [&'static str; 4] = ["uniform", "hemisphere", "cosine", "cap:THETA_MAX"];
 
-    /// Parses `uniform`, `hemisphere`, `cosine` or `cap:THETA_MAX` (radians, in (0, pi]).
+    /// Parses `uniform`, `hemisphere`, `cosine` or `cap:THETA_MAX` (radians, in
+    /// [[`THETA_MAX_MIN`](crate::samplers::THETA_MAX_MIN), pi]).
     pub fn parse(s: &str, axis: Vec3<f64>) -> Result<Target, crate::error::HatboxError> {
         use crate::error::HatboxError;
         let n = crate::geometry::norm(axis);
@@ -79,12 +80,13 @@ impl Target {
                 if let Some(t) = s.strip_prefix("cap:") {
                     let theta_max: f64 = t.parse().map_err(|_| {
                         HatboxError::Invalid(format!(
-                            "cap angle '{t}' is not a number (expected cap:THETA_MAX in radians, 0 < THETA_MAX <= pi)"
+                            "cap angle '{t}' is not a number (expected cap:THETA_MAX in radians, 1e-8 <= THETA_MAX <= pi)"
                         ))
                     })?;
-                    if !(theta_max > 0.0 && theta_max <= PI) {
+                    let min = crate::samplers::THETA_MAX_MIN;
+                    if !(min..=PI).contains(&theta_max) {
                         return Err(HatboxError::Invalid(format!(
-                            "cap angle {theta_max} is outside (0, pi]"
+                            "cap angle {theta_max:e} is outside [{min:e}, pi] (radians): below {min:e} rad no f32 or f64 direction resolves the cap"
                         )));
                     }
                     Ok(Target::Cap { axis, theta_max })

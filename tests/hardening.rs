@@ -90,3 +90,235 @@ fn closed_and_full_standard_output() {
         );
     }
 }
+
+/// Runs hatbox with `args`; (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = hatbox().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_file(name: &str, contents: &[u8]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hatbox-hardening-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
+/// A suite of one check after the given `[[check]]` body.
+fn suite_with(name: &str, check: &str) -> std::path::PathBuf {
+    temp_file(
+        &format!("{name}.toml"),
+        format!("name = \"{name}\"\n\n[[check]]\n{check}").as_bytes(),
+    )
+}
+
+/// Every refusal happens at `--dry-run`, with the suite's line, before anything runs.
+#[test]
+fn the_planner_refuses_what_the_run_would() {
+    let cases: [(&str, &str, &str); 6] = [
+        (
+            "theta-not-taken",
+            "kind = \"uniformity\"\nsamplers = [\"marsaglia\"]\nparams = { theta_max = 0.5 }\n",
+            "takes no theta_max",
+        ),
+        (
+            "theta-tiny",
+            "kind = \"uniformity\"\nsamplers = [\"cone-versine\"]\nparams = { theta_max = 1e-300 }\n",
+            "got 1e-300",
+        ),
+        (
+            "envmap-reject-octahedral",
+            "kind = \"envmap\"\nscenes = [\"sun-and-sky\"]\nmaps = [\"equal-area-octahedral\"]\nexpect = \"reject\"\n",
+            "no known envmap defect",
+        ),
+        (
+            "timing-huge",
+            "kind = \"timing\"\nsamplers = [\"marsaglia\"]\nsamples = 9007199254740992\n",
+            "largest budget of a timing check",
+        ),
+        (
+            "long-id",
+            &format!("kind = \"jacobian\"\nid = \"{}\"\nmaps = [\"lat-long\"]\n", "a".repeat(300)),
+            "at most 100",
+        ),
+        (
+            "whole-sphere-axis",
+            "kind = \"uniformity\"\nsamplers = [\"marsaglia\"]\nparams = { axis = [1, 0, 0] }\n",
+            "takes no axis",
+        ),
+    ];
+    for (name, check, fragment) in cases {
+        let suite = suite_with(name, check);
+        let (code, _, err) = run(&["run", suite.to_str().unwrap(), "--dry-run"]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(fragment), "{name}: {err}");
+        assert!(err.contains("line "), "{name}: no line in {err}");
+        assert!(
+            err.len() < 400,
+            "{name}: message of {} bytes: {err}",
+            err.len()
+        );
+    }
+}
+
+/// Values the planner must accept: a huge but finite axis is a direction, not an overflow.
+#[test]
+fn a_huge_axis_is_a_direction() {
+    let suite = suite_with(
+        "huge-axis",
+        "kind = \"uniformity\"\nsamplers = [\"cone-versine\"]\nparams = { theta_max = 0.5, axis = [1e200, 0, 0] }\ntests = [\"sobolev\"]\nsamples = 4096\n",
+    );
+    let s = hatbox::suite::load(&suite).unwrap();
+    assert_eq!(s.checks[0].params.axis, [1.0, 0.0, 0.0]);
+    let (code, _, err) = run(&["run", suite.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Scales and thread counts past the stated caps are refused before anything runs.
+#[test]
+fn scale_and_threads_are_capped() {
+    let suite = suite_with(
+        "caps",
+        "kind = \"uniformity\"\nsamplers = [\"marsaglia\"]\nsamples = 1e6\n",
+    );
+    let s = suite.to_str().unwrap();
+    for (args, fragment) in [
+        (vec!["--scale", "1e300"], "largest budget"),
+        (vec!["--threads", "100000"], "at most 1024"),
+        (vec!["--threads", "0"], "at least 1"),
+    ] {
+        let mut argv = vec!["run", s, "--dry-run"];
+        argv.extend(args.iter());
+        let (code, _, err) = run(&argv);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(fragment), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn an_empty_suite_is_refused() {
+    let suite = temp_file("empty.toml", b"name = \"empty\"\nseed = 1\n");
+    let (code, _, err) = run(&["run", suite.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no [[check]]"), "{err}");
+}
+
+/// Levels and exposures outside their domains are argument errors (exit 2), not a run.
+#[test]
+fn levels_and_exposures_are_checked() {
+    for alpha in ["0", "nan", "5", "-1", "1"] {
+        let (code, _, err) = run(&["power", "--alpha", alpha, "--only", "lat-long-naive"]);
+        assert_eq!(code, 2, "power --alpha {alpha}: {err}");
+        assert!(err.contains("--alpha"), "{err}");
+    }
+    for exposure in ["nan", "0", "inf", "-5"] {
+        let (code, _, err) = run(&[
+            "envmap",
+            "preview",
+            "in.hdr",
+            "out.png",
+            "--exposure",
+            exposure,
+        ]);
+        assert_eq!(code, 2, "--exposure {exposure}: {err}");
+        assert!(err.contains("--exposure"), "{err}");
+    }
+}
+
+/// A cap narrower than any float resolves is refused; one that is fine is accepted.
+#[test]
+fn cap_angles_below_the_resolvable_are_refused() {
+    let file = temp_file("one.txt", b"0 0 1\n");
+    for t in ["1e-15", "1e-300", "0", "-1", "4"] {
+        let (code, _, err) = run(&[
+            "check",
+            "--samples",
+            file.to_str().unwrap(),
+            "--format",
+            "text",
+            "--expect",
+            &format!("cap:{t}"),
+        ]);
+        assert_eq!(code, 2, "cap:{t}: {err}");
+        assert!(err.contains("cap angle"), "{err}");
+    }
+}
+
+/// Ten directions are not evidence: the verdict is inconclusive (exit 1), and says which
+/// tests did not run.
+#[test]
+fn too_few_directions_do_not_pass() {
+    let mut text = String::new();
+    for i in 0..10 {
+        let phi = i as f64;
+        let z: f64 = 0.1 * i as f64 - 0.45;
+        let r = (1.0 - z * z).sqrt();
+        text.push_str(&format!("{} {} {}\n", r * phi.cos(), r * phi.sin(), z));
+    }
+    let file = temp_file("ten.txt", text.as_bytes());
+    let (code, out, err) = run(&[
+        "check",
+        "--samples",
+        file.to_str().unwrap(),
+        "--expect",
+        "uniform",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("INCONCLUSIVE"), "{out}");
+    assert!(out.contains("sobolev"), "{out}");
+    let (code, out, _) = run(&[
+        "check",
+        "--samples",
+        file.to_str().unwrap(),
+        "--expect",
+        "uniform",
+        "--json",
+    ]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["verdict"], "inconclusive");
+}
+
+/// Caps wider than a hemisphere leave cube cells wholly outside the support; their corner
+/// formulas cancel to about -1e-17, which must count as 0, not skip the cube test.
+#[test]
+fn wide_caps_keep_their_cube_tests() {
+    use hatbox::api::UniformityCheck;
+    use hatbox::targets::{Target, Z_AXIS};
+    let params = hatbox::samplers::SamplerParams {
+        theta_max: Some(2.5),
+        axis: Z_AXIS,
+    };
+    let sampler = hatbox::samplers::build("cone-versine", &params).unwrap();
+    let report = UniformityCheck::new(Target::Cap {
+        axis: Z_AXIS,
+        theta_max: 2.5,
+    })
+    .samples(1 << 16)
+    .run_sampler(sampler.as_ref(), hatbox::real::Precision::F64)
+    .unwrap();
+    assert!(
+        report.verdict.skipped.is_empty(),
+        "{:?}",
+        report.verdict.skipped
+    );
+    assert!(report.passed(), "{}", report.one_line());
+}
+
+/// The precision sweep's cone rows judge distinctness against what the sample count allows.
+#[test]
+fn a_short_precision_sweep_holds() {
+    let (code, out, err) = run(&[
+        "precision",
+        "--cone-samples",
+        "1000",
+        "--random-inputs",
+        "2000",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+}

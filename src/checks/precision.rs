@@ -76,11 +76,19 @@ pub struct Tolerances {
     /// input-grid step at that input (see `rationale`).
     pub angle_ulps: f64,
     pub grid_steps: f64,
-    /// A cone row needs more distinct polar angles than this ...
+    /// A cone row needs more distinct polar angles than this, or than half its samples when
+    /// it has fewer than twice as many (a short sweep cannot show 1000 distinct values) ...
     pub cone_min_distinct: usize,
     /// ... and a KS p-value above this.
     pub cone_min_ks_p: f64,
     pub rationale: &'static str,
+}
+
+impl Tolerances {
+    /// The distinct polar angles a cone row of `samples` outputs must exceed.
+    pub fn cone_min_distinct_of(&self, samples: usize) -> usize {
+        self.cone_min_distinct.min(samples / 2)
+    }
 }
 
 /// Unit round-off of f32 and f64.
@@ -105,8 +113,8 @@ impl Default for Tolerances {
                 multiples of it). Inputs that close are indistinguishable to the sampler, so an \
                 error within a grid step or two loses nothing the inputs carried; where a formula \
                 is steep (the cylindrical map at its north pole, where g = 2 sqrt(u)) g dominates. \
-                Cone rows: more than 1000 distinct polar angles among the outputs and KS p > 1e-3 \
-                (issue 2).",
+                Cone rows: more than min(1000, n / 2) distinct polar angles among the n outputs \
+                (a collapsed cone has a handful) and KS p > 1e-3.",
         }
     }
 }
@@ -180,12 +188,22 @@ pub struct PrecisionReport {
     pub failures: Vec<String>,
 }
 
+/// The most random inputs, and cone samples, a sweep takes per row: each row holds its
+/// outputs in memory (sorted for the KS test), 16 bytes apiece.
+pub const MAX_SWEEP_INPUTS: usize = 10_000_000;
+
 /// Runs the sweep. An error only for a configuration that cannot be swept.
 pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, HatboxError> {
-    if config.cone_samples < 2 {
+    if !(2..=MAX_SWEEP_INPUTS).contains(&config.cone_samples) {
         return Err(HatboxError::Invalid(format!(
-            "precision sweep: cone_samples must be at least 2 (got {})",
+            "precision sweep: cone samples must be from 2 to {MAX_SWEEP_INPUTS} (got {})",
             config.cone_samples
+        )));
+    }
+    if config.random_inputs > MAX_SWEEP_INPUTS {
+        return Err(HatboxError::Invalid(format!(
+            "precision sweep: random inputs must be at most {MAX_SWEEP_INPUTS} (got {})",
+            config.random_inputs
         )));
     }
     let tol = Tolerances::default();

@@ -241,7 +241,10 @@ impl UniformityFamily {
                     target_z
                 };
                 let (probs, err) = match partition.cell_probabilities(&t) {
-                    Ok(cp) => (Ok(cp.p), cp.max_abs_error),
+                    Ok(cp) => {
+                        let cp = cp.clamp_round_off();
+                        (Ok(cp.p), cp.max_abs_error)
+                    }
                     Err(e) => (Err(e.to_string()), 0.0),
                 };
                 let name = match space {

@@ -35,8 +35,8 @@ pub struct CheckArgs {
     /// Axis of hemisphere, cosine and cap targets.
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1")]
     pub axis: String,
-    /// Family-wise error rate (Holm-Bonferroni across the tests).
-    #[arg(long, default_value_t = 1e-3)]
+    /// Family-wise error rate (Holm-Bonferroni across the tests), in (0, 1).
+    #[arg(long, default_value_t = 1e-3, value_parser = super::alpha_arg, allow_negative_numbers = true)]
     pub alpha: f64,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long)]

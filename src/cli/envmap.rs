@@ -67,8 +67,8 @@ pub struct PreviewArgs {
     #[arg(long, value_name = "PARAMETRIZATION", value_parser = parse_parametrization)]
     pub from: Option<Parametrization>,
     /// Multiply radiance by this before tone mapping; default: key 0.18 over the log-average
-    /// luminance (Reinhard 2002).
-    #[arg(long)]
+    /// luminance (Reinhard 2002). A positive finite number.
+    #[arg(long, value_parser = super::positive_arg, allow_negative_numbers = true)]
     pub exposure: Option<f64>,
 }
 

@@ -56,6 +56,30 @@ pub enum Command {
     Envmap(envmap::EnvmapArgs),
 }
 
+/// clap parser of a family-wise level: a number strictly between 0 and 1.
+pub(crate) fn alpha_arg(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(a) if a > 0.0 && a < 1.0 => Ok(a),
+        Ok(a) => Err(format!(
+            "the level must lie strictly between 0 and 1, got {a}"
+        )),
+        Err(_) => Err(format!(
+            "'{s}' is not a number (expected a level in (0, 1))"
+        )),
+    }
+}
+
+/// clap parser of a positive finite number (an exposure, a scale).
+pub(crate) fn positive_arg(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("expected a positive finite number, got {x}")),
+        Err(_) => Err(format!(
+            "'{s}' is not a number (expected a positive finite number)"
+        )),
+    }
+}
+
 /// Runs one parsed command.
 fn run(command: Command) -> anyhow::Result<Outcome> {
     match command {

@@ -18,10 +18,11 @@ pub struct PowerArgs {
     /// Smallest N is 2^MIN.
     #[arg(long, default_value_t = 8)]
     pub min_log2: u32,
-    /// Largest N is 2^MAX (2^23 = 8.4e6, within the 1e7 budget).
+    /// Largest N is 2^MAX (2^23 = 8.4e6), at most 2^32.
     #[arg(long, default_value_t = 23)]
     pub max_log2: u32,
-    #[arg(long, default_value_t = 1e-3)]
+    /// Family-wise error rate (Holm within each defect's family), in (0, 1).
+    #[arg(long, default_value_t = 1e-3, value_parser = super::alpha_arg, allow_negative_numbers = true)]
     pub alpha: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,

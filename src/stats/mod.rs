@@ -162,6 +162,22 @@ pub struct CellProbabilities {
     pub method: &'static str,
 }
 
+impl CellProbabilities {
+    /// Sets to exactly 0 the cells whose probability is negative by no more than round-off
+    /// (the error bound plus 16 ulps of 1): a cell wholly outside a cap's support, say, whose
+    /// corner formulas cancel to -1e-17. A value further below 0 is left for the test to
+    /// refuse, since it means a wrong formula rather than rounding.
+    pub fn clamp_round_off(mut self) -> CellProbabilities {
+        let floor = -(self.max_abs_error + 16.0 * f64::EPSILON);
+        for p in &mut self.p {
+            if *p < 0.0 && *p >= floor {
+                *p = 0.0;
+            }
+        }
+        self
+    }
+}
+
 /// A partition of the sphere into cells, computed from the direction alone.
 pub trait Partition: Send + Sync {
     /// E.g. `"cube-64"`, `"healpix-32"`, `"lat-long-64x32"`, `"cube-64@rot1"`.

@@ -109,7 +109,8 @@ impl Source<'_> {
             return Err(self.err(
                 &raw.name.span(),
                 format!(
-                    "name '{name}' is also the report directory: use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit"
+                    "name '{}' is also the report directory: use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit",
+                    clip(name)
                 ),
             ));
         }
@@ -126,6 +127,12 @@ impl Source<'_> {
             Some(a) => *a.get_ref(),
             None => 1e-3,
         };
+        if raw.checks.is_empty() {
+            return Err(self.err(
+                &raw.name.span(),
+                "the suite has no [[check]]: a gate with nothing to test would pass on no evidence",
+            ));
+        }
         let mut checks = Vec::with_capacity(raw.checks.len());
         for c in &raw.checks {
             checks.push(self.check(c)?);
@@ -199,7 +206,7 @@ impl Source<'_> {
                     &id.span(),
                     format!(
                         "check id '{}' must use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit",
-                        id.get_ref()
+                        clip(id.get_ref())
                     ),
                 ))
             }
@@ -458,6 +465,16 @@ impl Source<'_> {
 /// The longest suite name or check id: both become parts of file names (the report directory,
 /// a unit's plot files), which most file systems cap at 255 bytes.
 pub const MAX_NAME_LEN: usize = 100;
+
+/// A name as a message quotes it: whole when short, else its start and its length.
+fn clip(s: &str) -> String {
+    if s.chars().count() <= 40 {
+        s.to_string()
+    } else {
+        let head: String = s.chars().take(32).collect();
+        format!("{head}... ({} characters)", s.chars().count())
+    }
+}
 
 /// A name that is safe as a file name and as one segment of an id.
 pub fn is_safe_name(s: &str) -> bool {

@@ -83,7 +83,7 @@ pub(super) fn cone_row(
         crate::stats::TestOutcome::Skipped(_) => (f64::NAN, PValue::from_sf(f64::NAN)),
     };
     let meets_bound =
-        non_finite == 0 && distinct > tol.cone_min_distinct && !ks_p.below(tol.cone_min_ks_p);
+        non_finite == 0 && distinct > tol.cone_min_distinct_of(n) && !ks_p.below(tol.cone_min_ks_p);
     Ok(ConeRow {
         sampler: name.to_string(),
         precision: prec,

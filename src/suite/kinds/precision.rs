@@ -32,7 +32,9 @@ impl CheckKind for PrecisionKind {
 
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError> {
         let start = Instant::now();
-        let inputs = unit.samples.clamp(16, 10_000_000) as usize;
+        let inputs =
+            unit.samples
+                .clamp(16, crate::checks::precision::MAX_SWEEP_INPUTS as u64) as usize;
         let sweep_theta_max = unit.params.theta_max.unwrap_or(0.5);
         let key = format!("precision-sweep:{}:{inputs}:{sweep_theta_max}", ctx.seed());
         let report = ctx.cached(&key, || {
