@@ -322,3 +322,24 @@ fn a_short_precision_sweep_holds() {
     ]);
     assert_eq!(code, 0, "{out}{err}");
 }
+
+/// A suite that is not UTF-8 names the byte; a byte-order mark is accepted.
+#[test]
+fn suite_encodings() {
+    let bad = temp_file(
+        "latin1.toml",
+        b"name = \"x\"\n# caf\xe9\n[[check]]\nkind = \"jacobian\"\nmaps = [\"lat-long\"]\n",
+    );
+    let (code, _, err) = run(&["run", bad.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("line 2, column 6 (byte 16)") && err.contains("0xe9"),
+        "{err}"
+    );
+    let bom = temp_file(
+        "bom.toml",
+        b"\xef\xbb\xbfname = \"bom\"\n[[check]]\nkind = \"jacobian\"\nmaps = [\"lat-long\"]\n",
+    );
+    let (code, _, err) = run(&["run", bom.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(code, 0, "{err}");
+}

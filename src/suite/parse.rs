@@ -16,11 +16,47 @@ use toml::Spanned;
 
 /// Reads and validates the suite at `path`.
 pub fn load(path: &Path) -> Result<Suite, HatboxError> {
-    let src = std::fs::read_to_string(path).map_err(|error| HatboxError::Io {
+    let bytes = read_bounded(path)?;
+    let src = std::str::from_utf8(&bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let (line, col) = line_col(std::str::from_utf8(&bytes[..at]).unwrap_or(""), at);
+        HatboxError::input(
+            path,
+            format!("line {line}, column {col} (byte {at})"),
+            format!(
+                "byte 0x{:02x} is not UTF-8; a suite file is UTF-8 text",
+                bytes[at]
+            ),
+        )
+    })?;
+    // A byte-order mark is legal UTF-8 that TOML does not expect; editors on Windows write it.
+    parse_str(src.strip_prefix('\u{feff}').unwrap_or(src), path)
+}
+
+/// The largest suite file read: far past any hand-written suite (ten thousand checks take
+/// about 1 MiB), and it bounds the memory a wrong path (a disk image, say) can take.
+pub const MAX_SUITE_BYTES: u64 = 64 << 20;
+
+fn read_bounded(path: &Path) -> Result<Vec<u8>, HatboxError> {
+    use std::io::Read;
+    let io = |error| HatboxError::Io {
         file: path.to_path_buf(),
         error,
-    })?;
-    parse_str(&src, path)
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_SUITE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_SUITE_BYTES {
+        return Err(HatboxError::input(
+            path,
+            format!("byte {MAX_SUITE_BYTES}"),
+            format!("a suite file is at most {MAX_SUITE_BYTES} bytes"),
+        ));
+    }
+    Ok(bytes)
 }
 
 /// Validates suite text; `file` names it in errors.
