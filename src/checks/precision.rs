@@ -26,7 +26,7 @@ use crate::geometry::{angle_between, normalize, to_f64, Vec3};
 use crate::maps::{self, SphereMap};
 use crate::real::{Precision, Real};
 use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
-use crate::samplers::{self, Sampler, SamplerParams};
+use crate::samplers::{self, Sampler, SamplerParams, SweepRole};
 use serde::Serialize;
 
 mod cone;
@@ -135,11 +135,6 @@ pub struct MapRow {
     pub failures: Vec<String>,
 }
 
-/// Samplers that are correct in exact arithmetic but shown, not held to the bounds: the naive
-/// cone is the formula CLAIMS.md says loses its digits in f32 (near its axis at any
-/// theta_max, entirely below 2.4e-4 rad); the sweep measures that rather than gating on it.
-pub const SHOWN_NOT_GATED: &[&str] = &["cone-naive"];
-
 /// One sampler in one float type.
 #[derive(Clone, Debug, Serialize)]
 pub struct SamplerRow {
@@ -147,7 +142,9 @@ pub struct SamplerRow {
     pub precision: Precision,
     /// A known defect.
     pub defect: bool,
-    /// Held to the bounds (not a defect and not in [`SHOWN_NOT_GATED`]).
+    /// Held to the bounds: not a defect, and its catalog facts say
+    /// [`SweepRole::Gated`](crate::samplers::SweepRole::Gated) (a sampler known to lose its
+    /// digits in f32, the naive cone, is measured and shown instead).
     pub gated: bool,
     pub theta_max: Option<f64>,
     /// Chosen inputs through the warp form; `None` when the sampler has none (its randomness
@@ -164,8 +161,10 @@ pub struct SamplerRow {
 /// Where the naive cone collapses, per float type.
 #[derive(Clone, Debug, Serialize)]
 pub struct Collapse {
+    /// A sampler whose facts say it collapses in f32 ([`SweepRole::Shown`]).
+    pub sampler: String,
     pub precision: Precision,
-    /// The largest swept theta_max at which cone-naive breaks the cone bound.
+    /// The largest swept theta_max at which it breaks the cone bound.
     pub largest_failing_theta_max: Option<f64>,
     /// The smallest swept theta_max at which it still holds.
     pub smallest_passing_theta_max: Option<f64>,
@@ -225,7 +224,8 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
         sampler_rows.push(sampler_row::<f64>(s.as_ref(), theta_max, config, &tol));
     }
     let mut cones = Vec::new();
-    for name in ["cone-naive", "cone-versine"] {
+    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
+        let name = entry.name;
         for prec in Precision::BOTH {
             for &t in &config.cone_theta_maxes {
                 cones.push(cone_row(name, prec, t, config, &tol)?);
@@ -256,26 +256,41 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
             r.ks_p
         ));
     }
-    let cone_naive_collapse: Vec<Collapse> = Precision::BOTH
-        .iter()
-        .map(|&p| {
+    // The samplers known to collapse in f32: where each does, and whether the sweep sees the
+    // collapse its facts predict (a sweep that did not would not be measuring f32 at all).
+    let mut cone_naive_collapse = Vec::new();
+    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
+        let SweepRole::Shown { f32_collapse_below } = entry.facts.sweep else {
+            continue;
+        };
+        for p in Precision::BOTH {
             let rows = cones
                 .iter()
-                .filter(|r| r.sampler == "cone-naive" && r.precision == p);
+                .filter(|r| r.sampler == entry.name && r.precision == p);
             let fail = rows.clone().filter(|r| !r.meets_bound).map(|r| r.theta_max);
             let pass = rows.filter(|r| r.meets_bound).map(|r| r.theta_max);
-            Collapse {
+            cone_naive_collapse.push(Collapse {
+                sampler: entry.name.to_string(),
                 precision: p,
                 largest_failing_theta_max: fail.reduce(f64::max),
                 smallest_passing_theta_max: pass.reduce(f64::min),
-            }
-        })
-        .collect();
-    let swept_tiny = config.cone_theta_maxes.iter().any(|&t| t < 2.4e-4);
-    if swept_tiny && cone_naive_collapse[0].largest_failing_theta_max.is_none() {
-        failures.push(
-            "cone-naive f32 did not collapse at any swept theta_max below 2.4e-4: the sweep did not reproduce the f32 rounding of cos(theta_max)".into(),
-        );
+            });
+        }
+        let swept_tiny = config
+            .cone_theta_maxes
+            .iter()
+            .any(|&t| t < f32_collapse_below);
+        let f32_collapsed = cone_naive_collapse.iter().any(|c| {
+            c.sampler == entry.name
+                && c.precision == Precision::F32
+                && c.largest_failing_theta_max.is_some()
+        });
+        if swept_tiny && !f32_collapsed {
+            failures.push(format!(
+                "{} f32 did not collapse at any swept theta_max below {f32_collapse_below:e}: the sweep did not reproduce the f32 rounding of cos(theta_max)",
+                entry.name
+            ));
+        }
     }
     Ok(PrecisionReport {
         seed: config.seed,
@@ -424,11 +439,6 @@ fn map_row<F: SweepFloat>(
     }
 }
 
-/// Samplers without a warp form whose f32 form sees the f64 form's random numbers, rounded:
-/// rand_distr makes its f32 standard normal by rounding the f64 one, so from the same
-/// generator state the f32 and f64 samplers normalize the same three normals.
-const PAIRED_STREAMS: &[&str] = &["gaussian"];
-
 fn sampler_row<F: SweepFloat>(
     s: &dyn Sampler,
     theta_max: Option<f64>,
@@ -477,7 +487,9 @@ fn sampler_row<F: SweepFloat>(
         }
         Some(special)
     } else {
-        let paired = PAIRED_STREAMS.contains(&info.name.as_str());
+        // A sampler without a warp form can still be compared with its f64 form when its
+        // f32 form sees the f64 form's random numbers, rounded (SamplerFacts::paired_streams).
+        let paired = samplers::facts(&info.name).paired_streams;
         if F::HAS_REFERENCE && !paired {
             reference_note = Some(
                 "no warp form, and its f32 form draws other random numbers than its f64 form: no f64 reference",
@@ -507,7 +519,7 @@ fn sampler_row<F: SweepFloat>(
         sampler: info.name.clone(),
         precision: F::PRECISION,
         defect,
-        gated: !defect && !SHOWN_NOT_GATED.contains(&info.name.as_str()),
+        gated: !defect && samplers::facts(&info.name).sweep == SweepRole::Gated,
         theta_max,
         special,
         random,

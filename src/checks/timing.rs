@@ -21,7 +21,7 @@
 //!
 //! # Acceptance
 //!
-//! A rejection sampler (`cube-rejection`, `marsaglia`) draws `n` samples counting the trials
+//! A rejection sampler (one whose catalog facts state an acceptance) draws `n` samples counting the trials
 //! they took. The rate `n / trials` is given with a 99.9% Wilson score interval (Wilson, "Probable
 //! inference, the law of succession, and statistical inference", JASA 22, 1927) on `n`
 //! successes in `trials` trials. The trial count is negative binomial (n is fixed), not
@@ -35,7 +35,7 @@ use crate::error::HatboxError;
 use crate::geometry::Vec3;
 use crate::real::Precision;
 use crate::rng::{uniform_f64, uniform_pair_f32, HatRng};
-use crate::samplers::{CubeRejection, Marsaglia, Sampler, SamplerParams, Uniforms};
+use crate::samplers::{Sampler, Uniforms};
 use rand::Rng;
 use rand_distr::UnitSphere;
 use statrs::distribution::{ContinuousCDF, Normal};
@@ -328,15 +328,6 @@ pub fn time_sampler(
     })
 }
 
-/// The exact acceptance probability of a rejection sampler this module can count, by name.
-pub fn exact_acceptance(sampler: &str) -> Option<f64> {
-    match sampler {
-        "cube-rejection" => Some(std::f64::consts::PI / 6.0),
-        "marsaglia" => Some(std::f64::consts::FRAC_PI_4),
-        _ => None,
-    }
-}
-
 /// The `level` Wilson score interval for `successes` of `trials`.
 pub fn wilson_interval(successes: u64, trials: u64, level: f64) -> (f64, f64) {
     if trials == 0 {
@@ -352,34 +343,29 @@ pub fn wilson_interval(successes: u64, trials: u64, level: f64) -> (f64, f64) {
 }
 
 /// Draws `n` samples of `sampler` in `precision` counting trials, and the acceptance rate
-/// with its [`ACCEPTANCE_LEVEL`] interval; `None` for a sampler that is not one of the
-/// counted rejection samplers (see [`exact_acceptance`]).
+/// with its [`ACCEPTANCE_LEVEL`] interval against the exact rate its catalog facts state;
+/// `None` for a sampler that does not reject ([`SamplerFacts::acceptance`]).
+///
+/// [`SamplerFacts::acceptance`]: crate::samplers::SamplerFacts::acceptance
 pub fn acceptance(
-    sampler: &str,
+    sampler: &dyn Sampler,
     precision: Precision,
     n: u64,
     rng: &mut HatRng,
 ) -> Result<Option<Acceptance>, HatboxError> {
-    let Some(exact) = exact_acceptance(sampler) else {
+    let name = &sampler.info().name;
+    let Some(exact) = crate::samplers::facts(name).acceptance else {
         return Ok(None);
     };
-    let params = SamplerParams::default();
-    let trials: u64 = match sampler {
-        "cube-rejection" => {
-            let s = CubeRejection::new(&params)?;
-            match precision {
-                Precision::F64 => count(n, || s.sample_f64_counting(rng).1),
-                Precision::F32 => count(n, || s.sample_f32_counting(rng).1),
-            }
-        }
-        _ => {
-            let s = Marsaglia::new(&params)?;
-            match precision {
-                Precision::F64 => count(n, || s.sample_f64_counting(rng).1),
-                Precision::F32 => count(n, || s.sample_f32_counting(rng).1),
-            }
-        }
-    };
+    let mut trials: u64 = 0;
+    for _ in 0..n {
+        let t = sampler.sample_trials(precision, rng).ok_or_else(|| {
+            HatboxError::Invalid(format!(
+                "sampler '{name}' states an acceptance rate but counts no trials"
+            ))
+        })?;
+        trials += u64::from(t);
+    }
     let (lo, hi) = wilson_interval(n, trials, ACCEPTANCE_LEVEL);
     Ok(Some(Acceptance {
         samples: n,
@@ -394,10 +380,6 @@ pub fn acceptance(
         level: ACCEPTANCE_LEVEL,
         exact,
     }))
-}
-
-fn count(n: u64, mut trials_of_one: impl FnMut() -> u32) -> u64 {
-    (0..n).map(|_| u64::from(trials_of_one())).sum()
 }
 
 #[cfg(test)]

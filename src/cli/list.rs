@@ -104,6 +104,8 @@ struct SamplerRow {
     map: Option<&'static str>,
     known_defect: bool,
     defect: Option<&'static str>,
+    /// The catalog's facts: equal-area, acceptance of a rejection sampler, precision role.
+    facts: hatbox::samplers::SamplerFacts,
     error: Option<String>,
 }
 
@@ -137,6 +139,7 @@ fn listing() -> Listing {
                 map: None,
                 known_defect: false,
                 defect: None,
+                facts: e.facts,
                 error: None,
             };
             match (e.build)(&params) {

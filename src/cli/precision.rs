@@ -207,14 +207,16 @@ fn render(r: &PrecisionReport) -> String {
         let _ = match c.largest_failing_theta_max {
             Some(f) => writeln!(
                 out,
-                "cone-naive in {} collapses at theta_max <= {f:e}{}",
+                "{} in {} collapses at theta_max <= {f:e}{}",
+                c.sampler,
                 c.precision.name(),
                 c.smallest_passing_theta_max
                     .map_or(String::new(), |p| format!(" (holds at {p:e})"))
             ),
             None => writeln!(
                 out,
-                "cone-naive in {} holds at every swept theta_max",
+                "{} in {} holds at every swept theta_max",
+                c.sampler,
                 c.precision.name()
             ),
         };

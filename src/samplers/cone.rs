@@ -67,6 +67,10 @@ pub struct ConeNaive {
 }
 
 impl ConeNaive {
+    /// Below this half-angle (2^-12 rad) `cos theta_max` rounds to exactly 1 in f32, and the
+    /// f32 form collapses onto the axis (CLAIMS.md, precision).
+    pub const F32_COLLAPSE_BELOW: f64 = 2.4e-4;
+
     pub fn new(params: &SamplerParams) -> Result<ConeNaive, HatboxError> {
         let cone = Cone::new("cone-naive", params)?;
         let Target::Cap { theta_max, .. } = cone.target else {

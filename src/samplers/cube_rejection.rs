@@ -22,7 +22,7 @@ use super::rejection_blocks::{fill_in_blocks, Block};
 use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::error::HatboxError;
 use crate::geometry::{scale, Vec3};
-use crate::real::Real;
+use crate::real::{Precision, Real};
 use crate::rng::{f32_from_bits, uniform_f32, uniform_f64, uniform_pair_f32, HatRng};
 use crate::targets::Target;
 use rand::RngCore;
@@ -167,6 +167,9 @@ dispatched!(
 );
 
 impl CubeRejection {
+    /// The exact probability that one trial is accepted: the ball's share of the cube, (4/3 pi) / 8.
+    pub const ACCEPTANCE: f64 = PI / 6.0;
+
     pub fn new(params: &SamplerParams) -> Result<CubeRejection, HatboxError> {
         axis::no_params("cube-rejection", params)?;
         // 3 uniforms a trial, trials geometric with success pi/6 (the near-origin cut changes
@@ -197,6 +200,12 @@ impl CubeRejection {
 impl Sampler for CubeRejection {
     fn info(&self) -> &SamplerInfo {
         &self.info
+    }
+    fn sample_trials(&self, precision: Precision, rng: &mut HatRng) -> Option<u32> {
+        Some(match precision {
+            Precision::F64 => self.sample_f64_counting(rng).1,
+            Precision::F32 => self.sample_f32_counting(rng).1,
+        })
     }
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
         self.sample_f64_counting(rng).0

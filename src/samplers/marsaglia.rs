@@ -16,7 +16,7 @@ use super::rejection_blocks::{fill_in_blocks, Block};
 use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
-use crate::real::Real;
+use crate::real::{Precision, Real};
 use crate::rng::{f32_from_bits, uniform_f64, uniform_pair_f32, HatRng};
 use crate::targets::Target;
 use rand::RngCore;
@@ -144,6 +144,9 @@ dispatched!(
 );
 
 impl Marsaglia {
+    /// The exact probability that one trial is accepted: the disk's share of the square, pi / 4.
+    pub const ACCEPTANCE: f64 = std::f64::consts::FRAC_PI_4;
+
     pub fn new(params: &SamplerParams) -> Result<Marsaglia, HatboxError> {
         axis::no_params("marsaglia", params)?;
         Ok(Marsaglia {
@@ -172,6 +175,12 @@ impl Marsaglia {
 impl Sampler for Marsaglia {
     fn info(&self) -> &SamplerInfo {
         &self.info
+    }
+    fn sample_trials(&self, precision: Precision, rng: &mut HatRng) -> Option<u32> {
+        Some(match precision {
+            Precision::F64 => self.sample_f64_counting(rng).1,
+            Precision::F32 => self.sample_f32_counting(rng).1,
+        })
     }
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
         self.sample_f64_counting(rng).0

@@ -13,6 +13,7 @@ mod axis;
 mod cone;
 mod cosine_hemisphere;
 mod cube_rejection;
+mod facts;
 mod gaussian;
 mod hemisphere;
 mod marsaglia;
@@ -26,6 +27,7 @@ pub use axis::THETA_MAX_MIN;
 pub use cone::{ConeNaive, ConeVersine};
 pub use cosine_hemisphere::CosineHemisphere;
 pub use cube_rejection::CubeRejection;
+pub use facts::{SamplerFacts, SweepRole};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
 pub use marsaglia::Marsaglia;
@@ -97,6 +99,12 @@ pub trait Sampler: Send + Sync {
     fn warp_f64(&self, _u: &[f64]) -> Option<Vec3<f64>> {
         None
     }
+    /// For a rejection sampler ([`SamplerFacts::acceptance`]): draws one sample in
+    /// `precision`, by the same loop as `sample_f64` / `sample_f32`, and returns the trials it
+    /// took (>= 1); `None` for a sampler that does not reject.
+    fn sample_trials(&self, _precision: crate::real::Precision, _rng: &mut HatRng) -> Option<u32> {
+        None
+    }
     /// [`Sampler::warp_f64`] evaluated in f32, by the formula `sample_f32` uses.
     fn warp_f32(&self, _u: &[f32]) -> Option<Vec3<f32>> {
         None
@@ -129,7 +137,16 @@ pub struct SamplerEntry {
     /// For a sampler that takes `theta_max` but does not need it (the cone mutants): the value
     /// used when none is given. A sampler with neither flag rejects a given `theta_max`.
     pub default_theta_max: Option<f64>,
+    /// What the checks and claims need to know of it beyond its pdf.
+    pub facts: SamplerFacts,
     pub build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
+}
+
+impl SamplerEntry {
+    fn with(mut self, facts: SamplerFacts) -> SamplerEntry {
+        self.facts = facts;
+        self
+    }
 }
 
 fn boxed<S: Sampler + 'static>(r: Result<S, HatboxError>) -> Result<Box<dyn Sampler>, HatboxError> {
@@ -147,9 +164,18 @@ fn plain(
         summary,
         needs_theta_max: false,
         default_theta_max: None,
+        facts: SamplerFacts::default(),
         build,
     }
 }
+
+const EQUAL_AREA: SamplerFacts = SamplerFacts {
+    equal_area: true,
+    acceptance: None,
+    paired_streams: false,
+    sweep: SweepRole::Gated,
+    cone_table: false,
+};
 
 /// Every sampler hatbox knows, correct ones first, then the known defects.
 pub fn catalog() -> Vec<SamplerEntry> {
@@ -162,7 +188,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
                 axis::no_params("equal-area-cylindrical", p)?;
                 boxed(Ok(ThroughMap::equal_area_cylindrical()))
             },
-        ),
+        ).with(EQUAL_AREA),
         plain(
             equal_area_cylindrical_fast::EqualAreaCylindricalFast::NAME,
             "the equal-area cylindrical map with a polynomial sincos and vectorized batch forms; pdf 1/(4 pi)",
@@ -173,7 +199,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
                 )?;
                 boxed(Ok(equal_area_cylindrical_fast::EqualAreaCylindricalFast::new()))
             },
-        ),
+        ).with(EQUAL_AREA),
         plain(
             "equal-area-octahedral",
             "uniform (u,v) through Clarberg's equal-area octahedral map (pbrt-v4); pdf 1/(4 pi)",
@@ -181,22 +207,31 @@ pub fn catalog() -> Vec<SamplerEntry> {
                 axis::no_params("equal-area-octahedral", p)?;
                 boxed(Ok(ThroughMap::equal_area_octahedral()))
             },
-        ),
+        ).with(EQUAL_AREA),
         plain(
             "cube-rejection",
             "point in [-1,1]^3 kept inside the unit ball, normalized; 6/pi trials, 18/pi uniforms",
             |p| boxed(CubeRejection::new(p)),
-        ),
+        ).with(SamplerFacts {
+            acceptance: Some(CubeRejection::ACCEPTANCE),
+            ..SamplerFacts::default()
+        }),
         plain(
             "marsaglia",
             "Marsaglia 1972: a point in the unit disk lifted to the sphere; 8/pi uniforms",
             |p| boxed(Marsaglia::new(p)),
-        ),
+        ).with(SamplerFacts {
+            acceptance: Some(Marsaglia::ACCEPTANCE),
+            ..SamplerFacts::default()
+        }),
         plain(
             "gaussian",
             "three standard normals (rand_distr ziggurat), normalized (Muller 1959)",
             |p| boxed(Gaussian::new(p)),
-        ),
+        ).with(SamplerFacts {
+            paired_streams: true,
+            ..SamplerFacts::default()
+        }),
         plain(
             "rand-distr-unit-sphere",
             "rand_distr::UnitSphere (Marsaglia 1972), a peer",
@@ -207,15 +242,26 @@ pub fn catalog() -> Vec<SamplerEntry> {
             summary: "uniform cap, cos theta = (1-u) + u cos theta_max (pbrt's form; collapses in f32 below 2.4e-4 rad)",
             needs_theta_max: true,
             default_theta_max: None,
+            facts: SamplerFacts::default(),
             build: |p| boxed(ConeNaive::new(p)),
-        },
+        }.with(SamplerFacts {
+            sweep: SweepRole::Shown {
+                f32_collapse_below: ConeNaive::F32_COLLAPSE_BELOW,
+            },
+            cone_table: true,
+            ..SamplerFacts::default()
+        }),
         SamplerEntry {
             name: "cone-versine",
             summary: "uniform cap, h = u 2 sin^2(theta_max/2), cos = 1-h, sin = sqrt(h(2-h)) (stable)",
             needs_theta_max: true,
             default_theta_max: None,
+            facts: SamplerFacts::default(),
             build: |p| boxed(ConeVersine::new(p)),
-        },
+        }.with(SamplerFacts {
+            cone_table: true,
+            ..SamplerFacts::default()
+        }),
         plain(
             "hemisphere",
             "uniform hemisphere about the axis, cos theta = 1 - u; pdf 1/(2 pi)",
@@ -259,6 +305,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
             summary: "defect: cone with theta uniform instead of cos theta (default theta_max 0.5)",
             needs_theta_max: false,
             default_theta_max: Some(ConeThetaUniform::DEFAULT_THETA_MAX),
+            facts: SamplerFacts::default(),
             build: |p| boxed(ConeThetaUniform::new(p)),
         },
         SamplerEntry {
@@ -266,6 +313,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
             summary: "defect: the naive cone formula in f32 (default theta_max 1e-4: collapses onto the axis)",
             needs_theta_max: false,
             default_theta_max: Some(ConeNaiveF32::DEFAULT_THETA_MAX),
+            facts: SamplerFacts::default(),
             build: |p| boxed(ConeNaiveF32::new(p)),
         },
         plain(
@@ -317,6 +365,16 @@ pub(crate) fn assert_batch_equals_single(
         }
         assert_eq!(a.next_u64(), b.next_u64(), "n = {n}: same generator state");
     }
+}
+
+/// The catalog entry of `name`, if there is one.
+pub fn entry(name: &str) -> Option<SamplerEntry> {
+    catalog().into_iter().find(|e| e.name == name)
+}
+
+/// The facts of the sampler `name`; the defaults (no role) for a name not in the catalog.
+pub fn facts(name: &str) -> SamplerFacts {
+    entry(name).map_or_else(SamplerFacts::default, |e| e.facts)
 }
 
 /// The names of [`catalog`].

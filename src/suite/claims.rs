@@ -2,7 +2,7 @@
 //!
 //! A claim's evidence is the rows of the checks it names (rows whose id starts with
 //! `<check id>/`). It is `pending` when the suite names no evidence, when an evidence check
-//! did not run (left out by `--only`, or its kind has not landed: all rows skipped), or when
+//! did not run (left out by `--only`, or its kind is not in this build: all rows skipped), or when
 //! the rows lack the metric its rule reads. Otherwise each claim has its own rule, below; the
 //! metric names are documented in suites/README.md so the kinds produce them.
 
@@ -348,9 +348,17 @@ fn rejected(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     (verdict, parts.join("; "))
 }
 
+/// A correct rejection sampler (its catalog facts state an acceptance), the baseline C5
+/// compares the equal-area samplers with; a known defect is never a baseline.
+fn is_rejection_baseline(subject: &str) -> bool {
+    crate::samplers::facts(subject).acceptance.is_some()
+        && crate::samplers::build(subject, &crate::samplers::SamplerParams::default())
+            .is_ok_and(|s| s.info().defect.is_none())
+}
+
 /// C5: the equal-area samplers against the rejection samplers, compared within each
-/// (precision, test) of the timing rows: every `equal-area*` row against the fastest
-/// `*rejection*` row of the same precision and form (an f32 time says nothing about an f64
+/// (precision, test) of the timing rows: every equal-area row against the fastest
+/// rejection row of the same precision and form (an f32 time says nothing about an f64
 /// one). Where both rows carry `ratio_to_rng` (each unit timed against the same two-uniform
 /// baseline in its own rounds) the ratios are compared, since a load change on a shared
 /// machine between two units moves their ns but not their ratios; otherwise `ns_per_sample`.
@@ -365,7 +373,7 @@ fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     if timed.is_empty() {
         return (
             ClaimVerdict::Pending,
-            "no row with metric ns_per_sample (timing has not landed)".into(),
+            "no row with metric ns_per_sample: the suite times no sampler".into(),
         );
     }
     let group = |r: &CheckResult| {
@@ -387,14 +395,14 @@ fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     for ((prec, test), rows) in &groups {
         let Some(rejection) = rows
             .iter()
-            .filter(|r| r.subject.contains("rejection"))
+            .filter(|r| is_rejection_baseline(&r.subject))
             .min_by(|a, b| ns(a).total_cmp(&ns(b)))
         else {
             continue;
         };
         let ea: Vec<&&CheckResult> = rows
             .iter()
-            .filter(|r| r.subject.starts_with("equal-area"))
+            .filter(|r| crate::samplers::facts(&r.subject).equal_area)
             .collect();
         if ea.is_empty() {
             continue;
@@ -416,7 +424,7 @@ fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
         }
         let others: Vec<String> = rows
             .iter()
-            .filter(|r| !r.subject.starts_with("equal-area") && r.id != rejection.id)
+            .filter(|r| !crate::samplers::facts(&r.subject).equal_area && r.id != rejection.id)
             .map(|r| format!("{} {:.2} ns", r.subject, ns(r)))
             .collect();
         let label = [prec.as_str(), test.as_str()]

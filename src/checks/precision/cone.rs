@@ -95,6 +95,6 @@ pub(super) fn cone_row(
         ks_p,
         max_rel_angle_error: max_rel,
         meets_bound,
-        gated: name == "cone-versine",
+        gated: crate::samplers::facts(name).sweep == crate::samplers::SweepRole::Gated,
     })
 }

@@ -1,6 +1,6 @@
 use super::*;
 use crate::rng::chunk_rng;
-use crate::samplers::build;
+use crate::samplers::{build, SamplerParams};
 use std::f64::consts::PI;
 
 fn rngs() -> [HatRng; 3] {
@@ -104,7 +104,10 @@ fn acceptance_intervals_hold_the_exact_rates() {
     for (name, exact) in [("cube-rejection", PI / 6.0), ("marsaglia", PI / 4.0)] {
         for (k, precision) in Precision::BOTH.into_iter().enumerate() {
             let mut rng = chunk_rng(2007, 7, k as u64);
-            let a = acceptance(name, precision, n, &mut rng).unwrap().unwrap();
+            let s = crate::samplers::build(name, &SamplerParams::default()).unwrap();
+            let a = acceptance(s.as_ref(), precision, n, &mut rng)
+                .unwrap()
+                .unwrap();
             assert_eq!(a.exact, exact);
             assert!(a.contains_exact(), "{name} {precision:?}: {a:?}");
             assert!(a.lo <= a.rate && a.rate <= a.hi);
@@ -114,7 +117,8 @@ fn acceptance_intervals_hold_the_exact_rates() {
         }
     }
     let mut rng = chunk_rng(1, 0, 0);
-    assert!(acceptance("gaussian", Precision::F64, 10, &mut rng)
+    let gaussian = crate::samplers::build("gaussian", &SamplerParams::default()).unwrap();
+    assert!(acceptance(gaussian.as_ref(), Precision::F64, 10, &mut rng)
         .unwrap()
         .is_none());
 }

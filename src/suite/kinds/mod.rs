@@ -12,7 +12,7 @@ pub use precision::PrecisionKind;
 pub use timing::TimingKind;
 pub use uniformity::UniformityKind;
 
-/// Every kind that has landed, for `hatbox run`.
+/// Every check kind, for `hatbox run`.
 pub fn all() -> Vec<Box<dyn crate::suite::CheckKind>> {
     vec![
         Box::new(UniformityKind),

@@ -130,7 +130,7 @@ impl CheckKind for TimingKind {
         }
         let start = Instant::now();
         let mut rng = ctx.chunk_rng(unit, 3 * forms.len() as u64);
-        if let Some(a) = acceptance(name, unit.precision, unit.samples, &mut rng)? {
+        if let Some(a) = acceptance(sampler.as_ref(), unit.precision, unit.samples, &mut rng)? {
             let mut row = unit.result("acceptance");
             row.seconds = start.elapsed().as_secs_f64();
             row.threshold = Some(1.0 - a.level);
