@@ -171,21 +171,14 @@ fn run_case(case: &Case, tmp: &Path) -> std::io::Result<Outcome> {
         }
         if start.elapsed() > timeout {
             // The whole process group: bash, hatbox and any feeding pipeline.
-            let _ = Command::new("kill")
-                .arg("-KILL")
-                .arg(format!("-{}", child.id()))
-                .status();
+            kill_group(child.id());
             let _ = child.wait();
             break (None, true);
         }
         std::thread::sleep(Duration::from_millis(5));
     };
     // A feeding pipeline or FIFO writer may outlive hatbox: end the group.
-    let _ = Command::new("kill")
-        .arg("-KILL")
-        .arg(format!("-{}", child.id()))
-        .stderr(Stdio::null())
-        .status();
+    kill_group(child.id());
     let code = status.map(|s| match (s.code(), s.signal()) {
         (Some(c), _) => c,
         (None, Some(sig)) => 128 + sig,
@@ -205,6 +198,20 @@ fn run_case(case: &Case, tmp: &Path) -> std::io::Result<Outcome> {
         stderr: read(&err_path),
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// SIGKILL to the process group `pgid` (the case's bash and everything it started), by
+/// bash's builtin `kill`: procps-ng 4.0's `kill -KILL -N` can signal every process instead.
+fn kill_group(pgid: u32) {
+    if pgid > 1 {
+        let _ = Command::new("bash")
+            .arg("-c")
+            .arg(format!("kill -KILL -- -{pgid} 2>/dev/null"))
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status();
+    }
 }
 
 fn head(s: &str, n: usize) -> String {
