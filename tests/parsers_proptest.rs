@@ -3,10 +3,11 @@
 //! and mutations (flipped, set, inserted, deleted bytes, truncation) of valid files built
 //! here. Each case must return `Ok` or `Err` without panicking, and must not allocate more
 //! than [`PEAK_BOUND`] bytes above what was live before the call: a counting global
-//! allocator tracks the peak of live heap bytes during one parse, and refuses any single
-//! request that would pass the bound (so a header claiming gigabytes cannot take the
-//! machine: it fails the case, or aborts the test with a message if the reader does not
-//! handle a failed allocation).
+//! allocator tracks the peak of live heap bytes during one parse (a failure proptest then
+//! shrinks). So that a header claiming gigabytes cannot take the machine, the allocator
+//! refuses outright any request that would lift the parse past [`HARD_LIMIT`]: the reader
+//! then returns an error, which fails the case, or (as `Vec` does) aborts the test binary,
+//! after a line on stderr naming the reader and the file holding the input.
 //!
 //! Cases per parser: [`CASES`] (10000 by default; `HATBOX_PARSER_CASES` overrides it). The
 //! tests take one global lock each case, so the allocator's counts belong to one parse.
@@ -17,7 +18,7 @@ use proptest::test_runner::{Config, FileFailurePersistence};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
 /// Heap bytes one parse of an input of a few KB may hold at once, above what was live
@@ -25,6 +26,8 @@ use std::sync::{Mutex, MutexGuard};
 /// 1.5 MiB each): 64 MiB leaves room for any honest reader and none for one that believes a
 /// header.
 const PEAK_BOUND: usize = 64 << 20;
+/// Past this (above what was live before the parse) a request is refused, not counted.
+const HARD_LIMIT: usize = 1 << 30;
 
 struct Counting;
 
@@ -35,6 +38,9 @@ static MEASURING: AtomicBool = AtomicBool::new(false);
 static LIMIT: AtomicUsize = AtomicUsize::new(usize::MAX);
 /// The largest request refused during the current parse (0: none).
 static REFUSED: AtomicUsize = AtomicUsize::new(0);
+/// What is being parsed (the reader and the file holding the input), for the refusal line.
+static NOTE_PTR: AtomicPtr<u8> = AtomicPtr::new(std::ptr::null_mut());
+static NOTE_LEN: AtomicUsize = AtomicUsize::new(0);
 
 impl Counting {
     fn admit(size: usize) -> bool {
@@ -42,10 +48,18 @@ impl Counting {
             && LIVE.load(Ordering::Relaxed).saturating_add(size) > LIMIT.load(Ordering::Relaxed)
         {
             REFUSED.fetch_max(size, Ordering::Relaxed);
-            // Unbuffered, allocation-free: seen even if the reader then aborts.
-            let _ = std::io::stderr().write_all(
-                b"parsers_proptest: a reader asked for more memory than the bound; refused\n",
-            );
+            // Unbuffered and allocation-free, so it is seen even if the reader then aborts.
+            let mut err = std::io::stderr();
+            let _ = err.write_all(b"parsers_proptest: refused a request past the hard limit of 1 GiB, reading ");
+            let ptr = NOTE_PTR.load(Ordering::Relaxed);
+            if !ptr.is_null() {
+                // SAFETY: `measured` keeps the note alive while MEASURING is set.
+                let note = unsafe {
+                    std::slice::from_raw_parts(ptr, NOTE_LEN.load(Ordering::Relaxed))
+                };
+                let _ = err.write_all(note);
+            }
+            let _ = err.write_all(b"\n");
             return false;
         }
         true
@@ -111,22 +125,27 @@ fn serial() -> MutexGuard<'static, ()> {
     SERIAL.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Runs `f` (one parse) and returns its result with the peak of live heap bytes above the
-/// bytes live before it; fails the case when a request was refused or the peak passed the
-/// bound.
-fn measured<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, TestCaseError> {
+/// Runs `f` (one parse of the input in `file`) and returns its result; fails the case when
+/// a request was refused or the peak of live heap bytes above those live before it passed
+/// [`PEAK_BOUND`].
+fn measured<T>(what: &str, file: &Path, f: impl FnOnce() -> T) -> Result<T, TestCaseError> {
+    let note = format!("{what} (the input is in {})", file.display()).into_bytes();
+    NOTE_LEN.store(note.len(), Ordering::SeqCst);
+    NOTE_PTR.store(note.as_ptr() as *mut u8, Ordering::SeqCst);
     let base = LIVE.load(Ordering::SeqCst);
     PEAK.store(base, Ordering::SeqCst);
     REFUSED.store(0, Ordering::SeqCst);
-    LIMIT.store(base.saturating_add(PEAK_BOUND), Ordering::SeqCst);
+    LIMIT.store(base.saturating_add(HARD_LIMIT), Ordering::SeqCst);
     MEASURING.store(true, Ordering::SeqCst);
     let out = f();
     MEASURING.store(false, Ordering::SeqCst);
+    NOTE_PTR.store(std::ptr::null_mut(), Ordering::SeqCst);
+    drop(note);
     let peak = PEAK.load(Ordering::SeqCst).saturating_sub(base);
     let refused = REFUSED.load(Ordering::SeqCst);
     prop_assert!(
         refused == 0,
-        "{what}: asked for {refused} bytes in one request, past the bound of {PEAK_BOUND}"
+        "{what}: asked for {refused} bytes in one request, past the hard limit of {HARD_LIMIT}"
     );
     prop_assert!(
         peak <= PEAK_BOUND,
@@ -440,7 +459,7 @@ fn read_samples(name: &str, format: SampleFormat, bytes: &[u8]) -> Result<(), Te
     let path = scratch(name);
     std::fs::write(&path, bytes).unwrap();
     let _guard = serial();
-    measured(name, || {
+    measured(name, &path, || {
         let (mut reader, _) = match open_samples(&path, format) {
             Ok(r) => r,
             Err(e) => return Err(e),
@@ -465,7 +484,7 @@ fn parse_suite(bytes: &[u8]) -> Result<(), TestCaseError> {
     std::fs::write(&path, bytes).unwrap();
     let text = String::from_utf8_lossy(bytes).into_owned();
     let _guard = serial();
-    measured("suite", || {
+    measured("suite", &path, || {
         // From the file (UTF-8 checked by the loader) and from the text; a suite that parses
         // is planned, since the planner validates what the run will use.
         let from_file = hatbox::suite::load(&path);
@@ -480,7 +499,7 @@ fn load_envmap(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = scratch(name);
     std::fs::write(&path, bytes).unwrap();
     let _guard = serial();
-    measured(name, || {
+    measured(name, &path, || {
         let _ = hatbox::envmap::io::load(&path, None);
     })
 }

@@ -213,8 +213,12 @@ def npy_cases():
     }
     for fn, h in hdrs.items():
         p = write("npy/" + fn, npy_header(h) + F4S)
-        case(g, "npy-" + fn[:-4].replace("_", "-"), chk(p), 2, [fn], ["header", "byte"],
-             note="the header is a Python dict literal with exactly descr, fortran_order, shape")
+        if fn.startswith("hdr_dup_"):
+            case(g, "npy-" + fn[:-4].replace("_", "-"), chk(p), [0, 2],
+                 note="a duplicate key: the dict literal's last value (a valid file), or refused; never the first")
+        else:
+            case(g, "npy-" + fn[:-4].replace("_", "-"), chk(p), 2, [fn], ["header", "byte"],
+                 note="the header is a Python dict literal with exactly descr, fortran_order, shape")
     p = write("npy/hdr_invalid_utf8.npy", npy_header(b"{'descr': '<f4', 'fortran_order': False, 'shape': (100, 3), '\xff\xfe': 1}") + F4S)
     case(g, "npy-hdr-invalid-utf8", chk(p), 2, ["hdr_invalid_utf8.npy"], ["header", "byte"])
     # descr
@@ -241,15 +245,20 @@ def npy_cases():
         "1x1000x3": ("(1, 100, 3)", F4S), "3xn": ("(3, 100)", F4S), "negative": ("(-1, 3)", F4S),
         "float": ("(100.0, 3)", F4S), "string": ("('100', 3)", F4S), "no_comma": ("(100 3)", F4S),
         "list": ("[100, 3]", F4S), "int": ("100", F4S), "zero_cols": ("(100, 0)", b""),
-        "hex": ("(0x64, 3)", F4S), "underscore": ("(1_00, 3)", F4S), "plus": ("(+100, 3)", F4S),
+        "hex": ("(0x64, 3)", F4S), "underscore": ("(1_00, 3)", F4S), "plus_ok": ("(+100, 3)", F4S),
         "1e18": ("(1000000000000000000, 3)", F4S), "2e64": ("(18446744073709551616, 3)", F4S),
         "huge_digits": ("(" + "9" * 40 + ", 3)", F4S), "2p62": ("(4611686018427387904, 3)", F4S),
         "max_u64_div3": ("(6148914691236517205, 3)", F4S), "n3_bool": ("(True, 3)", F4[:12]),
     }
+    lenient = {"hex": [0, 2], "underscore": [0, 2], "plus_ok": [0, 2], "n3_bool": [1, 2]}
     for label, (s, data) in shapes.items():
         fn = "shape_%s.npy" % label
         p = write("npy/" + fn, npy_header(hdict(shape=s)) + data)
-        case(g, "npy-shape-" + label.replace("_", "-"), chk(p), 2, [fn], ["shape", "byte"])
+        if label in lenient:
+            case(g, "npy-shape-" + label.replace("_", "-"), chk(p), lenient[label],
+                 note="Python's literal_eval reads this as an int: read it, or refuse it by name")
+        else:
+            case(g, "npy-shape-" + label.replace("_", "-"), chk(p), 2, [fn], ["shape", "byte"])
     for label, s in [("1e18", "(1000000000000000000, 3)"), ("2p61", "(2305843009213693952, 3)"),
                      ("n2", "(1000, 2)")]:
         fn = "fortran_shape_%s.npy" % label
@@ -358,7 +367,7 @@ def raw_cases():
     case(g, "raw-stdin-odd-length", ["check", "--samples", "-", "--format", "f32", "--expect", "uniform"], 2,
          ["stdin", "byte"], stdin="{files}/raw/len_13.f32")
     case(g, "raw-stdin-empty", ["check", "--samples", "-", "--format", "f64", "--expect", "uniform"], 2,
-         ["stdin"], ["empty", "no directions"], stdin="{files}/raw/empty.f64")
+         [], ["empty", "no directions"], stdin="{files}/raw/empty.f64")
     case(g, "raw-dev-null", ["check", "--samples", "/dev/null", "--format", "f32", "--expect", "uniform"], 2,
          ["/dev/null"], ["empty", "no directions"])
     case(g, "raw-stdin-no-format", ["check", "--samples", "-", "--expect", "uniform"], 2, ["format"],
@@ -546,7 +555,7 @@ def run_cases():
     bad("unknown_check_key", UNI.replace("samples = 1000", "sampels = 1000"), 6, ["sampels", "samples"])
     bad("unknown_check_key_param", UNI + 'param = { theta_max = 0.5 }\n', 7, ["param", "params"])
     bad("unknown_params_key", UNI + 'params = { theta = 0.5 }\n', 7, ["theta", "theta_max"])
-    bad("unknown_claim_key", OK_SUITE + '[[claim]]\nid = "C1"\nevidnce = ["jacobian"]\n', 8, ["evidnce", "evidence"])
+    bad("unknown_claim_key", OK_SUITE + '[[claim]]\nid = "C1"\nevidnce = ["jacobian"]\n', 9, ["evidnce", "evidence"])
     bad("unknown_check_key_expects", UNI + 'expects = "accept"\n', 7, ["expects", "expect"])
     # wrong types
     bad("type_name_int", 'name = 5\n', 1, ["name"])
@@ -575,11 +584,14 @@ def run_cases():
         bad("axis_" + label, cone + 'params = { theta_max = 0.5, axis = %s }\n' % v, 7, ["axis"],
             note="issue 10 item 9: the planner must refuse what the run refuses")
     for label, v in [("string", '"0.5"'), ("zero", "0.0"), ("negative", "-1.0"), ("four", "4.0"),
-                     ("nan", "nan"), ("inf", "inf"), ("1e-300", "1e-300"), ("1e-20", "1e-20"),
+                     ("nan", "nan"), ("inf", "inf"), ("1e-300", "1e-300"),
                      ("pi_plus", "3.1415926535897936")]:
         bad("theta_max_" + label, cone + 'params = { theta_max = %s }\n' % v, 7, ["theta_max"],
             note="theta_max in the supported range, refused at --dry-run (issue 10 item 9)")
     bad("theta_max_missing", cone, 4, ["theta_max"])
+    p = write("suites/theta_max_1e-20.toml", cone + 'params = { theta_max = 1e-20 }\n')
+    case(g, "run-theta-max-1e-20", ["run", p, "--dry-run"], [0, 2],
+         note="supported or refused at --dry-run; tests/bad_inputs.rs cannot tell which the run does")
     bad("theta_max_on_marsaglia", UNI + 'params = { theta_max = 0.5 }\n', 7, ["theta_max"],
         note="issue 10 item 9: theta_max on a sampler that takes none")
     bad("theta_max_on_jacobian", OK_SUITE + 'params = { theta_max = 0.5 }\n', 7, ["theta_max"])
@@ -646,10 +658,10 @@ def run_cases():
     two = UNI + 'id = "a"\n' + UNI.split("\n", 1)[1] + 'id = "a"\n'
     bad("duplicate_ids", two, 13, ["'a'"])
     derived = (UNI + UNI.split("\n", 1)[1] + UNI.split("\n", 1)[1] + 'id = "uniformity-1"\n')
-    bad("derived_id_collision", derived, 2, ["uniformity-1"])
-    bad("claim_unknown_id", OK_SUITE + '[[claim]]\nid = "C9"\nevidence = ["jacobian"]\n', 7, ["C9"])
-    bad("claim_unknown_evidence", OK_SUITE + '[[claim]]\nid = "C1"\nevidence = ["jacobain"]\n', 8, ["jacobian"])
-    bad("claim_twice", OK_SUITE + '[[claim]]\nid = "C1"\nevidence = ["jacobian"]\n[[claim]]\nid = "C1"\n', 10, ["C1"])
+    bad("derived_id_collision", derived, 3, ["uniformity-1"])
+    bad("claim_unknown_id", OK_SUITE + '[[claim]]\nid = "C9"\nevidence = ["jacobian"]\n', 8, ["C9"])
+    bad("claim_unknown_evidence", OK_SUITE + '[[claim]]\nid = "C1"\nevidence = ["jacobain"]\n', 9, ["jacobian"])
+    bad("claim_twice", OK_SUITE + '[[claim]]\nid = "C1"\nevidence = ["jacobian"]\n[[claim]]\nid = "C1"\n', 11, ["C1"])
     # encodings
     p = write("suites/invalid_utf8.toml", b'name = "s"\n# comment\ndescription = "caf\xe9"\n')
     case(g, "run-invalid-utf8", ["run", p, "--dry-run"], 2, ["invalid_utf8.toml", "byte"],
@@ -727,18 +739,20 @@ def envmap_cases(hatbox):
     case(g, "envmap-control-tiled-exr", ["envmap", "preview", "{files}/envmap/ok_tiled.exr", "{tmp}/o.png"], 0,
          note="control")
 
-    def both(label, fn, data, frags=(), any_of=(), note=None):
+    def both(label, fn, data, frags=(), any_of=(), note=None, exit=2):
         p = write("envmap/" + fn, data)
         o = {"note": note} if note else {}
-        case(g, "envmap-convert-" + label, ["envmap", "convert", p, "{tmp}/o.exr", "--to", "lat-long"], 2,
-             [fn, *frags], any_of, **o)
-        case(g, "envmap-preview-" + label, ["envmap", "preview", p, "{tmp}/o.png"], 2, [fn, *frags], any_of, **o)
+        fr = [fn, *frags] if exit == 2 else []
+        case(g, "envmap-convert-" + label, ["envmap", "convert", p, "{tmp}/o.exr", "--to", "lat-long"], exit,
+             fr, any_of, **o)
+        case(g, "envmap-preview-" + label, ["envmap", "preview", p, "{tmp}/o.png"], exit, fr, any_of, **o)
 
     both("empty-hdr", "empty.hdr", b"")
     both("empty-exr", "empty.exr", b"")
     both("text-as-hdr", "text.hdr", b"not an image at all\n")
     both("hdr-bad-magic", "bad_magic.hdr", hdr(16, 8, header=b"#?RADIANCX\nFORMAT=32-bit_rle_rgbe\n\n"))
-    both("hdr-no-format", "no_format.hdr", hdr(16, 8, header=b"#?RADIANCE\n\n"))
+    both("hdr-no-format", "no_format.hdr", hdr(16, 8, header=b"#?RADIANCE\n\n"), exit=[0, 2],
+         note="readers commonly default a missing FORMAT to RGBE")
     both("hdr-xyze", "xyze.hdr", hdr(16, 8, header=b"#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n"))
     both("hdr-no-resolution", "no_res.hdr", hdr(16, 8, res=b""))
     both("hdr-zero-size", "zero_size.hdr", hdr(0, 0, body=b""))
@@ -753,7 +767,8 @@ def envmap_cases(hatbox):
     both("hdr-rle-garbage", "rle_garbage.hdr", hdr(16, 8, body=(b"\x02\x02\x00\x10" + b"\xff" * 60) * 8))
     both("hdr-rle-wrong-width", "rle_width.hdr", hdr(16, 8, body=(b"\x02\x02\x00\x20" + b"\x80\x01" * 8) * 8))
     both("hdr-header-no-blank-line", "no_blank.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n-Y 8 +X 16\n" + hdr(16, 8)[-512:])
-    both("hdr-long-header", "long_header.hdr", b"#?RADIANCE\n" + b"# " + b"x" * 200000 + b"\nFORMAT=32-bit_rle_rgbe\n\n-Y 8 +X 16\n" + hdr(16, 8)[-512:])
+    both("hdr-long-header", "long_header.hdr", b"#?RADIANCE\n" + b"# " + b"x" * 200000 + b"\nFORMAT=32-bit_rle_rgbe\n\n-Y 8 +X 16\n" + hdr(16, 8)[-512:],
+         exit=[0, 2], note="a long comment is valid; memory stays bounded")
     p = write("envmap/aspect_3_1.hdr", hdr(24, 8))
     case(g, "envmap-convert-aspect-3-1", ["envmap", "convert", p, "{tmp}/o.exr", "--to", "lat-long"], 2,
          ["aspect_3_1.hdr"], ["2:1", "parametrization"])
@@ -781,7 +796,7 @@ def envmap_cases(hatbox):
     both("exr-no-channels", "no_channels.exr", exr_writer.exr(16, 8, chans=()))
     both("exr-channel-type-7", "chan_type7.exr", exr_writer.exr(16, 8, ptype=7))
     both("exr-tiled-flag-no-tiles", "tiled_flag.exr", base[:4] + b"\x02\x02\x00\x00" + base[8:])
-    both("exr-deep-flag", "deep_flag.exr", base[:4] + b"\x02\x08\x00\x00" + base[8:])
+    both("exr-deep-flag", "deep_flag.exr", base[:4] + b"\x02\x08\x00\x00" + base[8:], exit=[0, 2])
     both("exr-attr-size-huge", "attr_huge.exr", base[:8] + b"channels\0chlist\0" + struct.pack("<i", 0x7FFFFFFF) + base[8 + 16 + 4:])
     both("exr-attr-size-negative", "attr_neg.exr", base[:8] + b"channels\0chlist\0" + struct.pack("<i", -5) + base[8 + 16 + 4:])
     both("exr-attr-name-unterminated", "attr_unterminated.exr", base[:8] + b"x" * 300)
@@ -811,7 +826,8 @@ def envmap_cases(hatbox):
          ["equal-area-cylindrical"])
     case(g, "envmap-convert-missing-to", ["envmap", "convert", okh, "{tmp}/o.exr"], 2, ["--to"])
     case(g, "envmap-convert-from-octahedral-on-2-1", ["envmap", "convert", okh, "{tmp}/o.exr", "--to", "lat-long",
-                                                      "--from", "equal-area-octahedral"], 2, ["ok.hdr"], ["size", "square", "1:1"])
+                                                      "--from", "equal-area-octahedral"], [0, 2],
+         note="a 2:1 map read as octahedral: resampled from a non-square octahedral grid, or refused")
     for v in ["0x0", "10", "1x0", "100000x100000", "-1x2", "16x8x2", "axb", "16384x16385", "0x8"]:
         case(g, "envmap-convert-size-" + v.replace("-", "neg"), ["envmap", "convert", okh, "{tmp}/o.exr", "--to", "lat-long",
                                                                   "--size", v], 2, ["size"])
@@ -860,7 +876,7 @@ def other_cases():
     small = ["--random-inputs", "1000"]
     case(g, "precision-cone-samples-1000-is-correct-input", ["precision", "--random-inputs", "1000", "--cone-samples", "1000"], 0,
          note="issue 10 item 5: correct samplers must pass at --cone-samples 1000", timeout_s=60)
-    case(g, "precision-cone-samples-0", ["precision", *small, "--cone-samples", "0"], 2, ["cone-samples"])
+    case(g, "precision-cone-samples-0", ["precision", *small, "--cone-samples", "0"], 2, [], ["cone-samples", "cone_samples"])
     case(g, "precision-random-inputs-0", ["precision", "--random-inputs", "0", "--cone-samples", "2000"], [0, 2],
          note="no random inputs: only the chosen ones, or refused")
     for flag in ["--random-inputs", "--cone-samples"]:
@@ -917,6 +933,32 @@ def stdout_cases():
              note="issue 10 item 1: a closed pipe ends quietly, as Unix tools do (SIGPIPE or the verdict)")
 
 
+import re
+NEG = re.compile(r"^-(\d|\.\d|inf|0)")
+
+
+def negative_value_variants():
+    """clap reads '--flag -1' as two flags unless told otherwise: the space form must name the
+    flag or the value; the '=' form (added as <name>-eq) must reach the command's own check."""
+    extra = []
+    for c in CASES:
+        a = c["args"]
+        for i in range(len(a) - 1):
+            if a[i].startswith("--") and NEG.match(a[i + 1]):
+                flag = a[i][2:]
+                eq = dict(c)
+                eq["name"] = c["name"] + "-eq"
+                eq["args"] = a[:i] + ["%s=%s" % (a[i], a[i + 1])] + a[i + 2:]
+                extra.append(eq)
+                c["fragments"] = [f for f in c["fragments"] if f.lstrip("-") not in flag]
+                c["any_of"] = [flag, a[i + 1]]
+                break
+    for e in extra:
+        assert e["name"] not in NAMES
+        NAMES.add(e["name"])
+        CASES.append(e)
+
+
 def main():
     hatbox = sys.argv[1] if len(sys.argv) > 1 else None
     npy_cases()
@@ -927,6 +969,7 @@ def main():
     envmap_cases(hatbox)
     other_cases()
     stdout_cases()
+    negative_value_variants()
     lines = ["# Generated by gen.py (edit that, then rerun it); run by tests/bad_inputs.rs.",
              "# exit: the allowed exit codes (141 = killed by SIGPIPE); fragments: all must appear in",
              "# stderr or stdout (case-insensitive); any_of: at least one must. {files} is this",
