@@ -117,7 +117,7 @@ fn run_case(case: &Case, tmp: &Path) -> std::io::Result<Outcome> {
         ));
     }
     let run = match &case.stdin_cmd {
-        Some(src) => format!("{src} | \"$@\""),
+        Some(src) => format!("{} | \"$@\"", subst(src)),
         None => "exec \"$@\"".to_string(),
     };
     match case.stdout.as_deref() {

@@ -114,7 +114,7 @@ def npy_cases():
     g = "check-npy"
     ok = write("npy/ok_f4.npy", npy())
     case(g, "npy-control-valid-f4", chk(ok), 0, note="control: a valid file passes")
-    p = write("npy/ok_f8_fortran.npy", npy("<f8", data=F8_FORTRAN, fortran=True))
+    p = write("npy/ok_f8_columns.npy", npy("<f8", data=F8_FORTRAN, fortran=True))
     case(g, "npy-control-fortran-f8", chk(p), 0, note="control")
     p = write("npy/ok_be_f4.npy", npy(">f4", data=F4BE))
     case(g, "npy-control-big-endian", chk(p), 0, note="control")
@@ -292,12 +292,12 @@ def npy_cases():
     case(g, "npy-stdin-trailing", ["check", "--samples", "-", "--format", "npy", "--expect", "uniform"], 2,
          ["stdin", "byte"], stdin="{files}/npy/trailing_one_row.npy")
     case(g, "npy-stdin-fortran", ["check", "--samples", "-", "--format", "npy", "--expect", "uniform"], [0, 2],
-         any_of=["fortran", "PASS"], stdin="{files}/npy/ok_f8_fortran.npy")
-    case(g, "npy-dev-stdin-fortran", ["check", "--samples", "/dev/stdin", "--format", "npy", "--expect", "uniform"],
-         [0, 2], any_of=["fortran", "PASS"], stdin="{files}/npy/ok_f8_fortran.npy",
+         any_of=["fortran", "PASS"], stdin="{files}/npy/ok_f8_columns.npy")
+    case(g, "npy-dev-stdin-pipe-fortran", ["check", "--samples", "/dev/stdin", "--format", "npy", "--expect", "uniform"],
+         [0, 2], any_of=["fortran", "PASS"], stdin_cmd="cat '{files}/npy/ok_f8_columns.npy'",
          note="issue 10 item 2: exits 2 with only 'Illegal seek'")
     case(g, "npy-fifo-fortran", ["check", "--samples", "{tmp}/in.npy", "--expect", "uniform"], [0, 2],
-         any_of=["fortran", "PASS"], fifo={"name": "in.npy", "from": "{files}/npy/ok_f8_fortran.npy"},
+         any_of=["fortran", "PASS"], fifo={"name": "in.npy", "from": "{files}/npy/ok_f8_columns.npy"},
          timeout_s=10, note="issue 10 item 2: hangs reopening the FIFO once per column")
     case(g, "npy-fifo-c-order", ["check", "--samples", "{tmp}/c.npy", "--expect", "uniform"], 0,
          fifo={"name": "c.npy", "from": "{files}/npy/ok_f4.npy"}, timeout_s=10, note="control")
@@ -706,6 +706,10 @@ def run_cases():
     for v, near in [("zzz", "correct"), ("correct/*/f16", "correct"), ("corect", "correct"), ("x,y", "correct")]:
         case(g, "run-only-" + v.replace("/", "_").replace("*", "star").replace(",", "_"),
              ["run", uni, "--dry-run", "--only", v], 2, [near])
+    gen = ("{ echo 'name = \"big\"'; for i in $(seq 20000); do printf '[[check]]\\nkind = \"jacobian\"\\n"
+           "maps = [\"lat-long\"]\\ntests = [\"area:4x2\"]\\nsamples = 16\\n'; done; }")
+    case(g, "run-dry-run-20000-checks-linear", ["run", "/dev/stdin", "--dry-run"], 0, stdin_cmd=gen, timeout_s=15,
+         note="issue 10 item 13: --dry-run on 20000 checks took 21.6 s (quadratic); a correct suite")
     case(g, "run-missing-suite", ["run", "{tmp}/nope.toml", "--dry-run"], 2, ["nope.toml"], ["no such file", "not found"])
     case(g, "run-suite-is-directory", ["run", "{files}/suites", "--dry-run"], 2, ["suites"])
     case(g, "run-suite-dev-null", ["run", "/dev/null", "--dry-run"], 2, ["/dev/null", "name"])
@@ -951,7 +955,7 @@ def negative_value_variants():
                 eq["args"] = a[:i] + ["%s=%s" % (a[i], a[i + 1])] + a[i + 2:]
                 extra.append(eq)
                 c["fragments"] = [f for f in c["fragments"] if f.lstrip("-") not in flag]
-                c["any_of"] = [flag, a[i + 1]]
+                c["any_of"] = [flag, a[i + 1][:2]]
                 break
     for e in extra:
         assert e["name"] not in NAMES
