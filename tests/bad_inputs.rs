@@ -323,10 +323,11 @@ fn bad_inputs_are_refused_cleanly() {
                     Err(e) => Some((format!("could not run the case: {e}"), String::new())),
                 };
                 if let Some((why, msg)) = verdict {
-                    failures
-                        .lock()
-                        .unwrap()
-                        .push((format!("{} [{}]", case.name, case.group), why, msg));
+                    failures.lock().unwrap().push((
+                        format!("{} [{}]", case.name, case.group),
+                        why,
+                        msg,
+                    ));
                 }
             });
         }

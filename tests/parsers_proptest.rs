@@ -50,13 +50,14 @@ impl Counting {
             REFUSED.fetch_max(size, Ordering::Relaxed);
             // Unbuffered and allocation-free, so it is seen even if the reader then aborts.
             let mut err = std::io::stderr();
-            let _ = err.write_all(b"parsers_proptest: refused a request past the hard limit of 1 GiB, reading ");
+            let _ = err.write_all(
+                b"parsers_proptest: refused a request past the hard limit of 1 GiB, reading ",
+            );
             let ptr = NOTE_PTR.load(Ordering::Relaxed);
             if !ptr.is_null() {
                 // SAFETY: `measured` keeps the note alive while MEASURING is set.
-                let note = unsafe {
-                    std::slice::from_raw_parts(ptr, NOTE_LEN.load(Ordering::Relaxed))
-                };
+                let note =
+                    unsafe { std::slice::from_raw_parts(ptr, NOTE_LEN.load(Ordering::Relaxed)) };
                 let _ = err.write_all(note);
             }
             let _ = err.write_all(b"\n");
@@ -210,7 +211,9 @@ fn npy(version: u8, descr: &str, fortran: bool, rows: &[[f64; 3]]) -> Vec<u8> {
     }
     v.extend(h.as_bytes());
     let values: Vec<f64> = if fortran {
-        (0..3).flat_map(|c| rows.iter().map(move |r| r[c])).collect()
+        (0..3)
+            .flat_map(|c| rows.iter().map(move |r| r[c]))
+            .collect()
     } else {
         rows.iter().flatten().copied().collect()
     };
@@ -243,7 +246,10 @@ fn text_bases() -> Vec<Vec<u8>> {
     }
     let mut b = String::new();
     for v in &d {
-        b.push_str(&format!("{},{},\t{}\r\n", v[0] as f32, v[1] as f32, v[2] as f32));
+        b.push_str(&format!(
+            "{},{},\t{}\r\n",
+            v[0] as f32, v[1] as f32, v[2] as f32
+        ));
     }
     vec![a.into_bytes(), b.into_bytes()]
 }
@@ -336,10 +342,7 @@ fn edit() -> impl Strategy<Value = Edit> {
     prop_oneof![
         (any::<usize>(), 1u8..=255).prop_map(|(i, b)| Edit::Flip(i, b)),
         (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Set(i, b)),
-        (
-            any::<usize>(),
-            prop::collection::vec(any::<u8>(), 1..16)
-        )
+        (any::<usize>(), prop::collection::vec(any::<u8>(), 1..16))
             .prop_map(|(i, b)| Edit::Insert(i, b)),
         (any::<usize>(), 1usize..32).prop_map(|(i, n)| Edit::Delete(i, n)),
         any::<usize>().prop_map(Edit::Truncate),
