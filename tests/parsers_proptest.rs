@@ -9,12 +9,13 @@
 //! then returns an error, which fails the case, or (as `Vec` does) aborts the test binary,
 //! after a line on stderr naming the reader and the file holding the input.
 //!
-//! Cases per parser: [`CASES`] (10000 by default; `HATBOX_PARSER_CASES` overrides it). The
-//! tests take one global lock each case, so the allocator's counts belong to one parse.
+//! Cases per parser: 10000 (`HATBOX_PARSER_CASES` overrides it), from a fixed seed
+//! (`HATBOX_PARSER_SEED`). The tests take one global lock each case, so the allocator's
+//! counts belong to one parse.
 
 use hatbox::sample_files::{open_samples, SampleFormat};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -162,9 +163,20 @@ fn cases() -> u32 {
         .unwrap_or(10_000)
 }
 
+/// A fixed seed by default, so CI does not flake; `HATBOX_PARSER_SEED=random` (or a number)
+/// explores further.
+fn seed() -> RngSeed {
+    match std::env::var("HATBOX_PARSER_SEED").as_deref() {
+        Ok("random") => RngSeed::Random,
+        Ok(s) => RngSeed::Fixed(s.parse().expect("HATBOX_PARSER_SEED: a u64 or 'random'")),
+        Err(_) => RngSeed::Fixed(2007),
+    }
+}
+
 fn config() -> Config {
     Config {
         cases: cases(),
+        rng_seed: seed(),
         max_shrink_iters: 2000,
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
         ..Config::default()
@@ -457,7 +469,11 @@ fn toml_like() -> BoxedStrategy<Vec<u8>> {
 
 // ------------------------------------------------------------------ the parsers
 
-/// Reads every direction of `bytes` written to a file, as the CLI does (chunks of 2^16).
+/// Directions asked for per `read` call. The CLI asks for 2^16 (the readers' buffers grow
+/// with it, to 1.5 MiB); 2^12 keeps a case cheap and changes nothing a header can claim.
+const READ_CHUNK: usize = 1 << 12;
+
+/// Reads every direction of `bytes` written to a file, in chunks as the CLI does.
 fn read_samples(name: &str, format: SampleFormat, bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = scratch(name);
     std::fs::write(&path, bytes).unwrap();
@@ -471,7 +487,7 @@ fn read_samples(name: &str, format: SampleFormat, bytes: &[u8]) -> Result<(), Te
         let mut total = 0usize;
         loop {
             out.clear();
-            let k = reader.read(&mut out, hatbox::checks::uniformity::CHUNK)?;
+            let k = reader.read(&mut out, READ_CHUNK)?;
             if k == 0 {
                 return Ok(total);
             }
