@@ -119,13 +119,26 @@ pub fn main() -> ExitCode {
 fn argument_error(e: clap::Error) -> ExitCode {
     use clap::error::{ContextKind, ContextValue, ErrorKind};
     if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
+        // --help and --version: a closed pipe is fine, a full disk is not (see stdout.rs).
+        return match stdout::write(&e.render().to_string()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(err) => {
+                eprintln!("hatbox: error: {err:#}");
+                ExitCode::from(2)
+            }
+        };
     }
     if e.kind() == ErrorKind::InvalidSubcommand {
         if let Some(ContextValue::String(given)) = e.get(ContextKind::InvalidSubcommand) {
+            // The subcommands valid where the error happened: the top level, or a nested
+            // command's (`hatbox envmap convrt`).
             let cmd = Cli::command();
-            let valid: Vec<&str> = cmd
+            let parent = std::env::args()
+                .skip(1)
+                .take_while(|a| a != given)
+                .filter(|a| !a.starts_with('-'))
+                .fold(&cmd, |c, a| c.find_subcommand(&a).unwrap_or(c));
+            let valid: Vec<&str> = parent
                 .get_subcommands()
                 .map(|s| s.get_name())
                 .filter(|n| *n != "help")
@@ -135,7 +148,10 @@ fn argument_error(e: clap::Error) -> ExitCode {
                 "error: unrecognized subcommand '{given}'; the nearest valid one is '{nearest}' (valid: {})",
                 valid.join(", ")
             );
-            eprintln!("\nFor more information, try 'hatbox --help'.");
+            let path: Vec<&str> = std::iter::once("hatbox")
+                .chain((parent.get_name() != cmd.get_name()).then_some(parent.get_name()))
+                .collect();
+            eprintln!("\nFor more information, try '{} --help'.", path.join(" "));
             return ExitCode::from(2);
         }
     }

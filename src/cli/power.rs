@@ -60,6 +60,27 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
             }
         }
     }
+    let defects: Vec<&str> = catalog()
+        .into_iter()
+        .filter(|e| {
+            let params = SamplerParams {
+                theta_max: e.needs_theta_max.then_some(0.3),
+                ..SamplerParams::default()
+            };
+            (e.build)(&params).is_ok_and(|s| s.info().defect.is_some())
+        })
+        .map(|e| e.name)
+        .collect();
+    if let Some(w) = &wanted {
+        if !w.iter().any(|n| defects.contains(&n.as_str())) {
+            return Err(HatboxError::Invalid(format!(
+                "--only {}: no known defect among them, so there is nothing to reject; the defects are {}",
+                w.join(","),
+                defects.join(", ")
+            ))
+            .into());
+        }
+    }
     let mut rows: Vec<PowerRow> = Vec::new();
     for entry in catalog() {
         if wanted

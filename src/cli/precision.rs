@@ -24,6 +24,19 @@ pub struct PrecisionArgs {
 
 /// Runs the sweep and prints it; `Fail` when a correct map or sampler breaks a bound.
 pub fn run(args: &PrecisionArgs) -> anyhow::Result<super::Outcome> {
+    let max = hatbox::checks::precision::MAX_SWEEP_INPUTS;
+    if !(2..=max).contains(&args.cone_samples) {
+        anyhow::bail!(
+            "--cone-samples must be from 2 to {max}, got {}",
+            args.cone_samples
+        );
+    }
+    if args.random_inputs > max {
+        anyhow::bail!(
+            "--random-inputs must be at most {max}, got {}",
+            args.random_inputs
+        );
+    }
     let config = PrecisionConfig {
         seed: args.seed,
         random_inputs: args.random_inputs,

@@ -124,6 +124,17 @@ pub struct CheckSpec {
     pub envmap: EnvmapOptions,
     /// Line of the check's `kind` key, for messages.
     pub line: usize,
+    /// Lines of the keys the planner may refuse (`samples`, `params`, `expect`), so that its
+    /// messages name the key's own line; a key not given falls back to [`CheckSpec::line`].
+    pub key_lines: KeyLines,
+}
+
+/// See [`CheckSpec::key_lines`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KeyLines {
+    pub samples: Option<usize>,
+    pub params: Option<usize>,
+    pub expect: Option<usize>,
 }
 
 /// What an envmap check builds its maps and tables with (suites/README.md, keys `size` and

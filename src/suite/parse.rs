@@ -292,6 +292,20 @@ impl Source<'_> {
                 _ => return Err(self.unknown("expectation", e, &EXPECTS)),
             },
         };
+        if let (Kind::Jacobian | Kind::Envmap, Some(p)) = (kind, &raw.params) {
+            let span = p
+                .theta_max
+                .as_ref()
+                .map(|t| t.span())
+                .or_else(|| p.axis.as_ref().map(|a| a.span()));
+            return Err(self.err(
+                &span.unwrap_or_else(|| raw.kind.span()),
+                format!(
+                    "a {} check takes no params (theta_max and axis are sampler parameters of uniformity, timing and precision checks)",
+                    kind.name()
+                ),
+            ));
+        }
         let params = self.params(raw.params.as_ref())?;
         self.theta_max_present(raw, &params)?;
         Ok(CheckSpec {
@@ -311,6 +325,15 @@ impl Source<'_> {
             expect,
             envmap,
             line: self.line(&raw.kind.span()),
+            key_lines: super::KeyLines {
+                samples: raw.samples.as_ref().map(|b| self.line(&b.span())),
+                params: raw.params.as_ref().and_then(|p| {
+                    let span = p.theta_max.as_ref().map(|t| t.span());
+                    span.or_else(|| p.axis.as_ref().map(|a| a.span()))
+                        .map(|s| self.line(&s))
+                }),
+                expect: raw.expect.as_ref().map(|e| self.line(&e.span())),
+            },
         })
     }
 

@@ -276,6 +276,7 @@ fn scaled_budget(suite: &Suite, check: &CheckSpec, scale: f64) -> Result<u64, Ha
         return Err(at_check(
             suite,
             check,
+            check.key_lines.samples,
             format!(
                 "samples {} x --scale {scale:e} = {scaled:e} is above the largest budget of a {} check, {max}",
                 check.samples,
@@ -286,11 +287,12 @@ fn scaled_budget(suite: &Suite, check: &CheckSpec, scale: f64) -> Result<u64, Ha
     Ok((scaled as u64).max(1))
 }
 
-/// An error about `check`, placed at its line of the suite file.
-fn at_check(suite: &Suite, check: &CheckSpec, message: String) -> HatboxError {
+/// An error about `check`, placed at `line` of the suite file (the offending key's, else
+/// the check's).
+fn at_check(suite: &Suite, check: &CheckSpec, line: Option<usize>, message: String) -> HatboxError {
     HatboxError::input(
         &suite.file,
-        format!("line {} (check '{}')", check.line, check.id),
+        format!("line {} (check '{}')", line.unwrap_or(check.line), check.id),
         message,
     )
 }
@@ -301,15 +303,19 @@ fn at_check(suite: &Suite, check: &CheckSpec, message: String) -> HatboxError {
 /// takes none, an axis given to a whole-sphere sampler), and an envmap unit's samplers are
 /// chosen.
 fn validate_unit(suite: &Suite, check: &CheckSpec, unit: &PlannedUnit) -> Result<(), HatboxError> {
-    let result = match (&unit.subject, unit.kind) {
+    let (result, line) = match (&unit.subject, unit.kind) {
         // A precision check's theta_max is the sweep's cone, not a parameter of its samplers.
-        (Subject::Sampler(name), Kind::Uniformity | Kind::Timing) => {
-            crate::samplers::build(name, &unit.params).map(drop)
-        }
-        (Subject::Scene { .. }, Kind::Envmap) => super::kinds::envmap::samplers_of(unit).map(drop),
-        _ => Ok(()),
+        (Subject::Sampler(name), Kind::Uniformity | Kind::Timing) => (
+            crate::samplers::build(name, &unit.params).map(drop),
+            check.key_lines.params,
+        ),
+        (Subject::Scene { .. }, Kind::Envmap) => (
+            super::kinds::envmap::samplers_of(unit).map(drop),
+            check.key_lines.expect,
+        ),
+        _ => (Ok(()), None),
     };
-    result.map_err(|e| at_check(suite, check, e.to_string()))
+    result.map_err(|e| at_check(suite, check, line, e.to_string()))
 }
 
 fn needs_of(units: &[PlannedUnit]) -> Needs {

@@ -579,10 +579,15 @@ def run_cases():
     # params
     cone = UNI.replace('"marsaglia"', '"cone-versine"')
     for label, v in [("string", '"z"'), ("two", "[0, 0]"), ("zero", "[0, 0, 0]"), ("four", "[1, 2, 3, 4]"),
-                     ("nan", "[nan, 0, 1]"), ("inf", "[inf, 0, 0]"), ("1e200", "[1e200, 0, 0]"),
-                     ("strings", '["0", "0", "1"]'), ("empty", "[]"), ("1e300_1e300", "[1e300, 1e300, 0]")]:
+                     ("nan", "[nan, 0, 1]"), ("inf", "[inf, 0, 0]"),
+                     ("strings", '["0", "0", "1"]'), ("empty", "[]")]:
         bad("axis_" + label, cone + 'params = { theta_max = 0.5, axis = %s }\n' % v, 7, ["axis"],
             note="issue 10 item 9: the planner must refuse what the run refuses")
+    # Huge but finite axes are directions: normalized without overflow, accepted by the
+    # planner and by the run alike.
+    for label, v in [("1e200", "[1e200, 0, 0]"), ("1e300_1e300", "[1e300, 1e300, 0]")]:
+        bad("axis_" + label, cone + 'params = { theta_max = 0.5, axis = %s }\n' % v, 0, [], exit=0,
+            note="a finite nonzero axis, however large, is a direction")
     for label, v in [("string", '"0.5"'), ("zero", "0.0"), ("negative", "-1.0"), ("four", "4.0"),
                      ("nan", "nan"), ("inf", "inf"), ("1e-300", "1e-300"),
                      ("pi_plus", "3.1415926535897936")]:
