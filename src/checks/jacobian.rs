@@ -1,4 +1,4 @@
-//! The area-element check (CLAIMS.md C1, C2; issue 2 item 4): for each map, the area element
+//! The area-element check (CLAIMS.md C1, C2): for each map, the area element
 //! `|dF/du x dF/dv|` measured by finite differences of `forward_f64` against the analytic one
 //! and against 4 pi, the exact texel solid angles, and each map-based sampler's pdf against
 //! `1 / area_element`.
@@ -58,7 +58,7 @@ const FOUR_PI: f64 = 4.0 * PI;
 
 /// Below this analytic element, deviations are measured in units of it (see the module doc).
 pub const ANALYTIC_FLOOR: f64 = FOUR_PI * 1e-12;
-/// CLAIMS.md C1 / issue 2: the finite-difference element must match the analytic one, and an
+/// CLAIMS.md C1: the finite-difference element must match the analytic one, and an
 /// equal-area map's must match 4 pi, to this relative deviation in f64.
 pub const AREA_ELEMENT_BOUND: f64 = 1e-9;
 /// A point is resolved when Richardson's error estimate, relative to J, is at most this.
@@ -70,7 +70,7 @@ pub const VERTEX_ZONE: f64 = 1e-6;
 pub const CONSISTENCY: f64 = 4.0;
 /// An equal-area map's texels must all subtend the same solid angle to this relative spread.
 pub const EQUAL_TEXEL_BOUND: f64 = 1e-12;
-/// Texel solid angles must sum to 4 pi to this relative deviation (issue 2, item 7).
+/// Texel solid angles must sum to 4 pi to this relative deviation.
 pub const TEXEL_SUM_BOUND: f64 = 1e-12;
 /// A map-based sampler's pdf must equal `1 / area_element` to this relative deviation: a pdf
 /// computed in f64 from a direction rounds at ~1e-16 per step; 1e-9 leaves room for the
@@ -475,7 +475,7 @@ fn bound(id: String, value: Option<f64>, limit: String, ok: bool) -> Bound {
     }
 }
 
-/// Every bound of issue 2's "figures this must reach", one row each.
+/// Every bound the check holds the maps to, one row each.
 fn bounds(maps: &[MapJacobian], sampler_errors: &[SamplerError]) -> Vec<Bound> {
     let mut out = Vec::new();
     for m in maps {

@@ -1,6 +1,6 @@
 //! Precision sweep: every map and sampler in f32 and f64, fed chosen and random inputs,
-//! measured against the f64 evaluation of the same formula on the same inputs (issue 2, item 5;
-//! CLAIMS.md, precision notes).
+//! measured against the f64 evaluation of the same formula on the same inputs (CLAIMS.md,
+//! precision notes).
 //!
 //! - Chosen inputs: each coordinate from {0, the smallest subnormal, the smallest normal,
 //!   2^-24 (f32) or 2^-53 (f64) (the smallest positive uniform [`crate::rng`] makes), 1/4,

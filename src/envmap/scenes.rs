@@ -174,7 +174,7 @@ impl Scene {
     }
 
     /// Sky `1 + 0.5 z` and a 0.53-degree sun at 30 degrees elevation, azimuth 1 rad, whose
-    /// radiance is 1e6 times the sky's mean (the stiff case of issue 6).
+    /// radiance is 1e6 times the sky's mean (the stiff case).
     pub fn sun_and_sky() -> Scene {
         let el = 30f64.to_radians();
         let az = 1.0f64;

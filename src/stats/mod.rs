@@ -15,6 +15,7 @@ pub mod chi_square;
 pub mod holm;
 pub mod kolmogorov_smirnov;
 pub mod max_cell;
+pub mod noncentrality;
 pub mod sobolev;
 pub mod spherical_harmonics;
 pub mod vectors;

@@ -99,7 +99,7 @@ fn sun_and_sky_efficiency() {
 fn lat_long_sin_against_the_map_density_at_1e8() {
     // Cells cutting texel rows see lat-long-sin's within-texel density (uniform in theta)
     // differ from the map's (uniform in solid angle).
-    use hatbox::envmap::checks::chi_square_noncentrality;
+    use hatbox::stats::noncentrality::chi_square_noncentrality;
     for (scene, w, h) in [
         (Scene::checkerboard(), 64, 32),
         (Scene::sun_and_sky(), 1024, 512),

@@ -1,6 +1,6 @@
 //! Claim C7, "importance sampling is easiest in the equal-area map", decided from the envmap
-//! kind's rows: correctness first, then the efficiency and ns-per-sample comparison of
-//! issue 6 (suites/README.md, *Claims*).
+//! kind's rows: correctness first, then the efficiency and ns-per-sample comparison
+//! (suites/README.md, *Claims*).
 
 use super::metric;
 use crate::results::{CheckResult, ClaimVerdict};

@@ -20,12 +20,13 @@
 //! reported as the noncentrality `noncentrality_vs_map_density` (the chi-square's expected
 //! excess over its degrees of freedom at this n), beside the test.
 
-use crate::envmap::checks::{chi_square_noncentrality, map_probability_of_zone_sector};
+use crate::envmap::checks::map_probability_of_zone_sector;
 use crate::envmap::parametrization::{lat_long_row_z, ZoneSector};
 use crate::envmap::{EnvMap, EnvSampler};
 use crate::error::HatboxError;
 use crate::results::{CheckResult, Outcome};
 use crate::stats::chi_square::{pearson_chi_square, DEFAULT_MIN_EXPECTED};
+use crate::stats::noncentrality::chi_square_noncentrality;
 use crate::stats::partitions::LatLongCells;
 use crate::stats::{Partition, TestOutcome};
 use crate::suite::plan::PlannedUnit;

@@ -1,0 +1,225 @@
+use super::*;
+use crate::rng::{chunk_rng, uniform_f64};
+
+fn uniform_direction(rng: &mut crate::rng::HatRng) -> Vec3<f64> {
+    let z = 2.0 * uniform_f64(rng) - 1.0;
+    let phi = std::f64::consts::TAU * uniform_f64(rng);
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    [r * phi.cos(), r * phi.sin(), z]
+}
+
+fn p_values(m: &SerialMoments) -> Vec<f64> {
+    m.finish()
+        .into_iter()
+        .map(|t| match t {
+            TestOutcome::Ran(s) => s.p_value.value,
+            TestOutcome::Skipped(s) => panic!("{s}"),
+        })
+        .collect()
+}
+
+#[test]
+fn pairs_skip_the_first_direction_and_merges_add() {
+    let mut rng = chunk_rng(5, 0, 0);
+    let dirs: Vec<_> = (0..10).map(|_| uniform_direction(&mut rng)).collect();
+    let mut a = SerialMoments::new();
+    dirs[..4].iter().for_each(|&d| a.push(d));
+    let mut b = SerialMoments::new();
+    dirs[4..].iter().for_each(|&d| b.push(d));
+    assert_eq!((a.pairs(), b.pairs()), (3, 5));
+    a.merge(&b);
+    assert_eq!(a.pairs(), 8);
+    let mut whole = SerialMoments::new();
+    dirs.iter().for_each(|&d| whole.push(d));
+    assert_eq!(
+        whole.pairs(),
+        9,
+        "the join of the two stretches is the lost pair"
+    );
+    // The same sums up to the order of rounding.
+    for (x, y) in whole.sum.iter().zip(&a.sum) {
+        assert!((x - y).abs() < 1e-12, "{x} {y}");
+    }
+}
+
+#[test]
+fn antithetic_pairs_are_rejected() {
+    let mut rng = chunk_rng(6, 0, 0);
+    let mut m = SerialMoments::new();
+    for _ in 0..2000 {
+        let d = uniform_direction(&mut rng);
+        m.push(d);
+        m.push([-d[0], -d[1], -d[2]]);
+    }
+    // Successive dots alternate: -1 within a pair, a uniform dot (mean 0) across pairs.
+    assert!((m.successive_correlation() + 0.5).abs() < 0.05);
+    for p in p_values(&m) {
+        assert!(p < 1e-12, "p = {p}");
+    }
+}
+
+#[test]
+fn independent_but_non_uniform_directions_are_not_rejected() {
+    // The upper hemisphere only, independent draws: every one-at-a-time test rejects this
+    // against the sphere; the serial tests must not, since nothing depends on the order.
+    let mut p_min: f64 = 1.0;
+    for r in 0..20 {
+        let mut rng = chunk_rng(8, r, 0);
+        let mut m = SerialMoments::new();
+        for _ in 0..5000 {
+            let d = uniform_direction(&mut rng);
+            m.push([d[0], d[1], d[2].abs()]);
+        }
+        p_min = p_values(&m).into_iter().fold(p_min, f64::min);
+    }
+    // 40 p-values, uniform under the null: the smallest is below 1e-4 with probability 0.4%.
+    assert!(p_min > 1e-4, "{p_min}");
+}
+
+#[test]
+fn the_pair_table_does_not_reject_independent_concentrated_directions() {
+    // z = 1 - 2 u^4: independent, crowded at the north pole, so many pair cells expect
+    // almost nothing; pooling must keep the test of independence at its level.
+    use crate::stats::partitions::CubeFacePartition;
+    use crate::stats::Partition;
+    let cube = CubeFacePartition::new(4).unwrap();
+    let k = cube.len();
+    let mut p_min: f64 = 1.0;
+    for r in 0..20 {
+        let mut rng = chunk_rng(10, r, 0);
+        let mut counts = vec![0u64; k * k];
+        let mut draw = || {
+            let z = 1.0 - 2.0 * uniform_f64(&mut rng).powi(4);
+            let phi = std::f64::consts::TAU * uniform_f64(&mut rng);
+            let s = (1.0 - z * z).max(0.0).sqrt();
+            cube.cell([s * phi.cos(), s * phi.sin(), z])
+        };
+        for _ in 0..20_000 {
+            let (a, b) = (draw(), draw());
+            counts[a * k + b] += 1;
+        }
+        let TestOutcome::Ran(t) = independence_chi_square("t", &counts, k) else {
+            panic!("ran")
+        };
+        p_min = p_min.min(t.p_value.value);
+    }
+    // 20 p-values, uniform under the null: the smallest is below 1e-4 with probability 0.2%.
+    assert!(p_min > 1e-4, "{p_min}");
+}
+
+#[test]
+fn the_statistic_has_its_chi_square_mean_for_independent_directions() {
+    // Q has mean k^2 + O(1/n) for independent directions: over 400 streams of 4000, the
+    // mean of Q_12 is 64 with standard error sqrt(2 * 64 / 400) = 0.57 (the statistic's
+    // variance is near the chi-square one); 5 standard errors, plus 1% for the O(1/n) bias.
+    let reps = 400;
+    let (mut s1, mut s12) = (0.0, 0.0);
+    for r in 0..reps {
+        let mut rng = chunk_rng(7, r, 0);
+        let mut m = SerialMoments::new();
+        for _ in 0..4000 {
+            m.push(uniform_direction(&mut rng));
+        }
+        s1 += m.portmanteau(DIM_1).unwrap();
+        s12 += m.portmanteau(DIM).unwrap();
+    }
+    let (m1, m12) = (s1 / reps as f64, s12 / reps as f64);
+    let tol = |k2: f64| 5.0 * (2.0 * k2 / reps as f64).sqrt() + 0.01 * k2;
+    assert!((m1 - 9.0).abs() < tol(9.0), "{m1}");
+    assert!((m12 - 64.0).abs() < tol(64.0), "{m12}");
+}
+
+#[test]
+fn degenerate_and_short_streams_are_skipped_with_a_reason() {
+    let mut m = SerialMoments::new();
+    m.push([0.0, 0.0, 1.0]);
+    m.push([1.0, 0.0, 0.0]);
+    for t in m.finish() {
+        let TestOutcome::Skipped(s) = t else {
+            panic!("skipped")
+        };
+        assert!(s.reason.contains("1 successive pairs"), "{}", s.reason);
+    }
+    let mut m = SerialMoments::new();
+    for _ in 0..2000 {
+        m.push([0.0, 0.0, 1.0]);
+    }
+    for t in m.finish() {
+        let TestOutcome::Skipped(s) = t else {
+            panic!("skipped")
+        };
+        assert!(s.reason.contains("degenerate"), "{}", s.reason);
+    }
+}
+
+#[test]
+fn a_stuck_polar_angle_is_degenerate_not_dependent() {
+    // iid directions on the circle z = 0.3: the feature z is constant, its variance is
+    // cancellation noise; the moment tests must say "degenerate", not reject.
+    let mut rng = chunk_rng(12, 0, 0);
+    let mut m = SerialMoments::new();
+    let r = (1.0f64 - 0.09).sqrt();
+    for _ in 0..5000 {
+        let phi = std::f64::consts::TAU * uniform_f64(&mut rng);
+        m.push([r * phi.cos(), r * phi.sin(), 0.3]);
+    }
+    for t in m.finish() {
+        assert!(matches!(t, TestOutcome::Skipped(_)), "{t:?}");
+    }
+    let mut bad = SerialMoments::new();
+    for _ in 0..300 {
+        bad.push([f64::NAN, 0.0, 1.0]);
+    }
+    for t in bad.finish() {
+        let TestOutcome::Skipped(s) = t else {
+            panic!("skipped")
+        };
+        assert!(s.reason.contains("non-finite"), "{}", s.reason);
+    }
+}
+
+#[test]
+fn cholesky_solves_match_a_direct_computation() {
+    // C0 = diag(4, 9): Q / n_p = sum_ab C1_ab^2 / (C0_aa C0_bb).
+    let l = cholesky(&[vec![4.0, 0.0], vec![0.0, 9.0]], &[4.0, 9.0]).unwrap();
+    assert_eq!(forward_substitute(&l, &[2.0, 3.0]), vec![1.0, 1.0]);
+    assert!(cholesky(&[vec![1.0, 1.0], vec![1.0, 1.0]], &[1.0, 1.0]).is_none());
+    // A variance that is rounding noise against a raw second moment of 0.09 is singular.
+    assert!(cholesky(&[vec![1.0, 0.0], vec![0.0, 1e-17]], &[1.0, 0.09]).is_none());
+}
+
+#[test]
+fn independence_chi_square_ignores_the_margins_and_sees_dependence() {
+    let k = 3;
+    // Independent, very unequal margins: rows (1, 2, 7) x columns (5, 3, 2), times 1000.
+    let (r, c) = ([1u64, 2, 7], [5u64, 3, 2]);
+    let counts: Vec<u64> = (0..9).map(|i| r[i / 3] * c[i % 3] * 100).collect();
+    let TestOutcome::Ran(s) = independence_chi_square("t", &counts, k) else {
+        panic!()
+    };
+    assert!(s.statistic.abs() < 1e-9 && s.dof == Some(4.0), "{s:?}");
+    // All mass on the diagonal: as dependent as it gets.
+    let diag: Vec<u64> = (0..9).map(|i| if i % 4 == 0 { 500 } else { 0 }).collect();
+    let TestOutcome::Ran(s) = independence_chi_square("t", &diag, k) else {
+        panic!()
+    };
+    assert!(s.p_value.below(1e-100), "{s:?}");
+    // Not a k x k table: skipped, not a panic.
+    assert!(matches!(
+        independence_chi_square("t", &counts[..8], k),
+        TestOutcome::Skipped(_)
+    ));
+    // One row only: nothing to test.
+    let one: Vec<u64> = (0..9).map(|i| if i < 3 { 10 } else { 0 }).collect();
+    assert!(matches!(
+        independence_chi_square("t", &one, k),
+        TestOutcome::Skipped(_)
+    ));
+}
+
+#[test]
+fn the_pair_partition_grows_with_n() {
+    assert_eq!(default_pair_cube(1000), 1);
+    assert_eq!(default_pair_cube(100_000), 2);
+    assert_eq!(default_pair_cube(10_000_000), 4);
+}

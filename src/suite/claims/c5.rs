@@ -1,0 +1,149 @@
+//! Claim C5 (CLAIMS.md): the equal-area samplers against the rejection samplers, by the
+//! timing rows' same-run ratios.
+
+use super::{metric, precision};
+use crate::results::{CheckResult, ClaimVerdict};
+use std::collections::BTreeMap;
+
+/// A correct rejection sampler (its catalog facts state an acceptance), the baseline C5
+/// compares the equal-area samplers with; a known defect is never a baseline.
+fn is_rejection_baseline(subject: &str) -> bool {
+    crate::samplers::facts(subject).acceptance.is_some()
+        && crate::samplers::build(subject, &crate::samplers::SamplerParams::default())
+            .is_ok_and(|s| s.info().defect.is_none())
+}
+
+/// C5: the equal-area samplers against the rejection samplers, compared within each
+/// (precision, test) of the timing rows: every equal-area row against the fastest
+/// rejection row of the same precision and form (an f32 time says nothing about an f64
+/// one). Where both rows carry `ratio_to_rng` (each unit timed against the same two-uniform
+/// baseline in its own rounds) the ratios are compared, since a load change on a shared
+/// machine between two units moves their ns but not their ratios; otherwise `ns_per_sample`.
+/// Reproduced when every equal-area row is faster, qualified when some are (e.g. only with a
+/// fast sincos), refuted when none is. The rejection samplers' measured acceptance is quoted.
+pub(super) fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
+    let timed: Vec<&CheckResult> = ev
+        .iter()
+        .copied()
+        .filter(|r| metric(r, "ns_per_sample").is_some())
+        .collect();
+    if timed.is_empty() {
+        return (
+            ClaimVerdict::Pending,
+            "no row with metric ns_per_sample: the suite times no sampler".into(),
+        );
+    }
+    let group = |r: &CheckResult| {
+        let p = r
+            .metrics
+            .get("precision")
+            .and_then(|v| v.as_str())
+            .unwrap_or("")
+            .to_string();
+        (p, r.test.clone())
+    };
+    let mut groups: BTreeMap<(String, String), Vec<&CheckResult>> = BTreeMap::new();
+    for r in &timed {
+        groups.entry(group(r)).or_default().push(r);
+    }
+    let ns = |r: &CheckResult| metric(r, "ns_per_sample").unwrap_or(f64::NAN);
+    let mut parts = Vec::new();
+    let (mut compared, mut faster) = (0usize, 0usize);
+    for ((prec, test), rows) in &groups {
+        let Some(rejection) = rows
+            .iter()
+            .filter(|r| is_rejection_baseline(&r.subject))
+            .min_by(|a, b| ns(a).total_cmp(&ns(b)))
+        else {
+            continue;
+        };
+        let ea: Vec<&&CheckResult> = rows
+            .iter()
+            .filter(|r| crate::samplers::facts(&r.subject).equal_area)
+            .collect();
+        if ea.is_empty() {
+            continue;
+        }
+        let mut figures = Vec::new();
+        for r in &ea {
+            let by_ratio = metric(r, "ratio_to_rng").zip(metric(rejection, "ratio_to_rng"));
+            let (mine, theirs) = by_ratio.unwrap_or((ns(r), ns(rejection)));
+            compared += 1;
+            let wins = mine < theirs;
+            faster += wins as usize;
+            figures.push(format!(
+                "{} {:.2} ns ({:.2}x, {})",
+                r.subject,
+                ns(r),
+                mine / theirs,
+                if wins { "faster" } else { "slower" }
+            ));
+        }
+        let others: Vec<String> = rows
+            .iter()
+            .filter(|r| !crate::samplers::facts(&r.subject).equal_area && r.id != rejection.id)
+            .map(|r| format!("{} {:.2} ns", r.subject, ns(r)))
+            .collect();
+        let label = [prec.as_str(), test.as_str()]
+            .iter()
+            .filter(|s| !s.is_empty())
+            .copied()
+            .collect::<Vec<_>>()
+            .join(" ");
+        parts.push(format!(
+            "{label}: {} {:.2} ns; {}{}",
+            rejection.subject,
+            ns(rejection),
+            figures.join(", "),
+            if others.is_empty() {
+                String::new()
+            } else {
+                format!("; also {}", others.join(", "))
+            }
+        ));
+    }
+    for r in ev {
+        if let Some(acc) = metric(r, "acceptance") {
+            let interval = metric(r, "acceptance_lo")
+                .zip(metric(r, "acceptance_hi"))
+                .map(|(lo, hi)| format!(" [{lo:.4}, {hi:.4}]"))
+                .unwrap_or_default();
+            let exact = metric(r, "acceptance_exact")
+                .map(|e| format!(" (exact {e:.4})"))
+                .unwrap_or_default();
+            parts.push(format!(
+                "{}{} acceptance {acc:.4}{interval}{exact}",
+                r.subject,
+                precision(r)
+            ));
+        }
+    }
+    if compared == 0 {
+        let have: Vec<String> = timed
+            .iter()
+            .map(|r| format!("{}{} {:.2} ns", r.subject, precision(r), ns(r)))
+            .collect();
+        return (
+            ClaimVerdict::Pending,
+            format!(
+                "needs an equal-area sampler and a rejection sampler timed side by side in one \
+                 precision and form; have: {}",
+                have.join(", ")
+            ),
+        );
+    }
+    let verdict = if faster == compared {
+        ClaimVerdict::Reproduced
+    } else if faster > 0 {
+        ClaimVerdict::Qualified
+    } else {
+        ClaimVerdict::Refuted
+    };
+    (
+        verdict,
+        format!(
+            "{faster} of {compared} equal-area timings beat the fastest rejection sampler; {}",
+            parts.join("; ")
+        ),
+    )
+}
