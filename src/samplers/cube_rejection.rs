@@ -17,7 +17,7 @@
 //! radians; the cut keeps that below 2^-13 rad, costs probability `2^-30`, and keeps the
 //! accepted region (a shell) rotation invariant, so the direction stays exactly uniform.
 
-use super::equal_area_cylindrical_fast::{dispatched, int53_to_f64};
+use super::dispatch::{dispatched, int53_to_f64};
 use super::rejection_blocks::{fill_in_blocks, Block};
 use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::error::HatboxError;

@@ -23,6 +23,7 @@
 //! (Rust never contracts `a * b + c`) every variant computes the same IEEE operations with
 //! the same roundings, so the results do not depend on the CPU.
 
+use super::dispatch::{dispatched, int53_to_f64};
 use crate::fastmath::{sincos_quarter_turns_f32, sincos_quarter_turns_f64};
 use crate::geometry::Vec3;
 use crate::rng::HatRng;
@@ -63,24 +64,6 @@ impl EqualAreaCylindricalFast {
 impl Default for EqualAreaCylindricalFast {
     fn default() -> Self {
         Self::new()
-    }
-}
-
-/// `n as f64` for `n < 2^53`, exact either way. `NATIVE = false` avoids the integer-to-float
-/// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on: `n` is
-/// split as `hi 2^32 + lo`, each half is placed in the significand of a float with a fixed
-/// exponent (`2^84 + hi 2^32`, `2^52 + lo`, exact), the fixed parts are subtracted (exact),
-/// and the sum `hi 2^32 + lo < 2^53` is exact too.
-#[inline(always)]
-pub(crate) fn int53_to_f64<const NATIVE: bool>(n: u64) -> f64 {
-    if NATIVE {
-        n as f64
-    } else {
-        const TWO_84: f64 = 19_342_813_113_834_066_795_298_816.0;
-        const TWO_52: f64 = 4_503_599_627_370_496.0;
-        let hi = f64::from_bits(0x4530_0000_0000_0000 | (n >> 32)) - TWO_84;
-        let lo = f64::from_bits(0x4330_0000_0000_0000 | (n & 0xffff_ffff)) - TWO_52;
-        hi + lo
     }
 }
 
@@ -169,54 +152,6 @@ fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
         *o = direction_f32((w >> 32) as u32, w as u32);
     }
 }
-
-/// The batch forms compiled for AVX-512 (packed 64-bit integer conversion, 8 f64 lanes), for
-/// AVX2, and for the baseline, chosen at run time. The AVX-512 variant needs Rust 1.89
-/// (`avx512*` target features); older compilers build the other two.
-macro_rules! dispatched {
-    ($name:ident, $vec:ty, $avx512:expr, $avx2:expr, $base:expr) => {
-        fn $name(rng: &mut HatRng, out: &mut [$vec]) {
-            #[cfg(target_arch = "x86_64")]
-            {
-                /// Runs the AVX-512 variant if the CPU has it; false if it did not run.
-                #[rustversion::since(1.89)]
-                fn try_avx512(rng: &mut HatRng, out: &mut [$vec]) -> bool {
-                    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-                    unsafe fn avx512(rng: &mut HatRng, out: &mut [$vec]) {
-                        $avx512(rng, out)
-                    }
-                    let has = std::arch::is_x86_feature_detected!("avx512f")
-                        && std::arch::is_x86_feature_detected!("avx512dq")
-                        && std::arch::is_x86_feature_detected!("avx512vl");
-                    if has {
-                        // SAFETY: the features the function is compiled for are present.
-                        unsafe { avx512(rng, out) };
-                    }
-                    has
-                }
-                #[rustversion::before(1.89)]
-                fn try_avx512(_: &mut HatRng, _: &mut [$vec]) -> bool {
-                    false
-                }
-                #[target_feature(enable = "avx2")]
-                unsafe fn avx2(rng: &mut HatRng, out: &mut [$vec]) {
-                    $avx2(rng, out)
-                }
-                if try_avx512(rng, out) {
-                    return;
-                }
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the features the function is compiled for are present.
-                    return unsafe { avx2(rng, out) };
-                }
-            }
-            $base(rng, out)
-        }
-    };
-}
-
-/// The rejection samplers' batch forms are dispatched the same way.
-pub(crate) use dispatched;
 
 dispatched!(
     fill_f64_dispatched,

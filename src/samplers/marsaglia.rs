@@ -11,7 +11,7 @@
 //! branches ([`super::rejection_blocks`]), dispatched to AVX-512, AVX2 or the baseline at run
 //! time like the fast equal-area sampler's; they equal repeated single samples bit for bit.
 
-use super::equal_area_cylindrical_fast::{dispatched, int53_to_f64};
+use super::dispatch::{dispatched, int53_to_f64};
 use super::rejection_blocks::{fill_in_blocks, Block};
 use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::error::HatboxError;

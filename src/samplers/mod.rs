@@ -13,6 +13,7 @@ mod axis;
 mod cone;
 mod cosine_hemisphere;
 mod cube_rejection;
+mod dispatch;
 mod facts;
 mod gaussian;
 mod hemisphere;

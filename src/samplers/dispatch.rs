@@ -1,0 +1,71 @@
+//! Run-time dispatch of the batch samplers to the widest vector unit the CPU has, and the
+//! exact integer-to-float conversion their vectorized bodies share. Each batch sampler
+//! writes one portable body, generic where the vector width matters, and `dispatched!`
+//! compiles it three times (AVX-512, AVX2, baseline) behind one function; the results are
+//! bit-identical across the three (tested in each sampler), so a machine's vector features
+//! change its speed, never its output.
+
+/// `n as f64` for `n < 2^53`, exact either way. `NATIVE = false` avoids the integer-to-float
+/// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on: `n` is
+/// split as `hi 2^32 + lo`, each half is placed in the significand of a float with a fixed
+/// exponent (`2^84 + hi 2^32`, `2^52 + lo`, exact), the fixed parts are subtracted (exact),
+/// and the sum `hi 2^32 + lo < 2^53` is exact too.
+#[inline(always)]
+pub(crate) fn int53_to_f64<const NATIVE: bool>(n: u64) -> f64 {
+    if NATIVE {
+        n as f64
+    } else {
+        const TWO_84: f64 = 19_342_813_113_834_066_795_298_816.0;
+        const TWO_52: f64 = 4_503_599_627_370_496.0;
+        let hi = f64::from_bits(0x4530_0000_0000_0000 | (n >> 32)) - TWO_84;
+        let lo = f64::from_bits(0x4330_0000_0000_0000 | (n & 0xffff_ffff)) - TWO_52;
+        hi + lo
+    }
+}
+
+/// `$name(rng, out)`: the batch body compiled for AVX-512 (packed 64-bit integer conversion,
+/// 8 f64 lanes), for AVX2, and for the baseline, chosen at run time by CPU feature detection. The AVX-512 variant needs Rust 1.89
+/// (`avx512*` target features); older compilers build the other two.
+macro_rules! dispatched {
+    ($name:ident, $vec:ty, $avx512:expr, $avx2:expr, $base:expr) => {
+        fn $name(rng: &mut HatRng, out: &mut [$vec]) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                /// Runs the AVX-512 variant if the CPU has it; false if it did not run.
+                #[rustversion::since(1.89)]
+                fn try_avx512(rng: &mut HatRng, out: &mut [$vec]) -> bool {
+                    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+                    unsafe fn avx512(rng: &mut HatRng, out: &mut [$vec]) {
+                        $avx512(rng, out)
+                    }
+                    let has = std::arch::is_x86_feature_detected!("avx512f")
+                        && std::arch::is_x86_feature_detected!("avx512dq")
+                        && std::arch::is_x86_feature_detected!("avx512vl");
+                    if has {
+                        // SAFETY: the features the function is compiled for are present.
+                        unsafe { avx512(rng, out) };
+                    }
+                    has
+                }
+                #[rustversion::before(1.89)]
+                fn try_avx512(_: &mut HatRng, _: &mut [$vec]) -> bool {
+                    false
+                }
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2(rng: &mut HatRng, out: &mut [$vec]) {
+                    $avx2(rng, out)
+                }
+                if try_avx512(rng, out) {
+                    return;
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the features the function is compiled for are present.
+                    return unsafe { avx2(rng, out) };
+                }
+            }
+            $base(rng, out)
+        }
+    };
+}
+
+pub(crate) use dispatched;
