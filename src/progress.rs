@@ -124,6 +124,7 @@ pub fn verdict_line(results: &Results) -> String {
         match results.verdict {
             Verdict::Pass => "pass",
             Verdict::Fail => "FAIL",
+            Verdict::Incomplete => "INCOMPLETE",
         }
     )
 }

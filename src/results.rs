@@ -77,11 +77,27 @@ pub struct ClaimResult {
     pub text: String,
 }
 
+/// The verdict of a run: `pass` when every row that counts passed, `fail` when one failed,
+/// `incomplete` whenever the run did not finish (`run.complete` is false: the results.json a
+/// run rewrites after each unit, or one an interrupted run left). An incomplete run never
+/// passes, whatever its finished rows say.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
     Pass,
     Fail,
+    Incomplete,
+}
+
+impl Verdict {
+    /// The word results.json uses: `pass`, `fail` or `incomplete`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "fail",
+            Verdict::Incomplete => "incomplete",
+        }
+    }
 }
 
 /// The whole of results.json.
@@ -101,9 +117,15 @@ pub struct Results {
 }
 
 /// How a run was made. `complete` is false in the results.json a run rewrites after each
-/// unit, until the last: an interrupted run leaves the finished units' rows and says so.
+/// unit, until the last: an interrupted run leaves the finished units' rows and says so
+/// (and its verdict is `incomplete`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
+    /// Names this run (start time in unix seconds and nanoseconds, and the process id); the
+    /// same in results.json, junit.xml and index.html, so that a reader can tell that the
+    /// three files of a report come from one run.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub run_id: String,
     pub complete: bool,
     pub units_planned: usize,
     pub units_done: usize,

@@ -67,5 +67,6 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
     Ok(match out.results.verdict {
         Verdict::Pass => Outcome::Pass,
         Verdict::Fail => Outcome::Fail,
+        Verdict::Incomplete => Outcome::Fail,
     })
 }

@@ -17,6 +17,7 @@ pub const FILE: &str = "index.html";
 const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1200px;padding:0 1em;color:#222}\
 h1{margin:0}header{padding:1em 1.5em;border-radius:6px;margin-bottom:1.5em}\
 .pass{background:#e3f4e1;border:2px solid #3a9a3a}.fail{background:#fbe3e1;border:2px solid #c0392b}\
+.incomplete{background:#fdf3d8;border:2px solid #b7791f}\
 table{border-collapse:collapse;width:100%;font-size:.9em;margin-bottom:2em}\
 th,td{border:1px solid #ccc;padding:.3em .5em;text-align:left;vertical-align:top}th{background:#f2f2f2}\
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
@@ -94,6 +95,7 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
     let (class, verdict) = match results.verdict {
         Verdict::Pass => ("pass", "PASS"),
         Verdict::Fail => ("fail", "FAIL"),
+        Verdict::Incomplete => ("incomplete", "INCOMPLETE"),
     };
     let _ = write!(
         s,
@@ -120,7 +122,7 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
         if !run.complete {
             let _ = write!(
                 s,
-                " <span class=\"warn\">Incomplete: {} of {} units ran.</span>",
+                " <span class=\"warn\">Incomplete: {} of {} units ran; this is not a verdict.</span>",
                 run.units_done, run.units_planned
             );
         }
@@ -280,9 +282,10 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
     }
     let _ = writeln!(
         s,
-        "<footer><p>hatbox {}; schema {}; machine-readable: <a href=\"results.json\">results.json</a>, <a href=\"junit.xml\">junit.xml</a>.</p></footer></body></html>",
+        "<footer><p>hatbox {}; schema {}; run <code id=\"run-id\">{}</code>; machine-readable: <a href=\"results.json\">results.json</a>, <a href=\"junit.xml\">junit.xml</a>.</p></footer></body></html>",
         escape(results.run.as_ref().map_or("", |r| r.hatbox_version.as_str())),
-        escape(&results.schema)
+        escape(&results.schema),
+        escape(results.run.as_ref().map_or("", |r| r.run_id.as_str()))
     );
     s
 }

@@ -1,11 +1,14 @@
 //! junit.xml for CI systems: one `<testcase>` per row of results, a `<failure>` with the
 //! p-value and the Holm threshold (or the figure and its bound) when the row failed,
 //! `<skipped>` with the reason when it did not run. Text is escaped for XML 1.0, and the
-//! characters XML 1.0 cannot hold at all are dropped.
+//! characters XML 1.0 cannot hold at all are dropped. The run's verdict and id are
+//! properties; an incomplete run (verdict `incomplete`) gets one more testcase,
+//! `hatbox.run/complete`, with an `<error>` saying how many units ran, so that a CI system
+//! reading the file never counts it a pass.
 
 use super::atomic::write_atomic;
 use crate::error::HatboxError;
-use crate::results::{CheckResult, Expect, Outcome, Results};
+use crate::results::{CheckResult, Expect, Outcome, Results, Verdict};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -74,15 +77,25 @@ pub fn to_string(results: &Results) -> String {
         .filter(|r| r.outcome == Outcome::Skipped)
         .count();
     let time: f64 = results.checks.iter().map(|r| r.seconds).sum();
+    let incomplete = match (results.verdict, &results.run) {
+        (Verdict::Incomplete, Some(run)) => Some(format!(
+            "the run is incomplete: {} of {} units ran",
+            run.units_done, run.units_planned
+        )),
+        (Verdict::Incomplete, None) => Some("the run is incomplete".to_string()),
+        _ => None,
+    };
+    let errors = usize::from(incomplete.is_some());
+    let tests = tests + errors;
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         s,
-        r#"<testsuites name="hatbox" tests="{tests}" failures="{failures}" errors="0" skipped="{skipped}" time="{time:.3}">"#
+        r#"<testsuites name="hatbox" tests="{tests}" failures="{failures}" errors="{errors}" skipped="{skipped}" time="{time:.3}">"#
     );
     let _ = writeln!(
         s,
-        r#"  <testsuite name="{}" tests="{tests}" failures="{failures}" errors="0" skipped="{skipped}" time="{time:.3}">"#,
+        r#"  <testsuite name="{}" tests="{tests}" failures="{failures}" errors="{errors}" skipped="{skipped}" time="{time:.3}">"#,
         escape(&results.suite)
     );
     let _ = writeln!(s, "    <properties>");
@@ -91,10 +104,26 @@ pub fn to_string(results: &Results) -> String {
         ("seed", results.seed.to_string()),
         ("alpha", results.alpha.to_string()),
         ("correction", results.correction.clone()),
+        ("verdict", results.verdict.name().to_string()),
+        (
+            "run_id",
+            results
+                .run
+                .as_ref()
+                .map_or(String::new(), |r| r.run_id.clone()),
+        ),
     ] {
         let _ = writeln!(s, r#"      <property name="{k}" value="{}"/>"#, escape(&v));
     }
     let _ = writeln!(s, "    </properties>");
+    if let Some(message) = &incomplete {
+        let _ = writeln!(
+            s,
+            r#"    <testcase name="hatbox.run/complete" classname="hatbox.{}.run" time="0.000"><error message="{}" type="incomplete"/></testcase>"#,
+            escape(&results.suite),
+            escape(message)
+        );
+    }
     for r in &results.checks {
         let check = r.id.split('/').next().unwrap_or("");
         let _ = write!(

@@ -1,5 +1,6 @@
-//! Reports of a run, written atomically into one directory: results.json, junit.xml,
-//! index.html and the PNG plots it shows.
+//! Reports of a run: results.json, junit.xml, index.html and the PNG plots it shows, each
+//! file written atomically, and the directory replaced as a whole when the run finishes
+//! ([`swap`]): the report directory always holds one run's report, or none.
 
 pub mod atomic;
 pub mod html;
@@ -7,6 +8,7 @@ pub mod json;
 pub mod junit;
 pub mod plots;
 pub mod summary;
+pub mod swap;
 
 use crate::error::HatboxError;
 use crate::results::Results;
@@ -69,18 +71,31 @@ pub fn default_out_dir(suite: &crate::suite::Suite) -> std::path::PathBuf {
     Path::new("reports").join(&suite.name)
 }
 
-/// Runs `plan` and writes its report into `dir`: results.json is rewritten after every unit
-/// (so an interrupted run keeps what finished, marked incomplete), the rest at the end.
+/// Runs `plan` and writes its report into `dir`, by the protocol of [`swap`]: everything goes
+/// to a sibling staging directory `.NAME.staging-PID` (results.json rewritten after every
+/// unit, marked incomplete, then the PNGs, junit.xml, index.html and the final results.json),
+/// which replaces `dir` only when the run has finished. An interrupted run leaves `dir` as it
+/// was; its error names the staging results.json that keeps the finished units.
 pub fn execute(
     plan: &crate::suite::Plan,
     kinds: &[&dyn crate::suite::CheckKind],
     dir: &Path,
     progress: &dyn crate::progress::ProgressSink,
 ) -> Result<crate::suite::RunOutput, HatboxError> {
-    prepare_dir(dir)?;
-    let out = crate::suite::run_plan(plan, kinds, progress, &mut |results, _| {
-        json::write(dir, results)
-    })?;
-    write_all(dir, &out.results, &out.artifacts)?;
-    Ok(out)
+    let staged = swap::Staged::prepare(dir)?;
+    let staging = staged.staging().to_path_buf();
+    let run = (|| {
+        let out = crate::suite::run_plan(plan, kinds, progress, &mut |results, _| {
+            json::write(&staging, results)
+        })?;
+        write_all(&staging, &out.results, &out.artifacts)?;
+        Ok(out)
+    })();
+    match run {
+        Ok(out) => {
+            staged.commit()?;
+            Ok(out)
+        }
+        Err(e) => Err(staged.abandon(e)),
+    }
 }

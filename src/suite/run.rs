@@ -13,7 +13,7 @@ use super::plan::{Plan, PlannedUnit};
 use super::{claims, gate};
 use crate::error::HatboxError;
 use crate::progress::ProgressSink;
-use crate::results::{CheckResult, Results, RunInfo, SCHEMA};
+use crate::results::{CheckResult, Results, RunInfo, Verdict, SCHEMA};
 use crate::rng::HatRng;
 use std::any::Any;
 use std::collections::{BTreeMap, HashSet};
@@ -182,12 +182,13 @@ pub fn run_plan(
         .map_err(|e| HatboxError::Invalid(format!("cannot start {} threads: {e}", plan.threads)))?;
     let cache = Arc::new(Cache::default());
     let started = Instant::now();
+    let run_id = new_run_id();
     let total = plan.units.len();
     let mut rows: Vec<CheckResult> = Vec::new();
     let mut artifacts: Vec<UnitArtifact> = Vec::new();
     let mut ids: HashSet<String> = HashSet::new();
     let mut files: HashSet<String> = HashSet::new();
-    let mut results = assemble(plan, &mut rows, 0, started);
+    let mut results = assemble(plan, &mut rows, 0, started, &run_id);
     if total == 0 {
         checkpoint(&results, &artifacts)?;
     }
@@ -251,7 +252,7 @@ pub fn run_plan(
         }
         let first = rows.len();
         rows.extend(unit_rows);
-        results = assemble(plan, &mut rows, index + 1, started);
+        results = assemble(plan, &mut rows, index + 1, started, &run_id);
         checkpoint(&results, &artifacts)?;
         progress.unit_finished(index, total, unit, &results.checks[first..], seconds);
     }
@@ -259,20 +260,46 @@ pub fn run_plan(
     Ok(RunOutput { results, artifacts })
 }
 
-/// Gates the rows so far and wraps them as results.json.
-fn assemble(plan: &Plan, rows: &mut [CheckResult], done: usize, started: Instant) -> Results {
+/// `<unix seconds>.<nanoseconds>-<process id>`: names one run (see [`RunInfo::run_id`]).
+fn new_run_id() -> String {
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
+    format!(
+        "{}.{:09}-{}",
+        t.as_secs(),
+        t.subsec_nanos(),
+        std::process::id()
+    )
+}
+
+/// Gates the rows so far and wraps them as results.json. Until the last unit is done the
+/// verdict is [`Verdict::Incomplete`], never the gate's pass or fail of the rows so far.
+fn assemble(
+    plan: &Plan,
+    rows: &mut [CheckResult],
+    done: usize,
+    started: Instant,
+    run_id: &str,
+) -> Results {
     gate::apply(rows, plan.suite.alpha);
+    let complete = done == plan.units.len();
     Results {
         schema: SCHEMA.to_string(),
         suite: plan.suite.name.clone(),
         seed: plan.seed,
-        verdict: gate::verdict(rows),
+        verdict: if complete {
+            gate::verdict(rows)
+        } else {
+            Verdict::Incomplete
+        },
         alpha: plan.suite.alpha,
         correction: "holm".into(),
         checks: rows.to_vec(),
         claims: claims::decide(&plan.suite.claims, rows),
         run: Some(RunInfo {
-            complete: done == plan.units.len(),
+            run_id: run_id.to_string(),
+            complete,
             units_planned: plan.units.len(),
             units_done: done,
             threads: plan.threads,
