@@ -77,7 +77,10 @@ pub fn load(path: &Path, param: Option<Parametrization>) -> Result<EnvMap, Hatbo
         .map_err(|e| HatboxError::input(path, "size", e.to_string()))
 }
 
-/// Writes a map by extension: `.hdr` or `.exr` as f32 RGB, `.png` as a tone-mapped preview.
+/// Writes a map by extension: `.hdr` or `.exr` as f32 RGB, `.png` as a tone-mapped preview,
+/// atomically ([`crate::report::atomic::write_atomic_with`]): the encoder streams into a
+/// temporary file beside `path` that replaces it only once written and synced, so a full disk
+/// or any other write error is returned naming `path` and leaves no partial file.
 pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
     let ext = path
         .extension()
@@ -100,9 +103,16 @@ pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
             let img = image::Rgb32FImage::from_raw(w as u32, h as u32, raw).ok_or_else(|| {
                 HatboxError::Invalid(format!("{}: image buffer size", path.display()))
             })?;
-            image::DynamicImage::ImageRgb32F(img)
-                .save(path)
-                .map_err(|e| HatboxError::input(path, "encoding", e.to_string()))
+            let format = if ext.as_deref() == Some("hdr") {
+                image::ImageFormat::Hdr
+            } else {
+                image::ImageFormat::OpenExr
+            };
+            let img = image::DynamicImage::ImageRgb32F(img);
+            crate::report::atomic::write_atomic_with(path, |mut w| {
+                img.write_to(&mut w, format)
+                    .map_err(|e| encode_error(path, e))
+            })
         }
         Some("png") => write_png_preview(map, path, None),
         _ => Err(HatboxError::input(
@@ -153,7 +163,7 @@ pub fn tone_map(map: &EnvMap, exposure: Option<f64>) -> Vec<u8> {
     out
 }
 
-/// Writes a tone-mapped 8-bit PNG preview (see [`tone_map`]).
+/// Writes a tone-mapped 8-bit PNG preview (see [`tone_map`]), atomically as [`save`] does.
 pub fn write_png_preview(
     map: &EnvMap,
     path: &Path,
@@ -162,8 +172,22 @@ pub fn write_png_preview(
     let px = tone_map(map, exposure);
     let img = image::RgbImage::from_raw(map.width() as u32, map.height() as u32, px)
         .ok_or_else(|| HatboxError::Invalid(format!("{}: image buffer size", path.display())))?;
-    img.save_with_format(path, image::ImageFormat::Png)
-        .map_err(|e| HatboxError::input(path, "encoding", e.to_string()))
+    crate::report::atomic::write_atomic_with(path, |mut w| {
+        img.write_to(&mut w, image::ImageFormat::Png)
+            .map_err(|e| encode_error(path, e))
+    })
+}
+
+/// An encoder's error: the OS error of a failed write as it is, naming the file; anything
+/// else as an encoding error.
+fn encode_error(path: &Path, e: image::ImageError) -> HatboxError {
+    match e {
+        image::ImageError::IoError(error) => HatboxError::Io {
+            file: path.to_path_buf(),
+            error,
+        },
+        e => HatboxError::input(path, "encoding", e.to_string()),
+    }
 }
 
 /// Rec. 709 luminance of linear RGB.
