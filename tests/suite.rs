@@ -162,7 +162,10 @@ fn check_schema(v: &serde_json::Value) {
     assert_eq!(v["schema"], "hatbox.results/1");
     assert!(v["suite"].is_string());
     assert!(v["seed"].is_u64());
-    assert!(matches!(v["verdict"].as_str(), Some("pass" | "fail")));
+    assert!(matches!(
+        v["verdict"].as_str(),
+        Some("pass" | "fail" | "incomplete")
+    ));
     assert!(v["alpha"].is_f64());
     assert_eq!(v["correction"], "holm");
     for c in v["checks"].as_array().unwrap() {
@@ -412,9 +415,13 @@ fn an_interrupted_run_keeps_the_finished_units() {
     let e =
         hatbox::report::execute(&plan, &kinds, &out_dir, &hatbox::progress::Silent).unwrap_err();
     assert!(e.to_string().contains("area/lat-long/f64"), "{e}");
+    // The partial results stay in the staging directory; no report took out_dir's place.
+    assert!(!out_dir.exists());
+    let staging = dir.join(format!(".out.staging-{}", std::process::id()));
     let back: Results =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("results.json")).unwrap())
+        serde_json::from_str(&std::fs::read_to_string(staging.join("results.json")).unwrap())
             .unwrap();
+    assert_eq!(back.verdict, Verdict::Incomplete);
     let run = back.run.unwrap();
     assert!(!run.complete);
     assert_eq!(run.units_done, 1);
@@ -423,7 +430,7 @@ fn an_interrupted_run_keeps_the_finished_units() {
         .checks
         .iter()
         .all(|r| r.id.starts_with("area/equal-area-cylindrical/")));
-    let names: Vec<String> = std::fs::read_dir(&out_dir)
+    let names: Vec<String> = std::fs::read_dir(&staging)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
