@@ -109,9 +109,8 @@ pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
                 image::ImageFormat::OpenExr
             };
             let img = image::DynamicImage::ImageRgb32F(img);
-            crate::report::atomic::write_atomic_with(path, |mut w| {
-                img.write_to(&mut w, format)
-                    .map_err(|e| encode_error(path, e))
+            crate::report::atomic::write_atomic_with(path, |w| {
+                img.write_to(w, format).map_err(|e| encode_error(path, e))
             })
         }
         Some("png") => write_png_preview(map, path, None),
@@ -172,8 +171,8 @@ pub fn write_png_preview(
     let px = tone_map(map, exposure);
     let img = image::RgbImage::from_raw(map.width() as u32, map.height() as u32, px)
         .ok_or_else(|| HatboxError::Invalid(format!("{}: image buffer size", path.display())))?;
-    crate::report::atomic::write_atomic_with(path, |mut w| {
-        img.write_to(&mut w, image::ImageFormat::Png)
+    crate::report::atomic::write_atomic_with(path, |w| {
+        img.write_to(w, image::ImageFormat::Png)
             .map_err(|e| encode_error(path, e))
     })
 }

@@ -27,10 +27,31 @@ fn io(file: &Path) -> impl FnOnce(std::io::Error) -> HatboxError + '_ {
     }
 }
 
-/// What an encoder writes into: [`Write`] and [`Seek`] (image encoders such as OpenEXR's
-/// seek back to fill in offset tables).
-pub trait WriteSeek: Write + Seek {}
+/// [`Write`] and [`Seek`] together, to be used as one trait object.
+trait WriteSeek: Write + Seek {}
 impl<T: Write + Seek> WriteSeek for T {}
+
+/// What an encoder writes into: [`Write`] and [`Seek`] (image encoders such as OpenEXR's
+/// seek back to fill in offset tables); the temporary file, or a buffer in memory.
+pub struct Sink<'a>(&'a mut dyn WriteSeek);
+
+impl Write for Sink<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0.write(buf)
+    }
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        self.0.write_all(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.0.flush()
+    }
+}
+
+impl Seek for Sink<'_> {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.0.seek(pos)
+    }
+}
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HatboxError> {
@@ -43,7 +64,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HatboxError> {
 /// that `encode` sees should be returned as they are ([`HatboxError::Io`] naming `path`).
 pub fn write_atomic_with(
     path: &Path,
-    encode: impl FnOnce(&mut dyn WriteSeek) -> Result<(), HatboxError>,
+    encode: impl FnOnce(&mut Sink<'_>) -> Result<(), HatboxError>,
 ) -> Result<(), HatboxError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let mut target = path.to_path_buf();
@@ -78,7 +99,7 @@ pub fn write_atomic_with(
     let file = File::create(&tmp).map_err(io(path))?;
     let result = (|| {
         let mut w = BufWriter::new(file);
-        encode(&mut w)?;
+        encode(&mut Sink(&mut w))?;
         let f = w.into_inner().map_err(|e| HatboxError::Io {
             file: path.to_path_buf(),
             error: e.into_error(),
@@ -99,10 +120,10 @@ pub fn write_atomic_with(
 /// A device or FIFO: encoded in memory (it may not seek), then written and flushed.
 fn write_in_place(
     path: &Path,
-    encode: impl FnOnce(&mut dyn WriteSeek) -> Result<(), HatboxError>,
+    encode: impl FnOnce(&mut Sink<'_>) -> Result<(), HatboxError>,
 ) -> Result<(), HatboxError> {
     let mut buf = Cursor::new(Vec::new());
-    encode(&mut buf)?;
+    encode(&mut Sink(&mut buf))?;
     let mut f = fs::OpenOptions::new()
         .write(true)
         .open(path)
