@@ -82,6 +82,15 @@ fn names(dir: &Path) -> Vec<String> {
     v
 }
 
+/// The run id results.json states for `results` (through JSON, so that this file also
+/// builds against a hatbox without run ids, where the tests fail instead).
+fn run_id_of(results: &hatbox::results::Results) -> String {
+    serde_json::to_value(results).unwrap()["run"]["run_id"]
+        .as_str()
+        .unwrap_or("")
+        .to_string()
+}
+
 fn between<'a>(s: &'a str, start: &str, end: &str) -> Option<&'a str> {
     let i = s.find(start)? + start.len();
     let j = s[i..].find(end)?;
@@ -173,7 +182,7 @@ fn an_interrupted_rerun_leaves_the_complete_report_untouched() {
     assert!(e.contains("area/lat-long/f64"), "{e}");
     assert_eq!(snapshot(&dir), before, "the complete report was changed");
     assert_eq!(identity(&dir).0, 1);
-    assert_eq!(identity(&dir).1, first.results.run.as_ref().unwrap().run_id);
+    assert_eq!(identity(&dir).1, run_id_of(&first.results));
 
     // The partial results are kept where the error says, marked incomplete.
     let staging = root.join(format!(".out.staging-{}", std::process::id()));
@@ -297,7 +306,7 @@ fn a_rerun_replaces_every_file_together() {
     let (seed, id) = identity(&dir);
     assert_eq!(seed, 2);
     assert_ne!(id, first_id);
-    assert_eq!(id, second.results.run.as_ref().unwrap().run_id);
+    assert_eq!(id, run_id_of(&second.results));
     assert!(
         !names(&dir).iter().any(|n| n.starts_with("area-")),
         "plots of the earlier run are left: {:?}",
