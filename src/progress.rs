@@ -125,6 +125,7 @@ pub fn verdict_line(results: &Results) -> String {
             Verdict::Pass => "pass",
             Verdict::Fail => "FAIL",
             Verdict::Inconclusive => "INCONCLUSIVE",
+            Verdict::Incomplete => "INCOMPLETE",
         }
     )
 }

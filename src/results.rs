@@ -62,7 +62,7 @@ pub enum ClaimVerdict {
     Refuted,
     /// True with a caveat the report states.
     Qualified,
-    /// The capability that decides it has not landed.
+    /// The evidence that decides it is missing (not run, or not in this build).
     Pending,
 }
 
@@ -77,6 +77,10 @@ pub struct ClaimResult {
     pub text: String,
 }
 
+/// The verdict of a run: `pass` when every row that counts passed, `fail` when one failed,
+/// `incomplete` whenever the run did not finish (`run.complete` is false: the results.json a
+/// run rewrites after each unit, or one an interrupted run left). An incomplete run never
+/// passes, whatever its finished rows say.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
@@ -88,6 +92,21 @@ pub enum Verdict {
     /// sampler was skipped (too few samples, say), a known defect's family had no test that
     /// ran, or nothing was tested at all. Never a pass (exit code 1).
     Inconclusive,
+    /// The run did not finish (killed, or stopped by an error): the rows of the units that
+    /// finished, never a pass (exit code 1 where a verdict is printed at all).
+    Incomplete,
+}
+
+impl Verdict {
+    /// The word results.json uses: `pass`, `fail`, `inconclusive` or `incomplete`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "fail",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::Incomplete => "incomplete",
+        }
+    }
 }
 
 /// The whole of results.json.
@@ -107,9 +126,15 @@ pub struct Results {
 }
 
 /// How a run was made. `complete` is false in the results.json a run rewrites after each
-/// unit, until the last: an interrupted run leaves the finished units' rows and says so.
+/// unit, until the last: an interrupted run leaves the finished units' rows and says so
+/// (and its verdict is `incomplete`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
+    /// Names this run (start time in unix seconds and nanoseconds, and the process id); the
+    /// same in results.json, junit.xml and index.html, so that a reader can tell that the
+    /// three files of a report come from one run.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub run_id: String,
     pub complete: bool,
     pub units_planned: usize,
     pub units_done: usize,
