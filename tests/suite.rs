@@ -381,7 +381,8 @@ fn only_scale_and_missing_kinds() {
     .to_string();
     assert!(e.contains("did you mean 'area'"), "{e}");
 
-    // Without the precision kind its units are skipped and gate nothing.
+    // Without the precision kind its units are skipped: the evidence asked for is missing,
+    // so the run is inconclusive, never a pass.
     let only_jacobian: [&dyn CheckKind; 1] = [&FakeJacobian];
     let out = hatbox::suite::run_plan(
         &plan,
@@ -400,8 +401,8 @@ fn only_scale_and_missing_kinds() {
     assert!(skipped[0].metrics["skip_reason"]
         .as_str()
         .unwrap()
-        .contains("has not landed"));
-    assert_eq!(out.results.verdict, Verdict::Pass);
+        .contains("is not in this build"));
+    assert_eq!(out.results.verdict, Verdict::Inconclusive);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
