@@ -3,10 +3,18 @@
 //!
 //! Layers, in the order data flows: [`maps`] and [`samplers`] make directions; [`targets`] say
 //! what they should be; [`stats`] turns directions into test statistics; [`checks`] run a kind
-//! of check and return results; the CLI formats them.
+//! of check and return typed results; [`api`] is the checking interface for a renderer's own
+//! tests. With the default `cli` feature: [`envmap`] (environment maps, their files and
+//! importance sampling), [`suite`] (suite files, planning, the runner, the claims), [`report`]
+//! (results.json, junit.xml, index.html and plots) and [`progress`] (the only layer that
+//! prints, to stderr). Data flows one way: suite -> plan -> checks -> results -> report.
+//!
+//! `default-features = false` builds the layers up to `api` only: no clap, plotters, image,
+//! indicatif or toml (README, *Using it from another program or language*).
 
 pub mod api;
 pub mod checks;
+#[cfg(feature = "cli")]
 pub mod envmap;
 pub mod error;
 pub mod fastmath;
@@ -21,6 +29,9 @@ pub mod stats;
 pub mod targets;
 
 pub use error::HatboxError;
+#[cfg(feature = "cli")]
 pub mod progress;
+#[cfg(feature = "cli")]
 pub mod report;
+#[cfg(feature = "cli")]
 pub mod suite;
