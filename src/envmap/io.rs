@@ -11,6 +11,15 @@ use super::parametrization::Parametrization;
 use crate::error::HatboxError;
 use std::path::Path;
 
+/// The most texels a loaded map may have: 2^26, 8192 x 8192 (an 8192 x 4096 lat-long map
+/// is the largest the project tests). Checked from the file's header before decoding, so a
+/// small file that claims huge dimensions is refused without allocating for them.
+pub const MAX_ENVMAP_PIXELS: u64 = 1 << 26;
+
+/// The most bytes the decoder may allocate for one image (3 GiB, `image::Limits::max_alloc`):
+/// a map of [`MAX_ENVMAP_PIXELS`] as RGBA f32 needs 1 GiB.
+pub const MAX_ENVMAP_ALLOC: u64 = 3 << 30;
+
 /// The image row holding texel row j.
 fn file_row(param: Parametrization, h: usize, j: usize) -> usize {
     match param {
@@ -45,11 +54,38 @@ pub fn load(path: &Path, param: Option<Parametrization>) -> Result<EnvMap, Hatbo
             error,
         })?;
     let mut limits = image::Limits::default();
-    limits.max_alloc = Some(3 << 30);
-    reader.limits(limits);
-    let img = reader
-        .decode()
-        .map_err(|e| HatboxError::input(path, "decoding", e.to_string()))?;
+    limits.max_alloc = Some(MAX_ENVMAP_ALLOC);
+    reader.limits(limits.clone());
+    // The header alone gives the dimensions; refuse a map too large before any texel
+    // buffer is allocated (a few KB of EXR can claim a display window of billions).
+    let mut decoder = reader
+        .into_decoder()
+        .map_err(|e| HatboxError::input(path, "header", e.to_string()))?;
+    let (w, h) = image::ImageDecoder::dimensions(&decoder);
+    let pixels = w as u64 * h as u64;
+    if pixels > MAX_ENVMAP_PIXELS {
+        return Err(HatboxError::input(
+            path,
+            "header",
+            format!(
+                "the image is {w}x{h} ({pixels} texels), more than the {MAX_ENVMAP_PIXELS} \
+                 (8192x8192) this tool loads; resample it smaller first"
+            ),
+        ));
+    }
+    if pixels == 0 {
+        return Err(HatboxError::input(
+            path,
+            "header",
+            format!("the image is {w}x{h}: it has no texels"),
+        ));
+    }
+    let decoding = |e: image::ImageError| HatboxError::input(path, "decoding", e.to_string());
+    limits
+        .reserve(image::ImageDecoder::total_bytes(&decoder))
+        .map_err(decoding)?;
+    image::ImageDecoder::set_limits(&mut decoder, limits).map_err(decoding)?;
+    let img = image::DynamicImage::from_decoder(decoder).map_err(decoding)?;
     let rgb = img.into_rgb32f();
     let (w, h) = (rgb.width() as usize, rgb.height() as usize);
     let param = match param.or_else(|| guess_parametrization(w, h)) {

@@ -54,13 +54,29 @@ impl VectorStats {
     ) -> Option<Vec3<f64>> {
         self.n += 1;
         let n2 = dot(omega, omega);
-        if !n2.is_finite() || n2 == 0.0 {
-            self.non_finite += 1;
-            self.first_non_finite.get_or_insert(index);
-            return None;
-        }
-        let len = n2.sqrt();
-        let err = (len - 1.0).abs();
+        let (unit, err) = if n2.is_finite() && n2 > 1e-200 {
+            let len = n2.sqrt();
+            (
+                [omega[0] / len, omega[1] / len, omega[2] / len],
+                (len - 1.0).abs(),
+            )
+        } else {
+            // Finite but so long or so short that |omega|^2 overflows or underflows:
+            // scaled by the largest component, so that a norm of 1e300 is a non-unit
+            // vector with its real error, not "non-finite".
+            let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
+            if !(omega.iter().all(|x| x.is_finite()) && m > 0.0) {
+                self.non_finite += 1;
+                self.first_non_finite.get_or_insert(index);
+                return None;
+            }
+            let s = [omega[0] / m, omega[1] / m, omega[2] / m];
+            let r = dot(s, s).sqrt();
+            // m r can exceed f64::MAX (|omega| up to sqrt(3) f64::MAX); then f64::MAX
+            // stands for the error, which is at least that.
+            let err = (m * r - 1.0).abs().min(f64::MAX);
+            ([s[0] / r, s[1] / r, s[2] / r], err)
+        };
         if err > self.max_norm_error {
             self.max_norm_error = err;
         }
@@ -68,7 +84,6 @@ impl VectorStats {
             self.non_unit += 1;
             self.first_non_unit.get_or_insert(index);
         }
-        let unit = [omega[0] / len, omega[1] / len, omega[2] / len];
         let hm = target.support_versine();
         if !target.in_support(unit, hm * norm_tol + norm_tol) {
             self.out_of_support += 1;
@@ -146,5 +161,25 @@ mod tests {
         assert!((ab.max_norm_error - 0.1).abs() < 1e-12);
         assert!(!ab.passed());
         assert_eq!(ab.failures().len(), 3);
+    }
+
+    #[test]
+    fn huge_and_tiny_finite_vectors_are_non_unit_with_their_real_error() {
+        let t = Target::UniformSphere;
+        let mut a = VectorStats::default();
+        let u = a.record(0, [1e300, 0.0, 0.0], 1e-10, &t).unwrap();
+        assert_eq!(u, [1.0, 0.0, 0.0]);
+        assert_eq!((a.non_finite, a.non_unit), (0, 1));
+        assert!((a.max_norm_error / 1e300 - 1.0).abs() < 1e-12, "{a:?}");
+        let u = a.record(1, [1e-300, 1e-300, 0.0], 1e-10, &t).unwrap();
+        assert!((u[0] - 0.5f64.sqrt()).abs() < 1e-15);
+        assert_eq!((a.non_finite, a.non_unit), (0, 2));
+        a.record(2, [f64::MAX, f64::MAX, f64::MAX], 1e-10, &t).unwrap();
+        assert_eq!(a.max_norm_error, f64::MAX);
+        assert!(a.record(3, [f64::INFINITY, 0.0, 0.0], 1e-10, &t).is_none());
+        assert!(a.record(4, [0.0, 0.0, 0.0], 1e-10, &t).is_none());
+        assert!(a.record(5, [1e300, f64::NAN, 0.0], 1e-10, &t).is_none());
+        assert_eq!((a.non_finite, a.first_non_finite), (3, Some(3)));
+        assert_eq!(a.non_unit, 3);
     }
 }
