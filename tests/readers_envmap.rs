@@ -16,7 +16,11 @@ fn temp(name: &str, bytes: &[u8]) -> PathBuf {
 fn refused_quickly(p: &PathBuf, want: &[&str]) {
     let t = Instant::now();
     let e = load(p, None).unwrap_err().to_string();
-    assert!(t.elapsed() < Duration::from_secs(5), "took {:?}", t.elapsed());
+    assert!(
+        t.elapsed() < Duration::from_secs(5),
+        "took {:?}",
+        t.elapsed()
+    );
     for w in want {
         assert!(e.contains(w), "{w:?} not in: {e}");
     }
@@ -64,9 +68,15 @@ fn exr_display_window_claiming_huge_dimensions_is_refused() {
 
 #[test]
 fn truncated_and_garbage_maps_are_errors() {
-    let p = temp("cut.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x02\x02");
+    let p = temp(
+        "cut.hdr",
+        b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x02\x02",
+    );
     assert!(load(&p, None).is_err());
-    let p = temp("zero.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 0\n");
+    let p = temp(
+        "zero.hdr",
+        b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 0\n",
+    );
     assert!(load(&p, None).is_err());
     let p = temp("junk.exr", b"v/1\x01junk");
     assert!(load(&p, None).is_err());

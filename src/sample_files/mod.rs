@@ -154,7 +154,10 @@ pub fn open_samples(
 
 /// Reads as many bytes as are available up to `buf.len()`; returns the count (short only at
 /// the end of the stream).
-pub(crate) fn read_full(source: &mut (impl Read + ?Sized), buf: &mut [u8]) -> std::io::Result<usize> {
+pub(crate) fn read_full(
+    source: &mut (impl Read + ?Sized),
+    buf: &mut [u8],
+) -> std::io::Result<usize> {
     let mut got = 0;
     while got < buf.len() {
         match source.read(&mut buf[got..]) {

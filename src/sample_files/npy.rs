@@ -394,10 +394,7 @@ impl NpyHeader {
         let shape = dims.ok_or_else(|| {
             p.err(
                 at,
-                format!(
-                    "'shape' is {}, expected a tuple of integers",
-                    sh.describe()
-                ),
+                format!("'shape' is {}, expected a tuple of integers", sh.describe()),
             )
         })?;
         Ok(NpyHeader {
@@ -463,7 +460,9 @@ fn read_header(
     if got < len_bytes {
         return Err(err(
             format!("byte {}", 8 + got),
-            format!("the file ends in the header length field (expected {len_bytes} bytes at byte 8)"),
+            format!(
+                "the file ends in the header length field (expected {len_bytes} bytes at byte 8)"
+            ),
         ));
     }
     let header_len = u32::from_le_bytes(lb) as usize;
@@ -709,7 +708,10 @@ mod tests {
         // A key inside a string value no longer fools the reader; the unknown key is refused.
         let h = "{'note': \"'shape': (1000, 3)\", 'descr': '<f8', 'fortran_order': False, 'shape': (10, 3)}";
         let e = err_of("note.npy", &npy_with_header(h, &le8(&rows)));
-        assert!(e.contains("unknown key 'note'") && e.contains("byte 11"), "{e}");
+        assert!(
+            e.contains("unknown key 'note'") && e.contains("byte 11"),
+            "{e}"
+        );
         // Double-quoted keys and values are valid Python.
         let h = "{\"descr\": \"<f8\", \"fortran_order\": False, \"shape\": (10, 3), }";
         let p = temp("dq.npy", &npy_with_header(h, &le8(&rows)));
@@ -790,7 +792,10 @@ mod tests {
         v.extend(60000u32.to_le_bytes());
         v.extend(b"{'descr': '<f8'");
         let e = err_of("hdrcut.npy", &v);
-        assert!(e.contains("byte 27") && e.contains("ends in the header"), "{e}");
+        assert!(
+            e.contains("byte 27") && e.contains("ends in the header"),
+            "{e}"
+        );
         for (descr, fortran, want) in [
             ("<f8", true, "more than 2^64"),
             ("<f4", true, "holds only 24 bytes"),
@@ -852,7 +857,12 @@ mod tests {
         let rows: Vec<[f64; 3]> = (0..5000)
             .map(|i| [i as f64, -(i as f64), 0.5 * i as f64])
             .collect();
-        let bytes = npy("<f8", true, &format!("({}, 3)", rows.len()), &fortran8(&rows));
+        let bytes = npy(
+            "<f8",
+            true,
+            &format!("({}, 3)", rows.len()),
+            &fortran8(&rows),
+        );
         assert_eq!(read_fifo("f.npy", bytes).unwrap(), rows);
         // C order through a FIFO, and the trailing-byte check on a stream.
         let bytes = npy("<f8", false, "(5000, 3)", &le8(&rows));

@@ -71,7 +71,13 @@ pub(crate) struct RawReader<R> {
 }
 
 impl<R: Read> RawReader<R> {
-    pub(crate) fn new(source: R, file: PathBuf, width: usize, big_endian: bool, offset: u64) -> Self {
+    pub(crate) fn new(
+        source: R,
+        file: PathBuf,
+        width: usize,
+        big_endian: bool,
+        offset: u64,
+    ) -> Self {
         RawReader {
             source,
             file,
@@ -182,8 +188,11 @@ fn read_exact_at(file: &File, buf: &mut [u8], offset: u64) -> std::io::Result<()
     {
         let mut got = 0;
         while got < buf.len() {
-            match std::os::windows::fs::FileExt::seek_read(file, &mut buf[got..], offset + got as u64)
-            {
+            match std::os::windows::fs::FileExt::seek_read(
+                file,
+                &mut buf[got..],
+                offset + got as u64,
+            ) {
                 Ok(0) => return Err(std::io::ErrorKind::UnexpectedEof.into()),
                 Ok(k) => got += k,
                 Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}

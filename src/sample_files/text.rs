@@ -290,7 +290,10 @@ mod tests {
         let p = temp("nan.txt", b"0 0 x1\n");
         assert!(read_all(&p, SampleFormat::Text).is_err());
         let p = temp("bom.txt", b"\xef\xbb\xbf0 0 1\n");
-        assert_eq!(read_all(&p, SampleFormat::Text).unwrap(), vec![[0.0, 0.0, 1.0]]);
+        assert_eq!(
+            read_all(&p, SampleFormat::Text).unwrap(),
+            vec![[0.0, 0.0, 1.0]]
+        );
         let p = temp("latin1.txt", b"0 0 1\n0 0 \xe91\n");
         let e = read_all(&p, SampleFormat::Text).unwrap_err().to_string();
         assert!(e.contains("line 2 (byte 10)") && e.contains("UTF-8"), "{e}");
@@ -301,7 +304,10 @@ mod tests {
         // No newline at all: refused at line 1, not buffered whole.
         let p = temp("long.txt", &vec![b'1'; 100_000]);
         let e = read_all(&p, SampleFormat::Text).unwrap_err().to_string();
-        assert!(e.contains("line 1 (byte 0)") && e.contains("4096 bytes"), "{e}");
+        assert!(
+            e.contains("line 1 (byte 0)") && e.contains("4096 bytes"),
+            "{e}"
+        );
         let mut bytes = b"0 0 1\n# ok\n".to_vec();
         bytes.extend(vec![b' '; MAX_TEXT_LINE + 1]);
         bytes.push(b'\n');

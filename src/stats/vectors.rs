@@ -174,7 +174,8 @@ mod tests {
         let u = a.record(1, [1e-300, 1e-300, 0.0], 1e-10, &t).unwrap();
         assert!((u[0] - 0.5f64.sqrt()).abs() < 1e-15);
         assert_eq!((a.non_finite, a.non_unit), (0, 2));
-        a.record(2, [f64::MAX, f64::MAX, f64::MAX], 1e-10, &t).unwrap();
+        a.record(2, [f64::MAX, f64::MAX, f64::MAX], 1e-10, &t)
+            .unwrap();
         assert_eq!(a.max_norm_error, f64::MAX);
         assert!(a.record(3, [f64::INFINITY, 0.0, 0.0], 1e-10, &t).is_none());
         assert!(a.record(4, [0.0, 0.0, 0.0], 1e-10, &t).is_none());
