@@ -2,7 +2,7 @@
 //! any texel buffer is allocated.
 
 use hatbox::envmap::io::{load, MAX_ENVMAP_PIXELS};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn temp(name: &str, bytes: &[u8]) -> PathBuf {
@@ -13,7 +13,7 @@ fn temp(name: &str, bytes: &[u8]) -> PathBuf {
     p
 }
 
-fn refused_quickly(p: &PathBuf, want: &[&str]) {
+fn refused_quickly(p: &Path, want: &[&str]) {
     let t = Instant::now();
     let e = load(p, None).unwrap_err().to_string();
     assert!(
@@ -29,7 +29,7 @@ fn refused_quickly(p: &PathBuf, want: &[&str]) {
 
 #[test]
 fn the_largest_test_map_is_within_the_limit() {
-    assert!(MAX_ENVMAP_PIXELS >= 8192 * 4096);
+    const { assert!(MAX_ENVMAP_PIXELS >= 8192 * 4096) };
 }
 
 #[test]
