@@ -64,14 +64,20 @@ struct Parser<'a> {
     /// File offset of `s[0]`.
     base: u64,
     file: &'a Path,
+    /// The key whose value is being parsed, for messages.
+    key: Option<String>,
 }
 
 impl Parser<'_> {
     fn err(&self, at: usize, msg: impl Into<String>) -> HatboxError {
+        let within = match &self.key {
+            Some(k) => format!(" (the value of '{k}')"),
+            None => String::new(),
+        };
         HatboxError::input(
             self.file,
             format!("byte {}", self.base + at as u64),
-            format!("in the .npy header: {}", msg.into()),
+            format!("in the .npy header{within}: {}", msg.into()),
         )
     }
 
@@ -279,7 +285,9 @@ impl Parser<'_> {
             let key = self.string()?;
             self.ws();
             self.expect(b':', "':' after a key")?;
+            self.key = Some(key.clone());
             let v = self.value(1)?;
+            self.key = None;
             entries.push((at, key, v));
             self.ws();
             match self.peek() {
@@ -317,6 +325,7 @@ impl NpyHeader {
             pos: 0,
             base,
             file,
+            key: None,
         };
         let entries = p.dict()?;
         let mut descr = None;
@@ -443,6 +452,15 @@ fn read_header(
         return Err(err(
             "byte 0".into(),
             "not a .npy file (expected the magic string \\x93NUMPY and a version)".into(),
+        ));
+    }
+    if magic[7] != 0 {
+        return Err(err(
+            "byte 6".into(),
+            format!(
+                "unsupported .npy version {}.{} (expected 1.0, 2.0 or 3.0)",
+                magic[6], magic[7]
+            ),
         ));
     }
     let (len_bytes, header_start) = match magic[6] {
@@ -757,12 +775,20 @@ mod tests {
             ("{'descr': '<f8'", "expected ',' or '}'"),
             (
                 "{'descr': '<f8', 'fortran_order': Flase, 'shape': (10, 3)}",
-                "'Flase' is not a value",
+                "(the value of 'fortran_order'): 'Flase' is not a value",
             ),
         ] {
             let e = err_of("bad-header.npy", &npy_with_header(h, &le8(&rows)));
             assert!(e.contains(want) && e.contains("byte "), "{h}: {e}");
         }
+    }
+
+    #[test]
+    fn npy_minor_versions_other_than_0_are_refused() {
+        let mut v = npy("<f8", false, "(1, 3)", &[0u8; 24]);
+        v[7] = 1;
+        let e = err_of("v11.npy", &v);
+        assert!(e.contains("byte 6") && e.contains("version 1.1"), "{e}");
     }
 
     #[test]
@@ -835,7 +861,7 @@ mod tests {
 
     /// Writes `bytes` into the FIFO at `p` on a thread, then reads it as npy.
     fn read_fifo(name: &str, bytes: Vec<u8>) -> Result<Vec<[f64; 3]>, String> {
-        let p = fifo(name);
+        let p = fifo(&format!("fifo-{name}"));
         let q = p.clone();
         let writer = std::thread::spawn(move || {
             // A reader that stops early closes its end: the write then fails, harmlessly.
