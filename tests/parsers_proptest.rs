@@ -1,8 +1,9 @@
-//! Property tests of every reader of user input (issue 10): npy, raw f32 and f64, text,
+//! Property tests of every reader of user input: npy, raw f32 and f64, text,
 //! TOML suites (parsed, then planned), Radiance HDR and OpenEXR. Inputs are random bytes
 //! and mutations (flipped, set, inserted, deleted bytes, truncation) of valid files built
 //! here. Each case must return `Ok` or `Err` without panicking, and must not allocate more
-//! than [`PEAK_BOUND`] bytes above what was live before the call: a counting global
+//! than [`PEAK_BOUND`] bytes above what was live before the call (a map file: 64 bytes for each
+//! texel it can claim, see [`envmap_bound`]): a counting global
 //! allocator tracks the peak of live heap bytes during one parse (a failure proptest then
 //! shrinks). So that a header claiming gigabytes cannot take the machine, the allocator
 //! refuses outright any request that would lift the parse past [`HARD_LIMIT`]: the reader
@@ -131,6 +132,25 @@ fn serial() -> MutexGuard<'static, ()> {
 /// a request was refused or the peak of live heap bytes above those live before it passed
 /// [`PEAK_BOUND`].
 fn measured<T>(what: &str, file: &Path, f: impl FnOnce() -> T) -> Result<T, TestCaseError> {
+    measured_within(what, file, PEAK_BOUND, f)
+}
+
+/// A map file may take [`ENVMAP_BYTES_PER_TEXEL`] of heap for each texel it can claim, and it
+/// can claim at most `MAX_ENVMAP_PIXELS_PER_BYTE` texels per byte it holds: memory follows
+/// what the file really holds.
+const ENVMAP_BYTES_PER_TEXEL: usize = 64;
+
+fn envmap_bound(file_len: usize) -> usize {
+    let texels = hatbox::envmap::io::MAX_ENVMAP_PIXELS_PER_BYTE as usize * file_len;
+    PEAK_BOUND.max(ENVMAP_BYTES_PER_TEXEL * texels)
+}
+
+fn measured_within<T>(
+    what: &str,
+    file: &Path,
+    bound: usize,
+    f: impl FnOnce() -> T,
+) -> Result<T, TestCaseError> {
     let note = format!("{what} (the input is in {})", file.display()).into_bytes();
     NOTE_LEN.store(note.len(), Ordering::SeqCst);
     NOTE_PTR.store(note.as_ptr() as *mut u8, Ordering::SeqCst);
@@ -150,8 +170,8 @@ fn measured<T>(what: &str, file: &Path, f: impl FnOnce() -> T) -> Result<T, Test
         "{what}: asked for {refused} bytes in one request, past the hard limit of {HARD_LIMIT}"
     );
     prop_assert!(
-        peak <= PEAK_BOUND,
-        "{what}: peak {peak} bytes above the bound of {PEAK_BOUND}"
+        peak <= bound,
+        "{what}: peak {peak} bytes above the bound of {bound}"
     );
     Ok(out)
 }
@@ -518,7 +538,7 @@ fn load_envmap(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = scratch(name);
     std::fs::write(&path, bytes).unwrap();
     let _guard = serial();
-    measured(name, &path, || {
+    measured_within(name, &path, envmap_bound(bytes.len()), || {
         let _ = hatbox::envmap::io::load(&path, None);
     })
 }

@@ -16,6 +16,13 @@ use std::path::Path;
 /// small file that claims huge dimensions is refused without allocating for them.
 pub const MAX_ENVMAP_PIXELS: u64 = 1 << 26;
 
+/// The most texels a map file may claim per byte it holds, so that memory follows what the
+/// file really holds: deflate compresses at most 1032:1 (RFC 1951: a 258-byte match in about
+/// 2 bits), so a ZIP-compressed EXR of 6-byte half RGB texels holds at most 172 texels a byte,
+/// and an RLE Radiance file at most 16 (127-texel runs at 2 bytes a channel). A file claiming
+/// more has a damaged header.
+pub const MAX_ENVMAP_PIXELS_PER_BYTE: u64 = 256;
+
 /// The most bytes the decoder may allocate for one image (3 GiB, `image::Limits::max_alloc`):
 /// a map of [`MAX_ENVMAP_PIXELS`] as RGBA f32 needs 1 GiB.
 pub const MAX_ENVMAP_ALLOC: u64 = 3 << 30;
@@ -78,6 +85,18 @@ pub fn load(path: &Path, param: Option<Parametrization>) -> Result<EnvMap, Hatbo
             path,
             "header",
             format!("the image is {w}x{h}: it has no texels"),
+        ));
+    }
+    let file_bytes = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+    if pixels > MAX_ENVMAP_PIXELS_PER_BYTE.saturating_mul(file_bytes) {
+        return Err(HatboxError::input(
+            path,
+            "header",
+            format!(
+                "the image claims {w}x{h} ({pixels} texels) but the file holds only {file_bytes} \
+                 bytes: more than the {MAX_ENVMAP_PIXELS_PER_BYTE} texels per byte any RGB map \
+                 compresses to (a damaged or forged header)"
+            ),
         ));
     }
     let decoding = |e: image::ImageError| HatboxError::input(path, "decoding", e.to_string());

@@ -117,7 +117,8 @@ pub fn verdict(results: &[CheckResult]) -> Verdict {
 
 /// The skipped rows that leave a gate undecided: a skipped test of a sampler believed correct
 /// (it was asked for and did not run), and a skipped test of a known defect that no other test
-/// of its family caught. Rows marked `metrics.gate = false` are informational and never count.
+/// of its family caught. Rows marked `metrics.gate = false` are informational, or a test that
+/// does not apply to the subject (a lit-texel test on a scene without one), and never count.
 pub fn missing_evidence(results: &[CheckResult]) -> Vec<&CheckResult> {
     let caught: std::collections::BTreeSet<String> = results
         .iter()
