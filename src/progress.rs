@@ -53,8 +53,7 @@ pub fn summarize(rows: &[CheckResult]) -> String {
     if rows.iter().all(|r| r.outcome == Outcome::Skipped) {
         let reason = rows
             .first()
-            .and_then(|r| r.metrics.get("skip_reason"))
-            .and_then(|v| v.as_str())
+            .and_then(|r| r.skip_reason())
             .unwrap_or("skipped");
         return format!("skipped: {reason}");
     }

@@ -54,6 +54,23 @@ pub struct CheckResult {
     pub metrics: serde_json::Map<String, serde_json::Value>,
 }
 
+/// `metrics` key of a skipped row: why its test did not run.
+pub const SKIP_REASON: &str = "skip_reason";
+
+impl CheckResult {
+    /// Marks the row skipped, saying why.
+    pub fn skip(&mut self, reason: impl Into<String>) {
+        self.outcome = Outcome::Skipped;
+        self.metrics
+            .insert(SKIP_REASON.into(), serde_json::Value::String(reason.into()));
+    }
+
+    /// Why the row was skipped; `None` for a row that ran.
+    pub fn skip_reason(&self) -> Option<&str> {
+        self.metrics.get(SKIP_REASON).and_then(|v| v.as_str())
+    }
+}
+
 /// Verdict on one claim of CLAIMS.md.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -203,6 +203,9 @@ pub struct FamilyData {
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FamilyTest {
     pub name: String,
+    /// Binned on a partition with exact cell probabilities (chi-square, G, scan), so its
+    /// verdict also rests on their stated error, `max_cell_probability_error`.
+    pub binned: bool,
     pub result: Result<TestStat, String>,
 }
 

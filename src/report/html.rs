@@ -71,7 +71,7 @@ fn metrics_text(r: &CheckResult) -> String {
         .filter(|(k, _)| {
             !matches!(
                 k.as_str(),
-                gate::FAMILY | "precision" | gate::REJECTED_BY | "skip_reason"
+                gate::FAMILY | "precision" | gate::REJECTED_BY | crate::results::SKIP_REASON
             )
         })
         .map(|(k, v)| match v.as_f64() {
@@ -232,11 +232,7 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
             "<h2>Skipped</h2><table><tr><th>id</th><th>reason</th></tr>"
         );
         for r in skips {
-            let reason = r
-                .metrics
-                .get("skip_reason")
-                .and_then(|v| v.as_str())
-                .unwrap_or("");
+            let reason = r.skip_reason().unwrap_or("");
             let _ = writeln!(
                 s,
                 "<tr><td>{}</td><td>{}</td></tr>",

@@ -143,11 +143,7 @@ pub fn to_string(results: &Results) -> String {
             r.seconds
         );
         if r.outcome == Outcome::Skipped {
-            let reason = r
-                .metrics
-                .get("skip_reason")
-                .and_then(|v| v.as_str())
-                .unwrap_or("skipped");
+            let reason = r.skip_reason().unwrap_or("skipped");
             if missing.contains(&r.id.as_str()) {
                 let _ = write!(
                     s,

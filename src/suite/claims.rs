@@ -65,11 +65,7 @@ fn evidence<'a>(
             .filter(|r| r.outcome != Outcome::Skipped)
             .collect();
         if ran.is_empty() {
-            let reason = of_check[0]
-                .metrics
-                .get("skip_reason")
-                .and_then(|v| v.as_str())
-                .unwrap_or("skipped");
+            let reason = of_check[0].skip_reason().unwrap_or("skipped");
             return Err(format!("evidence check '{check}' skipped: {reason}"));
         }
         out.extend(ran);

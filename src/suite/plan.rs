@@ -116,8 +116,7 @@ impl PlannedUnit {
     /// `metrics.skip_reason`.
     pub fn skipped(&self, reason: &str) -> CheckResult {
         let mut r = self.result("all");
-        r.outcome = Outcome::Skipped;
-        r.metrics.insert("skip_reason".into(), reason.into());
+        r.skip(reason);
         r
     }
 }

@@ -23,6 +23,7 @@ impl UniformityFamily {
                 Ok(p) => {
                     max_err = max_err.max(b.max_abs_error);
                     tests.push(FamilyTest {
+                        binned: true,
                         name: name.clone(),
                         result: as_result(
                             pearson_chi_square(counts, p, self.spec.min_expected),
@@ -32,6 +33,7 @@ impl UniformityFamily {
                     if self.spec.max_cell {
                         let mname = format!("{}-max", b.name);
                         tests.push(FamilyTest {
+                            binned: true,
                             result: as_result(Ok(max_cell_deviation(&mname, counts, p)), &mname),
                             name: mname,
                         });
@@ -39,12 +41,14 @@ impl UniformityFamily {
                     if self.spec.g_test {
                         let gname = format!("{}-g", b.name);
                         tests.push(FamilyTest {
+                            binned: true,
                             name: gname.clone(),
                             result: as_result(g_test(counts, p, self.spec.min_expected), &gname),
                         });
                     }
                 }
                 Err(reason) => tests.push(FamilyTest {
+                    binned: true,
                     name,
                     result: Err(format!("no exact cell probabilities: {reason}")),
                 }),
@@ -55,12 +59,14 @@ impl UniformityFamily {
                 for s in data.sobolev.finish() {
                     let name = s.name().to_string();
                     tests.push(FamilyTest {
+                        binned: false,
                         result: as_result(Ok(s), &name),
                         name,
                     });
                 }
             } else {
                 tests.push(FamilyTest {
+                    binned: false,
                     name: "sobolev".into(),
                     result: Err(format!(
                         "{n_tested} directions; the chi-square limit of the Sobolev statistics needs at least {SOBOLEV_MIN_SAMPLES}"
@@ -72,12 +78,14 @@ impl UniformityFamily {
             for s in data.serial.finish() {
                 let name = s.name().to_string();
                 tests.push(FamilyTest {
+                    binned: false,
                     result: as_result(Ok(s), &name),
                     name,
                 });
             }
             let name = format!("serial-cube-{}-chi2", sp.m);
             tests.push(FamilyTest {
+                binned: false,
                 result: as_result(
                     Ok(independence_chi_square(
                         &name,
@@ -107,7 +115,11 @@ impl UniformityFamily {
                         };
                         as_result(Ok(s), &name)
                     };
-                    tests.push(FamilyTest { name, result });
+                    tests.push(FamilyTest {
+                        binned: false,
+                        name,
+                        result,
+                    });
                 }
             }
         }

@@ -48,9 +48,10 @@ fn missing_or_skipped_evidence_is_pending() {
     assert_eq!(c[0].verdict, ClaimVerdict::Pending);
     assert!(c[0].measured.contains("did not run"));
     let mut skipped = row("u/s/f64/all", "s", Expect::Accept, Outcome::Skipped, false);
-    skipped
-        .metrics
-        .insert("skip_reason".into(), "not in this build".into());
+    skipped.metrics.insert(
+        crate::results::SKIP_REASON.into(),
+        "not in this build".into(),
+    );
     let c = decide(&[claim("C3", &["u"])], &[skipped]);
     assert_eq!(c[0].verdict, ClaimVerdict::Pending);
     assert!(c[0].measured.contains("not in this build"));

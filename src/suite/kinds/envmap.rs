@@ -355,12 +355,9 @@ impl UnitRun<'_, '_> {
                 _ => {
                     // Not applicable, rather than evidence missing: the test has nothing to
                     // check on this scene, so the row is shown and gates nothing.
-                    row.outcome = Outcome::Skipped;
-                    row.metrics.insert(
-                        "skip_reason".into(),
-                        json!(format!("{scene_name} is not a single-lit-texel scene")),
-                    );
-                    row.metrics.insert(crate::suite::gate::GATE.into(), json!(false));
+                    row.skip(format!("{scene_name} is not a single-lit-texel scene"));
+                    row.metrics
+                        .insert(crate::suite::gate::GATE.into(), json!(false));
                 }
             },
             "ops" => {

@@ -160,14 +160,9 @@ impl CheckKind for UniformityKind {
                     row.p_value_is_bound = s.p_value.is_upper_bound;
                     row.metrics.extend(s.metrics.clone());
                 }
-                Err(reason) => {
-                    row.outcome = Outcome::Skipped;
-                    row.metrics
-                        .insert("skip_reason".into(), reason.clone().into());
-                }
+                Err(reason) => row.skip(reason.clone()),
             }
-            let binned = t.name.ends_with("-chi2") || t.name.ends_with("-max");
-            if result.max_cell_probability_error > 0.0 && binned {
+            if result.max_cell_probability_error > 0.0 && t.binned {
                 row.metrics.insert(
                     "max_cell_probability_error".into(),
                     json!(result.max_cell_probability_error),

@@ -24,7 +24,7 @@ use crate::envmap::checks::map_probability_of_zone_sector;
 use crate::envmap::parametrization::{lat_long_row_z, ZoneSector};
 use crate::envmap::{EnvMap, EnvSampler};
 use crate::error::HatboxError;
-use crate::results::{CheckResult, Outcome};
+use crate::results::CheckResult;
 use crate::stats::chi_square::{pearson_chi_square, DEFAULT_MIN_EXPECTED};
 use crate::stats::noncentrality::chi_square_noncentrality;
 use crate::stats::partitions::LatLongCells;
@@ -157,10 +157,7 @@ pub fn fill_row(
             row.p_value_is_bound = t.p_value.is_upper_bound;
             row.metrics.extend(t.metrics);
         }
-        TestOutcome::Skipped(s) => {
-            row.outcome = Outcome::Skipped;
-            row.metrics.insert("skip_reason".into(), json!(s.reason));
-        }
+        TestOutcome::Skipped(s) => row.skip(s.reason),
     }
     Ok(())
 }
