@@ -49,8 +49,7 @@ fn error_places_name_the_line_in_long_suites() {
     let mut src = many_checks(3000);
     src.push_str("\n[[check]]\nkind = \"uniformity\"\nsamplers = [\"marsaglai\"]\n");
     let e = hatbox::suite::parse_str(&src, Path::new("many.toml"))
-        .err()
-        .expect("a misspelt sampler is an error")
+        .expect_err("a misspelt sampler is an error")
         .to_string();
     let line = src.lines().count();
     assert!(e.contains(&format!("line {line}, column 13")), "{e}");

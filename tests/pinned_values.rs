@@ -8,6 +8,10 @@
 //! `HATBOX_PRINT_PINS=1 cargo test --release --test pinned_values -- --nocapture`
 //! and paste it into [`PINS`], saying why in the commit.
 
+// The pins are printed with 17 significant digits so that each parses back to the value it
+// was printed from.
+#![allow(clippy::excessive_precision)]
+
 use hatbox::samplers::{catalog, SamplerParams};
 
 const SEED: u64 = 2007;
