@@ -56,7 +56,7 @@ fn facts_agree_with_the_samplers() {
         );
         let mut rng = hatbox::rng::chunk_rng(1, 2, 3);
         assert_eq!(
-            e.facts.acceptance.is_some(),
+            e.facts.rejection.is_some(),
             s.sample_trials(Precision::F64, &mut rng).is_some(),
             "{}: an acceptance is stated exactly when trials are counted",
             e.name
@@ -139,9 +139,9 @@ fn every_entry_is_swept_and_timed() {
         assert_eq!(d.batches, 2, "{}", e.name);
         let mut rng = hatbox::rng::chunk_rng(1, 10, 0);
         let a = acceptance(s.as_ref(), Precision::F64, 4096, &mut rng).unwrap();
-        assert_eq!(a.is_some(), e.facts.acceptance.is_some(), "{}", e.name);
+        assert_eq!(a.is_some(), e.facts.rejection.is_some(), "{}", e.name);
         if let Some(a) = a {
-            assert_eq!(Some(a.exact), e.facts.acceptance);
+            assert_eq!(Some(a.exact), e.facts.rejection.map(|r| r.acceptance));
             assert!(a.contains_exact(), "{}: {a:?}", e.name);
         }
     }

@@ -344,9 +344,9 @@ pub fn wilson_interval(successes: u64, trials: u64, level: f64) -> (f64, f64) {
 
 /// Draws `n` samples of `sampler` in `precision` counting trials, and the acceptance rate
 /// with its [`ACCEPTANCE_LEVEL`] interval against the exact rate its catalog facts state;
-/// `None` for a sampler that does not reject ([`SamplerFacts::acceptance`]).
+/// `None` for a sampler that does not reject ([`SamplerFacts::rejection`]).
 ///
-/// [`SamplerFacts::acceptance`]: crate::samplers::SamplerFacts::acceptance
+/// [`SamplerFacts::rejection`]: crate::samplers::SamplerFacts::rejection
 pub fn acceptance(
     sampler: &dyn Sampler,
     precision: Precision,
@@ -354,7 +354,7 @@ pub fn acceptance(
     rng: &mut HatRng,
 ) -> Result<Option<Acceptance>, HatboxError> {
     let name = &sampler.info().name;
-    let Some(exact) = crate::samplers::facts(name).acceptance else {
+    let Some(exact) = crate::samplers::facts(name).rejection.map(|r| r.acceptance) else {
         return Ok(None);
     };
     let mut trials: u64 = 0;

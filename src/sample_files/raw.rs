@@ -270,21 +270,34 @@ impl DirectionReader for FortranFileReader {
             })?;
         }
         let [x, y, z] = &self.bufs;
-        out.extend(
-            x.chunks_exact(w)
-                .zip(y.chunks_exact(w))
-                .zip(z.chunks_exact(w))
-                .map(|((a, b), c)| {
-                    [
-                        decode(a, self.big_endian),
-                        decode(b, self.big_endian),
-                        decode(c, self.big_endian),
-                    ]
-                }),
-        );
+        extend_from_columns(out, x, y, z, w, self.big_endian);
         self.next += want as u64;
         Ok(want)
     }
+}
+
+/// Appends the directions whose components are the successive `w`-byte values of the
+/// columns `x`, `y` and `z` (a Fortran-order block).
+fn extend_from_columns(
+    out: &mut Vec<Vec3<f64>>,
+    x: &[u8],
+    y: &[u8],
+    z: &[u8],
+    w: usize,
+    big_endian: bool,
+) {
+    out.extend(
+        x.chunks_exact(w)
+            .zip(y.chunks_exact(w))
+            .zip(z.chunks_exact(w))
+            .map(|((a, b), c)| {
+                [
+                    decode(a, big_endian),
+                    decode(b, big_endian),
+                    decode(c, big_endian),
+                ]
+            }),
+    );
 }
 
 /// A Fortran-order array read whole from a stream (at most
@@ -320,18 +333,7 @@ impl DirectionReader for FortranMemReader {
         };
         let (x, y, z) = (col(0), col(1), col(2));
         let before = out.len();
-        out.extend(
-            x.chunks_exact(w)
-                .zip(y.chunks_exact(w))
-                .zip(z.chunks_exact(w))
-                .map(|((a, b), c)| {
-                    [
-                        decode(a, self.big_endian),
-                        decode(b, self.big_endian),
-                        decode(c, self.big_endian),
-                    ]
-                }),
-        );
+        extend_from_columns(out, x, y, z, w, self.big_endian);
         let got = out.len() - before;
         self.next += got;
         Ok(got)

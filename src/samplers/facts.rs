@@ -1,6 +1,6 @@
 //! What the checks and the claims need to know about a sampler beyond its pdf, kept with its
 //! catalog entry so that no check keys a rule on a sampler's name: whether it pushes uniforms
-//! through an equal-area map, whether it rejects (and its exact acceptance), how the
+//! through an equal-area map, whether it rejects (from what, with what exact acceptance), how the
 //! precision sweep treats it. Adding a sampler is its file plus one catalog entry that states
 //! these facts; `tests/catalog_recipe.rs` checks that every layer picks a new entry up.
 
@@ -18,6 +18,26 @@ pub enum SweepRole {
     Shown { f32_collapse_below: f64 },
 }
 
+/// Where a rejection sampler draws its trial points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrialDomain {
+    /// A point in [-1, 1]^3, kept inside the unit ball: the rejection method the note argues
+    /// against (CLAIMS.md C5 compares the equal-area map with it).
+    Cube,
+    /// A point in [-1, 1]^2, kept inside the unit disk (Marsaglia 1972).
+    Square,
+}
+
+/// A rejection sampler's trials.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Rejection {
+    pub trials_in: TrialDomain,
+    /// The exact probability that one trial is accepted: pi/6 for the cube, pi/4 for the
+    /// square.
+    pub acceptance: f64,
+}
+
 /// The facts of one sampler (see the module doc).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct SamplerFacts {
@@ -25,9 +45,9 @@ pub struct SamplerFacts {
     /// these against rejection). Must agree with `SamplerInfo::map` and that map's
     /// `is_equal_area` (tested).
     pub equal_area: bool,
-    /// A rejection sampler: the exact probability that one trial is accepted (pi/6 for the
-    /// cube, pi/4 for Marsaglia's disk). Its `Sampler::sample_trials` counts the trials.
-    pub acceptance: Option<f64>,
+    /// A rejection sampler: where its trial points come from and the exact probability that
+    /// one is accepted. Its `Sampler::sample_trials` counts the trials.
+    pub rejection: Option<Rejection>,
     /// Has no warp form, but its f32 form draws the f64 form's random numbers, rounded, so the
     /// precision sweep can compare the two from one generator state (rand_distr makes its f32
     /// standard normal by rounding the f64 one).

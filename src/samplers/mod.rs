@@ -28,7 +28,7 @@ pub use axis::THETA_MAX_MIN;
 pub use cone::{ConeNaive, ConeVersine};
 pub use cosine_hemisphere::CosineHemisphere;
 pub use cube_rejection::CubeRejection;
-pub use facts::{SamplerFacts, SweepRole};
+pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
 pub use marsaglia::Marsaglia;
@@ -172,7 +172,7 @@ fn plain(
 
 const EQUAL_AREA: SamplerFacts = SamplerFacts {
     equal_area: true,
-    acceptance: None,
+    rejection: None,
     paired_streams: false,
     sweep: SweepRole::Gated,
     cone_table: false,
@@ -214,7 +214,10 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "point in [-1,1]^3 kept inside the unit ball, normalized; 6/pi trials, 18/pi uniforms",
             |p| boxed(CubeRejection::new(p)),
         ).with(SamplerFacts {
-            acceptance: Some(CubeRejection::ACCEPTANCE),
+            rejection: Some(Rejection {
+                trials_in: TrialDomain::Cube,
+                acceptance: CubeRejection::ACCEPTANCE,
+            }),
             ..SamplerFacts::default()
         }),
         plain(
@@ -222,7 +225,10 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "Marsaglia 1972: a point in the unit disk lifted to the sphere; 8/pi uniforms",
             |p| boxed(Marsaglia::new(p)),
         ).with(SamplerFacts {
-            acceptance: Some(Marsaglia::ACCEPTANCE),
+            rejection: Some(Rejection {
+                trials_in: TrialDomain::Square,
+                acceptance: Marsaglia::ACCEPTANCE,
+            }),
             ..SamplerFacts::default()
         }),
         plain(

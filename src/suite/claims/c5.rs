@@ -5,10 +5,13 @@ use super::{metric, precision};
 use crate::results::{CheckResult, ClaimVerdict};
 use std::collections::BTreeMap;
 
-/// A correct rejection sampler (its catalog facts state an acceptance), the baseline C5
-/// compares the equal-area samplers with; a known defect is never a baseline.
+/// A correct sampler that rejects from the cube (its catalog facts), the baseline C5
+/// compares the equal-area samplers with: the rejection method CLAIMS.md names. A known
+/// defect is never a baseline.
 fn is_rejection_baseline(subject: &str) -> bool {
-    crate::samplers::facts(subject).acceptance.is_some()
+    crate::samplers::facts(subject)
+        .rejection
+        .is_some_and(|r| r.trials_in == crate::samplers::TrialDomain::Cube)
         && crate::samplers::build(subject, &crate::samplers::SamplerParams::default())
             .is_ok_and(|s| s.info().defect.is_none())
 }
