@@ -35,6 +35,7 @@ fn ci_suite_at_reduced_scale_writes_a_valid_report() {
     assert!(v["claims"].is_array());
     let checks = v["checks"].as_array().unwrap();
     assert!(checks.len() > 100, "{} rows", checks.len());
+    same_figures_as_the_golden_run(&v);
     for c in checks {
         for key in ["id", "kind", "subject", "test", "expect", "outcome"] {
             assert!(c[key].is_string(), "{key} in {c}");
@@ -100,6 +101,53 @@ fn ci_suite_at_reduced_scale_writes_a_valid_report() {
 /// paths resolve as they do for the report), in headless Chromium; after the load event the
 /// probe writes the number of images and the sources of those that did not decode into a
 /// `<meta>` element, which `--dump-dom` prints.
+/// Behaviour is unchanged by refactors: every row but timing's (a measurement) has the
+/// statistic, p-value, threshold, outcome and verdict that `tests/golden/ci-scale-0.05.json`
+/// recorded. Figures are compared to 1e-9 relative, so a libm's last-ulp difference passes
+/// and a changed test does not. After an intended change, regenerate the file and say why.
+fn same_figures_as_the_golden_run(v: &serde_json::Value) {
+    let golden: serde_json::Value =
+        serde_json::from_str(include_str!("golden/ci-scale-0.05.json")).unwrap();
+    assert_eq!(v["verdict"], golden["verdict"]);
+    let rows: std::collections::BTreeMap<&str, &serde_json::Value> = v["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["id"].as_str().unwrap(), r))
+        .collect();
+    let close = |a: &serde_json::Value, b: &serde_json::Value| match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+        _ => a == b,
+    };
+    let mut differences = Vec::new();
+    for g in golden["rows"].as_array().unwrap() {
+        let id = g["id"].as_str().unwrap();
+        let Some(r) = rows.get(id) else {
+            differences.push(format!("{id}: missing"));
+            continue;
+        };
+        for key in [
+            "statistic",
+            "dof",
+            "p_value",
+            "threshold",
+            "samples",
+            "outcome",
+            "passed",
+        ] {
+            if !close(&r[key], &g[key]) {
+                differences.push(format!("{id} {key}: {} (golden {})", r[key], g[key]));
+            }
+        }
+    }
+    assert!(
+        differences.is_empty(),
+        "{} differences from the golden run:\n{}",
+        differences.len(),
+        differences.join("\n")
+    );
+}
+
 fn images_load_in_chromium(dir: &Path, html: &str, img_tags: usize) {
     let chromium = std::env::var("HATBOX_CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
     let required = std::env::var("HATBOX_BROWSER_TEST").is_ok_and(|v| v == "required");
