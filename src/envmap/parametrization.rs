@@ -1,12 +1,13 @@
 //! Which square-to-sphere map an environment map's texels are laid out in.
 //!
-//! A thin, `Copy` dispatcher over the generic maps of [`crate::maps`] (forward, inverse, area
-//! element, exact texel solid angle), so that a map, a distribution and a sampler can carry
-//! their parametrization as data and still call the generic, inlined formulas.
+//! A `Copy` handle on one of the maps of [`crate::maps`], so that a map, a distribution and a
+//! sampler can carry their parametrization as data: its facts and texel formulas come from
+//! the map registry ([`Parametrization::map`]), and forward and inverse dispatch statically
+//! to the generic formulas so that hot loops inline them.
 
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
-use crate::maps::{EqualAreaCylindrical, EqualAreaOctahedral, LatLong};
+use crate::maps::{EqualAreaCylindrical, EqualAreaOctahedral, LatLong, SphereMap};
 use crate::real::Real;
 
 /// The layout of an environment map's texels.
@@ -28,13 +29,19 @@ impl Parametrization {
         Parametrization::EqualAreaOctahedral,
     ];
 
+    /// The map of [`crate::maps`] this layout is: the one registry of the maps' facts and
+    /// formulas.
+    pub fn map(self) -> &'static dyn SphereMap {
+        match self {
+            Parametrization::LatLong => &LatLong,
+            Parametrization::EqualAreaCylindrical => &EqualAreaCylindrical,
+            Parametrization::EqualAreaOctahedral => &EqualAreaOctahedral,
+        }
+    }
+
     /// The registry name of the map (`crate::maps::by_name`).
     pub fn name(self) -> &'static str {
-        match self {
-            Parametrization::LatLong => "lat-long",
-            Parametrization::EqualAreaCylindrical => "equal-area-cylindrical",
-            Parametrization::EqualAreaOctahedral => "equal-area-octahedral",
-        }
+        self.map().name()
     }
 
     /// Parses a registry name; an unknown one is an error naming the nearest.
@@ -50,7 +57,7 @@ impl Parametrization {
 
     /// Whether the area element is the constant `4 pi`.
     pub fn is_equal_area(self) -> bool {
-        !matches!(self, Parametrization::LatLong)
+        self.map().is_equal_area()
     }
 
     /// Whether every texel is a zone sector `phi in [phi0, phi1), z in [z0, z1)`, so that
@@ -61,12 +68,12 @@ impl Parametrization {
 
     /// The natural aspect W / H: 2 for the cylindrical maps, 1 for the octahedral.
     pub fn aspect(self) -> usize {
-        match self {
-            Parametrization::EqualAreaOctahedral => 1,
-            _ => 2,
-        }
+        self.map().aspect()
     }
 
+    // forward and inverse dispatch statically to the generic formulas, so that the
+    // importance samplers' inner loops inline them in f32 and f64 alike; everything else
+    // goes through `map()`.
     #[inline(always)]
     pub fn forward<F: Real>(self, u: F, v: F) -> Vec3<F> {
         match self {
@@ -86,26 +93,13 @@ impl Parametrization {
     }
 
     /// `|dF/du x dF/dv|` at (u, v).
-    #[inline]
     pub fn area_element(self, u: f64, v: f64) -> f64 {
-        match self {
-            Parametrization::LatLong => LatLong::area_element(u, v),
-            _ => 4.0 * std::f64::consts::PI,
-        }
+        self.map().area_element(u, v)
     }
 
     /// Exact solid angle of texel (i, j) of a W x H grid.
-    #[inline]
     pub fn texel_solid_angle(self, w: usize, h: usize, i: usize, j: usize) -> f64 {
-        match self {
-            Parametrization::LatLong => LatLong::texel_solid_angle(w, h, i, j),
-            Parametrization::EqualAreaCylindrical => {
-                EqualAreaCylindrical::texel_solid_angle(w, h, i, j)
-            }
-            Parametrization::EqualAreaOctahedral => {
-                EqualAreaOctahedral::texel_solid_angle(w, h, i, j)
-            }
-        }
+        self.map().texel_solid_angle(w, h, i, j)
     }
 
     /// The texel holding `(u, v)` in a W x H grid, clamped into the grid.
