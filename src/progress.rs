@@ -3,38 +3,11 @@
 //! the terminal.
 
 use crate::results::{CheckResult, Outcome, Results, Verdict};
+pub use crate::suite::progress_sink::{ProgressSink, Silent};
 use crate::suite::PlannedUnit;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::{IsTerminal, Write};
 use std::sync::Mutex;
-
-/// Receives the runner's events. `unit_advanced` may be called from any thread.
-pub trait ProgressSink: Sync {
-    fn unit_started(&self, index: usize, total: usize, unit: &PlannedUnit);
-    /// `done` samples of the unit's budget are finished.
-    fn unit_advanced(&self, index: usize, done: u64);
-    /// The unit's rows as gated so far (Holm over the units finished until now).
-    fn unit_finished(
-        &self,
-        index: usize,
-        total: usize,
-        unit: &PlannedUnit,
-        rows: &[CheckResult],
-        seconds: f64,
-    );
-    /// After the last unit; the verdict itself is the caller's to print.
-    fn run_finished(&self, results: &Results);
-}
-
-/// Says nothing (library use, tests).
-pub struct Silent;
-
-impl ProgressSink for Silent {
-    fn unit_started(&self, _: usize, _: usize, _: &PlannedUnit) {}
-    fn unit_advanced(&self, _: usize, _: u64) {}
-    fn unit_finished(&self, _: usize, _: usize, _: &PlannedUnit, _: &[CheckResult], _: f64) {}
-    fn run_finished(&self, _: &Results) {}
-}
 
 /// The bars at a terminal, lines otherwise (or when `CI` is set).
 pub fn for_stderr() -> Box<dyn ProgressSink> {

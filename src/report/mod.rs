@@ -80,7 +80,7 @@ pub fn execute(
     plan: &crate::suite::Plan,
     kinds: &[&dyn crate::suite::CheckKind],
     dir: &Path,
-    progress: &dyn crate::progress::ProgressSink,
+    progress: &dyn crate::suite::progress_sink::ProgressSink,
 ) -> Result<crate::suite::RunOutput, HatboxError> {
     let staged = swap::Staged::prepare(dir)?;
     let staging = staged.staging().to_path_buf();

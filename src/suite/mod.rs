@@ -10,6 +10,7 @@ pub mod gate;
 pub mod kinds;
 pub mod parse;
 pub mod plan;
+pub mod progress_sink;
 pub mod run;
 pub mod schema;
 pub mod select;

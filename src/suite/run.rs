@@ -10,9 +10,9 @@
 
 use super::artifacts::Artifact;
 use super::plan::{Plan, PlannedUnit};
+use super::progress_sink::ProgressSink;
 use super::{claims, gate};
 use crate::error::HatboxError;
-use crate::progress::ProgressSink;
 use crate::results::{CheckResult, Results, RunInfo, Verdict, SCHEMA};
 use crate::rng::HatRng;
 use std::any::Any;
@@ -94,7 +94,7 @@ impl<'a> RunContext<'a> {
             threads: rayon::current_num_threads(),
             index: 0,
             done: AtomicU64::new(0),
-            progress: &crate::progress::Silent,
+            progress: &super::progress_sink::Silent,
             cache: Arc::new(Cache::default()),
         }
     }
