@@ -18,6 +18,7 @@ pub mod checks;
 pub mod envmap;
 pub mod error;
 pub mod fastmath;
+pub mod figures;
 pub mod geometry;
 pub mod maps;
 pub mod real;

@@ -4,8 +4,8 @@
 //! `samples_to_reject` metric: the smallest over its tests, null when none rejected, tried up
 //! to `samples_to_reject_max` or the row's samples).
 
+use crate::figures::{Artifact, Bar, BarChart, Plot, RejectChart, RejectRow};
 use crate::results::Results;
-use crate::suite::artifacts::{Artifact, Bar, BarChart, Plot, RejectChart, RejectRow};
 use crate::suite::UnitArtifact;
 use std::collections::BTreeMap;
 

@@ -3,7 +3,6 @@
 //! [`CheckKind`] that implements its kind, applies Holm across the run's gates and decides
 //! the claims ([`run`], [`gate`], [`claims`]); [`crate::report`] writes what came out.
 
-pub mod artifacts;
 pub mod claims;
 pub mod cost;
 pub mod gate;
@@ -16,7 +15,7 @@ pub mod schema;
 pub mod select;
 pub mod test_spec;
 
-pub use artifacts::{Artifact, Plot};
+pub use crate::figures::{Artifact, Plot};
 pub use parse::{load, parse_str};
 pub use plan::{plan, Plan, PlanOptions, PlannedUnit, Subject};
 pub use run::{run_plan, CheckKind, RunContext, RunOutput, UnitArtifact, UnitOutput};

@@ -8,11 +8,11 @@
 //! (seed, unit stream, chunk) ([`RunContext::chunk_rng`]) and merges them in chunk order, so
 //! the rows do not depend on the thread count.
 
-use super::artifacts::Artifact;
 use super::plan::{Plan, PlannedUnit};
 use super::progress_sink::ProgressSink;
 use super::{claims, gate};
 use crate::error::HatboxError;
+use crate::figures::Artifact;
 use crate::results::{CheckResult, Results, RunInfo, Verdict, SCHEMA};
 use crate::rng::HatRng;
 use std::any::Any;

@@ -3,8 +3,8 @@
 //! in order, progress through `advance`), with figures simple enough to know exactly.
 
 use hatbox::error::HatboxError;
+use hatbox::figures::{CellGrid, Heatmap, LinePlot, Series, SphereField};
 use hatbox::results::Outcome;
-use hatbox::suite::artifacts::{CellGrid, Heatmap, LinePlot, Series, SphereField};
 use hatbox::suite::{Artifact, CheckKind, PlannedUnit, Plot, RunContext, TestSpec, UnitOutput};
 use rayon::prelude::*;
 

@@ -3,7 +3,7 @@
 
 use super::{plot_error, short_number, title_font, Canvas};
 use crate::error::HatboxError;
-use crate::suite::artifacts::{BarChart, RejectChart};
+use crate::figures::{BarChart, RejectChart};
 use plotters::prelude::*;
 
 struct Row {
@@ -160,7 +160,7 @@ fn hbars(canvas: &mut Canvas, title: &str, x_label: &str, rows: &[Row]) -> Resul
 
 #[cfg(test)]
 mod tests {
-    use crate::suite::artifacts::{Bar, BarChart, Plot, RejectChart, RejectRow};
+    use crate::figures::{Bar, BarChart, Plot, RejectChart, RejectRow};
 
     #[test]
     fn bar_charts_render_to_png() {

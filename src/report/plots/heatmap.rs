@@ -4,7 +4,7 @@
 use super::colour::Scale;
 use super::{colour_bar, plot_error, short_number, title_font, Canvas};
 use crate::error::HatboxError;
-use crate::suite::artifacts::Heatmap;
+use crate::figures::Heatmap;
 use plotters::prelude::*;
 
 /// Grids larger than this are block-averaged to at most this many cells a side before drawing.

@@ -3,7 +3,7 @@
 
 use super::{plot_error, short_number, title_font, Canvas};
 use crate::error::HatboxError;
-use crate::suite::artifacts::LinePlot;
+use crate::figures::LinePlot;
 use plotters::coord::combinators::IntoLogRange;
 use plotters::prelude::*;
 

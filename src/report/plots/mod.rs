@@ -11,7 +11,7 @@ pub mod lines;
 pub mod sphere;
 
 use crate::error::HatboxError;
-use crate::suite::artifacts::Plot;
+use crate::figures::Plot;
 use colour::Scale;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -13,7 +13,7 @@
 use super::colour::Scale;
 use super::{colour_bar, plot_error, title_font, Canvas};
 use crate::error::HatboxError;
-use crate::suite::artifacts::SphereField;
+use crate::figures::SphereField;
 use plotters::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
 
@@ -173,7 +173,7 @@ mod tests {
         super::super::font::ensure().unwrap();
         let field = SphereField::residual(
             "residuals",
-            crate::suite::artifacts::CellGrid::Partition(std::sync::Arc::new(Hemispheres)),
+            crate::figures::CellGrid::Partition(std::sync::Arc::new(Hemispheres)),
             vec![2.0, -2.0],
         );
         let mut canvas = Canvas::new(super::super::WIDTH, super::super::HEIGHT);
@@ -192,7 +192,7 @@ mod tests {
         assert_eq!(pixel(LEFT + 2, TOP + 2), (255, 255));
         let wrong = SphereField::residual(
             "short",
-            crate::suite::artifacts::CellGrid::Partition(std::sync::Arc::new(Hemispheres)),
+            crate::figures::CellGrid::Partition(std::sync::Arc::new(Hemispheres)),
             vec![1.0],
         );
         assert!(draw(&mut canvas, &wrong).is_err());

@@ -9,9 +9,9 @@
 use crate::checks::distortion::{default_grid, texel_distortion};
 use crate::checks::jacobian::{jacobian_check, Grid, JacobianConfig, AREA_ELEMENT_BOUND};
 use crate::error::HatboxError;
+use crate::figures::{Artifact, Heatmap, LinePlot, Plot, Series};
 use crate::maps::{by_name, SphereMap};
 use crate::results::Outcome;
-use crate::suite::artifacts::{Artifact, Heatmap, LinePlot, Plot, Series};
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::TestSpec;

@@ -17,9 +17,9 @@
 
 use crate::checks::timing::{acceptance, time_sampler, Form, TimingConfig, TimingData};
 use crate::error::HatboxError;
+use crate::figures::{Artifact, Bar, BarChart, Plot};
 use crate::results::Outcome;
 use crate::samplers::build;
-use crate::suite::artifacts::{Artifact, Bar, BarChart, Plot};
 use crate::suite::gate::GATE;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};

@@ -28,10 +28,10 @@ use crate::envmap::efficiency::variance_by_quadrature;
 use crate::envmap::figures::sun_positions;
 use crate::envmap::{EnvSampler, Integral, Scene};
 use crate::error::HatboxError;
+use crate::figures::{Artifact, LinePlot, Plot, Series};
 use crate::geometry::normalize;
 use crate::results::CheckResult;
 use crate::rng::{chunk_rng, stream_id, HatRng};
-use crate::suite::artifacts::{Artifact, LinePlot, Plot, Series};
 use serde_json::json;
 use std::time::Instant;
 

@@ -1,4 +1,5 @@
-//! What a check kind hands the report to draw, beside its rows of results. The report turns
+//! The data of a figure, what it plots and not how: what a check kind hands the report to
+//! draw, beside its rows of results. The report turns
 //! each [`Artifact`] into one PNG and shows it under the unit that made it.
 
 use crate::stats::Partition;
