@@ -20,7 +20,7 @@ fn many_checks(n: usize) -> String {
 }
 
 fn parse_seconds(src: &str) -> f64 {
-    (0..3)
+    (0..5)
         .map(|_| {
             let t = Instant::now();
             let suite = hatbox::suite::parse_str(src, Path::new("many.toml")).unwrap();
@@ -31,14 +31,15 @@ fn parse_seconds(src: &str) -> f64 {
 }
 
 /// Parsing is linear in the number of checks: 4x the checks costs about 4x, where the
-/// quadratic parser (each check's line found by a scan from the start) cost 16x. The bound 9
-/// leaves room for a noisy machine and still separates the two.
+/// quadratic parser (each check's line found by a scan from the start) cost 16x. The fastest
+/// of five runs of each, and the bound 10, leave room for a noisy machine (the other tests of
+/// this file run beside it) and still separate the two.
 #[test]
 fn suite_parsing_is_linear() {
     let small = many_checks(2500);
     let large = many_checks(10000);
     let ratio = parse_seconds(&large) / parse_seconds(&small);
-    assert!(ratio < 9.0, "4x the checks took {ratio:.1}x the time");
+    assert!(ratio < 10.0, "4x the checks took {ratio:.1}x the time");
     let suite = hatbox::suite::parse_str(&large, Path::new("many.toml")).unwrap();
     assert_eq!(suite.checks[9999].id, "uniformity-10000");
 }
