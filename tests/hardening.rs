@@ -285,23 +285,31 @@ fn too_few_directions_do_not_pass() {
 }
 
 /// Caps wider than a hemisphere leave cube cells wholly outside the support; their corner
-/// formulas cancel to about -1e-17, which must count as 0, not skip the cube test.
+/// formulas cancel to about -1e-17, which must count as 0, not skip the cube test. Cap 2.0 has
+/// such cells at most cube resolutions (cube:16 has 20 of them).
 #[test]
 fn wide_caps_keep_their_cube_tests() {
     use hatbox::api::UniformityCheck;
+    use hatbox::stats::partitions::parse_partition;
     use hatbox::targets::{Target, Z_AXIS};
+    let target = Target::Cap {
+        axis: Z_AXIS,
+        theta_max: 2.0,
+    };
+    let raw = parse_partition("cube:16", 0)
+        .unwrap()
+        .cell_probabilities(&target)
+        .unwrap();
+    assert!(raw.p.iter().any(|&p| p < 0.0), "the case this test is for");
     let params = hatbox::samplers::SamplerParams {
-        theta_max: Some(2.5),
+        theta_max: Some(2.0),
         axis: Z_AXIS,
     };
     let sampler = hatbox::samplers::build("cone-versine", &params).unwrap();
-    let report = UniformityCheck::new(Target::Cap {
-        axis: Z_AXIS,
-        theta_max: 2.5,
-    })
-    .samples(1 << 16)
-    .run_sampler(sampler.as_ref(), hatbox::real::Precision::F64)
-    .unwrap();
+    let report = UniformityCheck::new(target)
+        .samples(1 << 16)
+        .run_sampler(sampler.as_ref(), hatbox::real::Precision::F64)
+        .unwrap();
     assert!(
         report.verdict.skipped.is_empty(),
         "{:?}",

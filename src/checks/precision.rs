@@ -26,7 +26,7 @@ use crate::geometry::{angle_between, normalize, to_f64, Vec3};
 use crate::maps::{self, SphereMap};
 use crate::real::{Precision, Real};
 use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
-use crate::samplers::{self, Sampler, SamplerParams, SweepRole};
+use crate::samplers::{self, Sampler, SamplerFacts, SamplerParams, SweepRole};
 use serde::Serialize;
 
 mod cone;
@@ -220,15 +220,27 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
             ..SamplerParams::default()
         };
         let s = (entry.build)(&params)?;
-        sampler_rows.push(sampler_row::<f32>(s.as_ref(), theta_max, config, &tol));
-        sampler_rows.push(sampler_row::<f64>(s.as_ref(), theta_max, config, &tol));
+        sampler_rows.push(sampler_row::<f32>(
+            s.as_ref(),
+            &entry.facts,
+            theta_max,
+            config,
+            &tol,
+        ));
+        sampler_rows.push(sampler_row::<f64>(
+            s.as_ref(),
+            &entry.facts,
+            theta_max,
+            config,
+            &tol,
+        ));
     }
     let mut cones = Vec::new();
     for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
         let name = entry.name;
         for prec in Precision::BOTH {
             for &t in &config.cone_theta_maxes {
-                cones.push(cone_row(name, prec, t, config, &tol)?);
+                cones.push(cone_row(name, &entry.facts, prec, t, config, &tol)?);
             }
         }
     }
@@ -441,6 +453,7 @@ fn map_row<F: SweepFloat>(
 
 fn sampler_row<F: SweepFloat>(
     s: &dyn Sampler,
+    facts: &SamplerFacts,
     theta_max: Option<f64>,
     config: &PrecisionConfig,
     tol: &Tolerances,
@@ -489,7 +502,7 @@ fn sampler_row<F: SweepFloat>(
     } else {
         // A sampler without a warp form can still be compared with its f64 form when its
         // f32 form sees the f64 form's random numbers, rounded (SamplerFacts::paired_streams).
-        let paired = samplers::facts(&info.name).paired_streams;
+        let paired = facts.paired_streams;
         if F::HAS_REFERENCE && !paired {
             reference_note = Some(
                 "no warp form, and its f32 form draws other random numbers than its f64 form: no f64 reference",
@@ -519,7 +532,7 @@ fn sampler_row<F: SweepFloat>(
         sampler: info.name.clone(),
         precision: F::PRECISION,
         defect,
-        gated: !defect && samplers::facts(&info.name).sweep == SweepRole::Gated,
+        gated: !defect && facts.sweep == SweepRole::Gated,
         theta_max,
         special,
         random,

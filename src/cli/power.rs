@@ -60,44 +60,34 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
             }
         }
     }
-    let defects: Vec<&str> = catalog()
-        .into_iter()
-        .filter(|e| {
-            let params = SamplerParams {
-                theta_max: e.needs_theta_max.then_some(0.3),
-                ..SamplerParams::default()
-            };
-            (e.build)(&params).is_ok_and(|s| s.info().defect.is_some())
-        })
-        .map(|e| e.name)
-        .collect();
-    if let Some(w) = &wanted {
-        if !w.iter().any(|n| defects.contains(&n.as_str())) {
-            return Err(HatboxError::Invalid(format!(
-                "--only {}: no known defect among them, so there is nothing to reject; the defects are {}",
-                w.join(","),
-                defects.join(", ")
-            ))
-            .into());
-        }
-    }
-    let mut rows: Vec<PowerRow> = Vec::new();
+    // Every known defect, built once; `--only` picks among them.
+    let mut defects = Vec::new();
     for entry in catalog() {
-        if wanted
-            .as_ref()
-            .is_some_and(|w| !w.iter().any(|n| n == entry.name))
-        {
-            continue;
-        }
         let params = SamplerParams {
             theta_max: entry.needs_theta_max.then_some(0.3),
             ..SamplerParams::default()
         };
         let sampler = (entry.build)(&params)?;
-        if sampler.info().defect.is_none() {
-            continue;
+        if sampler.info().defect.is_some() {
+            defects.push((entry.name, sampler));
         }
-        eprintln!("power: {} ...", entry.name);
+    }
+    let chosen: Vec<_> = defects
+        .iter()
+        .filter(|(name, _)| wanted.as_ref().is_none_or(|w| w.iter().any(|n| n == name)))
+        .collect();
+    if chosen.is_empty() {
+        let names: Vec<&str> = defects.iter().map(|(name, _)| *name).collect();
+        return Err(HatboxError::Invalid(format!(
+            "--only {}: no known defect among them, so there is nothing to reject; the defects are {}",
+            wanted.unwrap_or_default().join(","),
+            names.join(", ")
+        ))
+        .into());
+    }
+    let mut rows: Vec<PowerRow> = Vec::new();
+    for (name, sampler) in chosen {
+        eprintln!("power: {name} ...");
         rows.push(samples_to_reject(
             sampler.as_ref(),
             Precision::F64,

@@ -234,7 +234,11 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
                     envmap: check.envmap,
                     estimate_seconds: 0.0,
                 };
-                validate_unit(suite, check, &unit)?;
+                // What validation looks at (subject, parameters, expectation) is the same
+                // in every precision: once per subject is enough.
+                if precision == check.precision[0] {
+                    validate_unit(suite, check, &unit)?;
+                }
                 unit.estimate_seconds = cost::unit_seconds(&unit, threads);
                 units.push(unit);
             }

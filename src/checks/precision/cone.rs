@@ -31,6 +31,7 @@ pub struct ConeRow {
 }
 pub(super) fn cone_row(
     name: &str,
+    facts: &crate::samplers::SamplerFacts,
     prec: Precision,
     theta_max: f64,
     config: &PrecisionConfig,
@@ -95,6 +96,6 @@ pub(super) fn cone_row(
         ks_p,
         max_rel_angle_error: max_rel,
         meets_bound,
-        gated: crate::samplers::facts(name).sweep == crate::samplers::SweepRole::Gated,
+        gated: facts.sweep == crate::samplers::SweepRole::Gated,
     })
 }
