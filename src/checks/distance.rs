@@ -4,8 +4,9 @@
 //! The integral runs in the target's own polar coordinates, `d omega = sin(theta) dtheta
 //! dphi`, where `|p - q| sin(theta)` stays bounded even for densities like the naive lat-long
 //! map's `1 / (2 pi^2 sin theta)` (CLAIMS.md C4: TV = 0.2105). The theta range is split at
-//! the target's support edge, where the integrand jumps; each piece uses the midpoint rule on
-//! 1024 x 512 cells, enough for the three digits a report quotes.
+//! the target's support edge, where the integrand jumps (and, for a lobe, at its quantiles);
+//! each piece uses the midpoint rule on 1024 x 512 cells, enough for the three digits a report
+//! quotes.
 
 use crate::geometry::{frame_from_axis, from_frame};
 use crate::samplers::Sampler;
@@ -24,6 +25,25 @@ pub fn total_variation_from_target(sampler: &dyn Sampler) -> Option<f64> {
         }
         Target::Cap { theta_max, .. } if theta_max < PI => vec![0.0, theta_max, PI],
         Target::Cap { .. } => vec![0.0, PI],
+        Target::Lobe { lobe, .. } => {
+            // Pieces between the lobe's quantiles, so a narrow lobe gets all 1024 steps of
+            // each piece where its mass is.
+            let mut e = vec![0.0];
+            for q in [0.25f64, 0.5, 0.75, 0.9, 0.99, 0.999, 0.9999] {
+                let t = (1.0 - lobe.versine_of(q)).clamp(-1.0, 1.0).acos();
+                if t > *e.last().unwrap() {
+                    e.push(t);
+                }
+            }
+            let edge = (1.0 - lobe.support_versine()).clamp(-1.0, 1.0).acos();
+            if edge > *e.last().unwrap() {
+                e.push(edge);
+            }
+            if PI > *e.last().unwrap() {
+                e.push(PI);
+            }
+            e
+        }
     };
     let (n_theta, n_phi) = (1024usize, 512usize);
     let mut total = 0.0;

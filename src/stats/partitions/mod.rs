@@ -126,6 +126,15 @@ impl AxialDensity {
                     kind: AxialKind::Cap { theta_max },
                 }
             }
+            Target::Lobe { .. } => {
+                return Err(no_exact_probabilities(
+                    partition,
+                    target,
+                    "a lobe's density is not linear in z; its cells are tested after the \
+                     probability integral transform (pit:...), and in its own frame on lat-long \
+                     and fitted cells, whose probabilities come from cubature",
+                ))
+            }
         })
     }
 }

@@ -73,6 +73,7 @@ fn reference(face: usize, s: [f64; 2], t: [f64; 2], target: &Target) -> f64 {
         Target::UniformSphere => None,
         Target::UniformHemisphere { .. } | Target::CosineHemisphere { .. } => Some(0.0),
         Target::Cap { theta_max, .. } => Some(theta_max.cos()),
+        Target::Lobe { lobe, .. } => Some(1.0 - lobe.support_versine()),
     };
     // Tolerances relative to the largest density (at +z) and the cell's size, as the
     // round-off floor of the error estimates is.

@@ -9,6 +9,9 @@
 use crate::geometry::{frame_from_axis, to_frame, versine_to_axis, Vec3};
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
+pub mod lobes;
+pub use lobes::Lobe;
+
 /// A distribution of directions with a known density.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Target {
@@ -21,6 +24,9 @@ pub enum Target {
     /// Uniform on the cap `theta <= theta_max` about `axis`,
     /// pdf `1 / (2 pi (1 - cos theta_max))`.
     Cap { axis: Vec3<f64>, theta_max: f64 },
+    /// An axis-symmetric lobe (von Mises-Fisher, Henyey-Greenstein, GGX normals, Phong) about
+    /// `axis`, with the pdf of [`Lobe::pdf_versine`].
+    Lobe { axis: Vec3<f64>, lobe: Lobe },
 }
 
 pub const Z_AXIS: Vec3<f64> = [0.0, 0.0, 1.0];
@@ -55,14 +61,36 @@ impl Target {
                 axis: Z_AXIS,
                 theta_max,
             },
+            Target::Lobe { lobe, .. } => Target::Lobe {
+                axis: Z_AXIS,
+                lobe: lobe.canonical().1,
+            },
+        }
+    }
+
+    /// The lobe, for a lobe target.
+    pub fn lobe(&self) -> Option<Lobe> {
+        match *self {
+            Target::Lobe { lobe, .. } => Some(lobe),
+            _ => None,
         }
     }
 
     /// The names `parse` accepts, for error messages.
-    pub const NAMES: [&'static str; 4] = ["uniform", "hemisphere", "cosine", "cap:THETA_MAX"];
+    pub const NAMES: [&'static str; 8] = [
+        "uniform",
+        "hemisphere",
+        "cosine",
+        "cap:THETA_MAX",
+        "vmf:KAPPA",
+        "hg:G",
+        "ggx:ALPHA",
+        "phong:EXPONENT",
+    ];
 
-    /// Parses `uniform`, `hemisphere`, `cosine` or `cap:THETA_MAX` (radians, in
-    /// [[`THETA_MAX_MIN`](crate::samplers::THETA_MAX_MIN), pi]).
+    /// Parses `uniform`, `hemisphere`, `cosine`, `cap:THETA_MAX` (radians, in
+    /// [[`THETA_MAX_MIN`](crate::samplers::THETA_MAX_MIN), pi]) or a lobe
+    /// (`vmf:KAPPA`, `hg:G`, `ggx:ALPHA`, `phong:EXPONENT`, see [`Lobe::parse`]).
     pub fn parse(s: &str, axis: Vec3<f64>) -> Result<Target, crate::error::HatboxError> {
         use crate::error::HatboxError;
         let n = crate::geometry::norm(axis);
@@ -90,6 +118,8 @@ impl Target {
                         )));
                     }
                     Ok(Target::Cap { axis, theta_max })
+                } else if let Some(lobe) = Lobe::parse(s) {
+                    Ok(Target::Lobe { axis, lobe: lobe? })
                 } else {
                     Err(HatboxError::unknown_name("target", s, &Target::NAMES))
                 }
@@ -104,16 +134,27 @@ impl Target {
             Target::UniformHemisphere { .. } => "hemisphere".into(),
             Target::CosineHemisphere { .. } => "cosine".into(),
             Target::Cap { theta_max, .. } => format!("cap:{theta_max}"),
+            Target::Lobe { lobe, .. } => lobe.name(),
         }
     }
 
-    /// The axis the target is symmetric about (z for the uniform sphere).
+    /// The axis of the target's own frame: the axis it is symmetric about (z for the uniform
+    /// sphere), pointing at its mass. For a backward lobe (Henyey-Greenstein with `g < 0`)
+    /// that is the antipode of the axis it was given ([`Lobe::canonical`]), and
+    /// [`Target::about_z`] is the forward lobe of `-g`.
     pub fn axis(&self) -> Vec3<f64> {
         match *self {
             Target::UniformSphere => Z_AXIS,
             Target::UniformHemisphere { axis }
             | Target::CosineHemisphere { axis }
             | Target::Cap { axis, .. } => axis,
+            Target::Lobe { axis, lobe } => {
+                if lobe.canonical().0 {
+                    crate::geometry::scale(axis, -1.0)
+                } else {
+                    axis
+                }
+            }
         }
     }
 
@@ -123,6 +164,7 @@ impl Target {
             Target::UniformSphere => 2.0,
             Target::UniformHemisphere { .. } | Target::CosineHemisphere { .. } => 1.0,
             Target::Cap { theta_max, .. } => one_minus_cos(theta_max),
+            Target::Lobe { lobe, .. } => lobe.support_versine(),
         }
     }
 
@@ -147,6 +189,7 @@ impl Target {
                     0.0
                 }
             }
+            Target::Lobe { lobe, .. } => lobe.canonical().1.pdf_versine(h),
         }
     }
 
@@ -156,7 +199,8 @@ impl Target {
     /// - uniform: `w = (1 - cos theta) / 2`;
     /// - hemisphere: `w = 1 - cos theta`;
     /// - cosine: `w = sin^2 theta`;
-    /// - cap: `w = (1 - cos theta) / (1 - cos theta_max)`.
+    /// - cap: `w = (1 - cos theta) / (1 - cos theta_max)`;
+    /// - lobe: `w = W(1 - cos theta)`, its mass within that versine ([`Lobe::cdf_versine`]).
     ///
     /// `1 - cos theta` is `|omega - axis|^2 / 2`, stable near the axis. Outside the support,
     /// `w` exceeds 1 (or is undefined for the cosine target's lower half, where it returns
@@ -176,6 +220,14 @@ impl Target {
                 }
             }
             Target::Cap { .. } => h / self.support_versine(),
+            Target::Lobe { lobe, .. } => {
+                let lobe = lobe.canonical().1;
+                if h <= lobe.support_versine() {
+                    lobe.cdf_versine(h)
+                } else {
+                    1.0 + h
+                }
+            }
         };
         let local = if axis == Z_AXIS {
             omega
