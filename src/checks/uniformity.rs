@@ -37,12 +37,12 @@ use crate::geometry::{frame_from_axis, to_frame, Vec3};
 use crate::real::Precision;
 use crate::rng::chunk_rng;
 use crate::samplers::Sampler;
-use crate::stats::partitions::{parse_partition, CubeFacePartition};
+use crate::stats::partitions::{parse_partition_for, CubeFacePartition};
 use crate::stats::serial::{default_pair_cube, SerialMoments};
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::stats::{Partition, TestStat};
+use crate::stats::{PValue, Partition, TestStat};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
 use rayon::prelude::*;
 
@@ -104,14 +104,21 @@ impl FamilySpec {
         }
         let ntheta = (((nf / (2.0 * per_cell)).sqrt()).floor() as usize).clamp(2, 64);
         let ntheta = ntheta - ntheta % 2;
+        let mut partitions = vec![
+            format!("cube:{cube}"),
+            format!("healpix:{nside}"),
+            format!("lat-long:{}x{ntheta}", 2 * ntheta),
+            format!("cube:{cube}@rot:1"),
+        ];
+        if target.lobe().is_some() {
+            // Rings from the mode outwards resolve a lobe's scale, sectors its azimuth: twice
+            // as many rings as sectors, about 40 directions a cell, at most 64 x 32.
+            let sectors = (((nf / (2.0 * per_cell)).sqrt() / 2.0).floor() as usize).clamp(1, 32);
+            partitions.insert(0, format!("fitted:{}x{sectors}", 2 * sectors));
+        }
         FamilySpec {
             target,
-            partitions: vec![
-                format!("cube:{cube}"),
-                format!("healpix:{nside}"),
-                format!("lat-long:{}x{ntheta}", 2 * ntheta),
-                format!("cube:{cube}@rot:1"),
-            ],
+            partitions,
             sobolev: true,
             serial: Some(default_pair_cube(n)),
             marginals: true,
@@ -170,6 +177,9 @@ struct Binning {
     /// `Err(reason)` when exact probabilities are not available for this target.
     probs: Result<Vec<f64>, String>,
     max_abs_error: f64,
+    /// The probabilities come from cubature ([`crate::stats::density_cells`]): the tests carry
+    /// `max_abs_error` into their p-values as a range.
+    cubature: bool,
 }
 
 /// A built family: partitions with their cell probabilities, ready to run many times.
@@ -180,6 +190,7 @@ pub struct UniformityFamily {
     binnings: Vec<Binning>,
     serial_pairs: Option<SerialPairs>,
     needs_pit: bool,
+    pdf_integral: Option<PdfIntegral>,
 }
 
 /// Everything accumulated from a stream of directions.
@@ -207,6 +218,11 @@ pub struct FamilyTest {
     /// verdict also rests on their stated error, `max_cell_probability_error`.
     pub binned: bool,
     pub result: Result<TestStat, String>,
+    /// For a test on cells whose probabilities come from cubature: the lowest and highest
+    /// p-value over every set of cell probabilities within the cubature's error bound. The
+    /// verdict holds only when it is the same at both ends.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cubature_p_range: Option<(PValue, PValue)>,
 }
 
 /// The family's outcome on one stream, before any multiple-testing correction.
@@ -218,6 +234,28 @@ pub struct FamilyResult {
     pub tests: Vec<FamilyTest>,
     /// The largest stated error of any exact cell probability used.
     pub max_cell_probability_error: f64,
+    /// For a lobe target: the integral of its pdf over the sphere by cubature, with its error
+    /// bound. A density integrates to 1; anything else fails the family.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pdf_integral: Option<PdfIntegral>,
+}
+
+/// The integral of a target's pdf over the sphere, with the cubature's error bound.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PdfIntegral {
+    pub value: f64,
+    pub abs_error: f64,
+}
+
+impl PdfIntegral {
+    /// How far from 1 an integral may be before the pdf is not a density: round-off of a sum
+    /// of many cells, far above the cubature's 1e-12, far below any real normalization bug.
+    pub const TOLERANCE: f64 = 1e-9;
+
+    /// True when the pdf integrates to 1 within its error bound and [`Self::TOLERANCE`].
+    pub fn is_one(&self) -> bool {
+        (self.value - 1.0).abs() <= Self::TOLERANCE + self.abs_error
+    }
 }
 
 impl UniformityFamily {
@@ -226,29 +264,39 @@ impl UniformityFamily {
         let axis = spec.target.axis();
         let frame = (axis != Z_AXIS).then(|| frame_from_axis(axis));
         let sphere = matches!(spec.target, Target::UniformSphere);
+        let lobe = spec.target.lobe().is_some();
         let mut binnings = Vec::new();
         for p in &spec.partitions {
             let rotated = p.contains("@rot");
+            let fitted = p.starts_with("fitted:");
+            // A lobe has cell probabilities in its own frame on lat-long and fitted cells
+            // (cubature of its pdf on versine bands); cube and HEALPix cells it meets after
+            // the probability integral transform. Fitted cells are the lobe's own, not the
+            // transformed sample's.
+            let local_cells = !lobe || fitted || p.starts_with("lat-long:");
             let mut spaces = Vec::new();
-            if sphere || !rotated {
+            if (sphere || !rotated) && local_cells {
                 spaces.push(Space::Local);
             }
-            if !sphere {
+            if !sphere && !fitted {
                 spaces.push(Space::Pit);
             }
             for space in spaces {
-                let partition = parse_partition(p, spec.rotation_seed)?;
+                let partition = parse_partition_for(p, spec.rotation_seed, &target_z)?;
                 let t = if space == Space::Pit {
                     Target::UniformSphere
                 } else {
                     target_z
                 };
-                let (probs, err) = match partition.cell_probabilities(&t) {
+                let (probs, err, cubature) = match partition.cell_probabilities(&t) {
                     Ok(cp) => {
                         let cp = cp.clamp_round_off();
-                        (Ok(cp.p), cp.max_abs_error)
+                        let cubature = cp.method == crate::stats::density_cells::METHOD;
+                        (Ok(cp.p), cp.max_abs_error, cubature)
                     }
-                    Err(e) => (Err(e.to_string()), 0.0),
+                    // A lobe whose cubature fails is refused, not tested without its cells.
+                    Err(e) if lobe && local_cells && space == Space::Local => return Err(e),
+                    Err(e) => (Err(e.to_string()), 0.0, false),
                 };
                 let name = match space {
                     Space::Local => partition.name(),
@@ -260,12 +308,24 @@ impl UniformityFamily {
                     partition,
                     probs,
                     max_abs_error: err,
+                    cubature,
                 });
             }
         }
         let needs_pit = !sphere;
         let serial_pairs = spec.serial.map(SerialPairs::new).transpose()?;
+        let pdf_integral = match target_z.lobe() {
+            Some(l) => {
+                let e = crate::stats::density_cells::pdf_integral(&l)?;
+                Some(PdfIntegral {
+                    value: e.value,
+                    abs_error: e.abs_error,
+                })
+            }
+            None => None,
+        };
         Ok(UniformityFamily {
+            pdf_integral,
             spec,
             frame,
             target_z,

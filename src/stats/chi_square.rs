@@ -395,6 +395,47 @@ fn largest_residual(counts: &[u64], probs: &[f64], n: f64) -> (f64, usize) {
     best
 }
 
+/// The range of Pearson's `X^2` (pooled as [`pearson_chi_square`] pools) over every set of
+/// cell probabilities within `cell_error` of `probs`: the statistic's uncertainty from cell
+/// probabilities known only to a cubature error bound.
+///
+/// Each group's term `(O - E)^2 / E = O^2 / E - 2 O + E` is convex in its expected count `E`,
+/// which lies within `n * cell_error * (cells in the group)` of its computed value; so the
+/// term's largest value is at an end of that interval and its smallest at `E = O` clamped into
+/// it. Summing the ends bounds `X^2` (ignoring that true probabilities sum to 1, which only
+/// widens the range). `None` when the test itself would not run.
+pub fn pearson_statistic_range(
+    counts: &[u64],
+    probs: &[f64],
+    cell_error: f64,
+    min_expected: f64,
+) -> Option<(f64, f64)> {
+    let probs = validate(counts, probs, "chi2").ok()?;
+    let n: u64 = counts.iter().fold(0u64, |a, &c| a.saturating_add(c));
+    if n == 0 {
+        return None;
+    }
+    let pooling = pool_by_expected(&probs, n, min_expected);
+    let grouped = pooling.group_counts(counts);
+    let mut cells_in = vec![0u64; pooling.groups()];
+    for &g in &pooling.group_of_cell {
+        if g != Pooling::OUTSIDE_SUPPORT {
+            cells_in[g as usize] += 1;
+        }
+    }
+    let nf = n as f64;
+    let term = |o: f64, e: f64| (o - e) * (o - e) / e;
+    let (mut lo, mut hi) = (0.0, 0.0);
+    for ((&o, &p), &k) in grouped.counts.iter().zip(&pooling.group_prob).zip(&cells_in) {
+        let (o, e) = (o as f64, nf * p);
+        let d = nf * cell_error * k as f64;
+        let (a, b) = ((e - d).max(e * 1e-3), e + d);
+        hi += term(o, a).max(term(o, b));
+        lo += term(o, o.clamp(a, b));
+    }
+    Some((lo, hi))
+}
+
 /// A statistic whose null limit is chi-square with `dof` degrees of freedom, as a
 /// [`TestStat`]: the p-value from the survival function, and `log10_p` in the metrics where
 /// that underflows (see [`ln_chi_square_sf`]).

@@ -3,6 +3,7 @@
 //! Everything here works on directions in f64 and is independent of how they were made: no
 //! partition is built from any sampler's map, so binning cannot be circular.
 
+pub mod density_cells;
 pub mod partitions;
 pub mod quadrature;
 pub mod serial;

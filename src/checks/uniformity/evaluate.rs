@@ -6,10 +6,14 @@ use super::{
     SOBOLEV_MIN_SAMPLES,
 };
 use crate::error::HatboxError;
-use crate::stats::chi_square::{g_test, pearson_chi_square};
+use crate::stats::chi_square::{
+    chi_square_limit_stat, g_test, pearson_chi_square, pearson_statistic_range,
+};
 use crate::stats::max_cell::max_cell_deviation;
 use crate::stats::serial::independence_chi_square;
-use crate::stats::{anderson_darling, kolmogorov_smirnov, Partition, TestOutcome, TestStat};
+use crate::stats::{
+    anderson_darling, kolmogorov_smirnov, PValue, Partition, TestOutcome, TestStat,
+};
 
 impl UniformityFamily {
     /// Turns accumulated data into test statistics (no correction yet).
@@ -19,39 +23,83 @@ impl UniformityFamily {
         let mut max_err: f64 = 0.0;
         for (b, counts) in self.binnings.iter().zip(&data.counts) {
             let name = format!("{}-chi2", b.name);
-            match &b.probs {
-                Ok(p) => {
-                    max_err = max_err.max(b.max_abs_error);
+            let p = match &b.probs {
+                Ok(p) => p,
+                Err(reason) => {
                     tests.push(FamilyTest {
                         binned: true,
-                        name: name.clone(),
-                        result: as_result(
-                            pearson_chi_square(counts, p, self.spec.min_expected),
-                            &name,
-                        ),
+                        name,
+                        result: Err(format!("no exact cell probabilities: {reason}")),
+                        cubature_p_range: None,
                     });
-                    if self.spec.max_cell {
-                        let mname = format!("{}-max", b.name);
-                        tests.push(FamilyTest {
-                            binned: true,
-                            result: as_result(Ok(max_cell_deviation(&mname, counts, p)), &mname),
-                            name: mname,
-                        });
-                    }
-                    if self.spec.g_test {
-                        let gname = format!("{}-g", b.name);
-                        tests.push(FamilyTest {
-                            binned: true,
-                            name: gname.clone(),
-                            result: as_result(g_test(counts, p, self.spec.min_expected), &gname),
-                        });
-                    }
+                    continue;
                 }
-                Err(reason) => tests.push(FamilyTest {
+            };
+            max_err = max_err.max(b.max_abs_error);
+            let min_e = self.spec.min_expected;
+            let chi2 = as_result(pearson_chi_square(counts, p, min_e), &name);
+            let range = match (&chi2, b.cubature) {
+                (Ok(s), true) => pearson_statistic_range(counts, p, b.max_abs_error, min_e)
+                    .zip(s.dof)
+                    .map(|((lo, hi), dof)| {
+                        let at = |x: f64| chi_square_limit_stat(&name, x, dof).p_value;
+                        (at(hi), at(lo))
+                    }),
+                _ => None,
+            };
+            tests.push(FamilyTest {
+                binned: true,
+                name: name.clone(),
+                result: chi2,
+                cubature_p_range: range,
+            });
+            let shifted = |sign: f64| -> Vec<f64> {
+                p.iter()
+                    .map(|&q| if q > 0.0 { (q + sign * b.max_abs_error).max(0.0) } else { q })
+                    .collect()
+            };
+            // The scan and G tests are not convex in each cell: their range is taken over
+            // the two uniform shifts of every cell by the error bound, beside the computed
+            // probabilities (first order in the bound, which is 1e-12 of a cell).
+            let ends_range = |f: &dyn Fn(&[f64]) -> Option<PValue>, at: PValue| {
+                b.cubature.then(|| {
+                    let ends = [f(&shifted(-1.0)), f(&shifted(1.0))];
+                    let lo = ends.iter().flatten().fold(at, |m, q| if q.value < m.value { *q } else { m });
+                    let hi = ends.iter().flatten().fold(at, |m, q| if q.value > m.value { *q } else { m });
+                    (lo, hi)
+                })
+            };
+            if self.spec.max_cell {
+                let mname = format!("{}-max", b.name);
+                let result = as_result(Ok(max_cell_deviation(&mname, counts, p)), &mname);
+                let range = result.as_ref().ok().and_then(|s| {
+                    ends_range(
+                        &|q| max_cell_deviation(&mname, counts, q).p_value(),
+                        s.p_value,
+                    )
+                });
+                tests.push(FamilyTest {
                     binned: true,
-                    name,
-                    result: Err(format!("no exact cell probabilities: {reason}")),
-                }),
+                    result,
+                    name: mname,
+                    cubature_p_range: range,
+                });
+            }
+            if self.spec.g_test {
+                let gname = format!("{}-g", b.name);
+                let result = as_result(g_test(counts, p, min_e), &gname);
+                let range = result.as_ref().ok().and_then(|s| {
+                    ends_range(
+                        &|q| g_test(counts, q, min_e).ok().and_then(|o| o.p_value()),
+                        s.p_value,
+                    )
+                });
+                tests.push(FamilyTest {
+                    binned: true,
+                    name: gname,
+                    result,
+                    cubature_p_range: range,
+                });
             }
         }
         if self.spec.sobolev {
@@ -59,6 +107,7 @@ impl UniformityFamily {
                 for s in data.sobolev.finish() {
                     let name = s.name().to_string();
                     tests.push(FamilyTest {
+                        cubature_p_range: None,
                         binned: false,
                         result: as_result(Ok(s), &name),
                         name,
@@ -66,6 +115,7 @@ impl UniformityFamily {
                 }
             } else {
                 tests.push(FamilyTest {
+                    cubature_p_range: None,
                     binned: false,
                     name: "sobolev".into(),
                     result: Err(format!(
@@ -78,6 +128,7 @@ impl UniformityFamily {
             for s in data.serial.finish() {
                 let name = s.name().to_string();
                 tests.push(FamilyTest {
+                    cubature_p_range: None,
                     binned: false,
                     result: as_result(Ok(s), &name),
                     name,
@@ -85,6 +136,7 @@ impl UniformityFamily {
             }
             let name = format!("serial-cube-{}-chi2", sp.m);
             tests.push(FamilyTest {
+                cubature_p_range: None,
                 binned: false,
                 result: as_result(
                     Ok(independence_chi_square(
@@ -116,6 +168,7 @@ impl UniformityFamily {
                         as_result(Ok(s), &name)
                     };
                     tests.push(FamilyTest {
+                        cubature_p_range: None,
                         binned: false,
                         name,
                         result,
@@ -129,6 +182,7 @@ impl UniformityFamily {
             vectors: data.vectors.clone(),
             tests,
             max_cell_probability_error: max_err,
+            pdf_integral: self.pdf_integral,
         }
     }
 }

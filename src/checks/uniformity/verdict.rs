@@ -27,6 +27,11 @@ pub struct FamilyVerdict {
     pub rows: Vec<GateRow>,
     pub skipped: Vec<(String, String)>,
     pub vector_failures: Vec<String>,
+    /// Tests whose decision the cubature error of their cell probabilities could change (the
+    /// family rejects at one end of their p-value range and not at the other): the verdict is
+    /// then inconclusive, never decided by the cubature.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cubature_undecided: Vec<String>,
 }
 
 impl FamilyResult {
@@ -56,9 +61,18 @@ impl FamilyResult {
             .iter()
             .filter_map(|t| t.result.as_ref().err().map(|r| (t.name.clone(), r.clone())))
             .collect();
-        let vector_failures = self.vectors.failures();
-        let failed = !vector_failures.is_empty() || rows.iter().any(|r| r.rejected);
-        let inconclusive = !failed && (rows.is_empty() || !skipped.is_empty());
+        let mut vector_failures = self.vectors.failures();
+        if let Some(i) = self.pdf_integral.filter(|i| !i.is_one()) {
+            vector_failures.push(format!(
+                "the target's pdf integrates to {} +- {:.1e} over the sphere, not 1",
+                i.value, i.abs_error
+            ));
+        }
+        let cubature_undecided = self.cubature_undecided(alpha);
+        let failed = !vector_failures.is_empty()
+            || (rows.iter().any(|r| r.rejected) && cubature_undecided.is_empty());
+        let inconclusive =
+            !failed && (rows.is_empty() || !skipped.is_empty() || !cubature_undecided.is_empty());
         FamilyVerdict {
             alpha,
             passed: !failed && !inconclusive,
@@ -66,7 +80,37 @@ impl FamilyResult {
             rows,
             skipped,
             vector_failures,
+            cubature_undecided,
         }
+    }
+
+    /// The tests with a cubature p-value range, when Holm's procedure rejects something at
+    /// the low ends of every range and nothing at the high ends; empty when the verdict is the
+    /// same at both (Holm is monotone in each p-value, so the two ends bound every case).
+    fn cubature_undecided(&self, alpha: f64) -> Vec<String> {
+        let ran: Vec<&super::FamilyTest> =
+            self.tests.iter().filter(|t| t.result.is_ok()).collect();
+        if ran.iter().all(|t| t.cubature_p_range.is_none()) {
+            return Vec::new();
+        }
+        let end = |pick: fn((PValue, PValue)) -> PValue| -> bool {
+            let p: Vec<PValue> = ran
+                .iter()
+                .map(|t| match (t.cubature_p_range, &t.result) {
+                    (Some(r), _) => pick(r),
+                    (None, Ok(s)) => s.p_value,
+                    (None, Err(_)) => unreachable!("only tests that ran"),
+                })
+                .collect();
+            holm_thresholds(&p, alpha).iter().any(|d| d.reject)
+        };
+        if end(|r| r.0) == end(|r| r.1) {
+            return Vec::new();
+        }
+        ran.iter()
+            .filter(|t| t.cubature_p_range.is_some())
+            .map(|t| t.name.clone())
+            .collect()
     }
 }
 
@@ -90,6 +134,11 @@ impl FamilyVerdict {
                 "PASS: {} tests held at alpha {} (Holm)",
                 self.rows.len(),
                 self.alpha
+            )
+        } else if self.inconclusive && !self.cubature_undecided.is_empty() {
+            format!(
+                "INCONCLUSIVE: the cubature error of the cell probabilities could decide the verdict ({}); tighten the cubature or test fewer samples",
+                self.cubature_undecided.join(", ")
             )
         } else if self.inconclusive {
             let names: Vec<&str> = self.skipped.iter().map(|(n, _)| n.as_str()).collect();

@@ -12,7 +12,9 @@
 //! product-of-sines forms that do not cancel for thin rows or tiny caps:
 //! - solid angle: `delta phi (cos a - cos b)`, `cos a - cos b = 2 sin((a + b)/2) sin((b - a)/2)`;
 //! - cosine weight `cos theta / pi`: `(delta phi / pi) (sin^2 b - sin^2 a) / 2`, with
-//!   `sin^2 b - sin^2 a = sin(b - a) sin(b + a)`.
+//!   `sin^2 b - sin^2 a = sin(b - a) sin(b + a)`;
+//! - a lobe: `(delta phi / 2 pi)` times its mass in the row's versine band, by cubature of its
+//!   pdf ([`crate::stats::density_cells`]).
 
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
@@ -129,6 +131,23 @@ impl Partition for LatLongCells {
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {
+        if let Target::Lobe { axis, lobe } = *target {
+            if axis == crate::targets::Z_AXIS {
+                // Rows are versine bands: h_j = 1 - cos(theta_j) = 2 sin^2(theta_j / 2).
+                let edges: Vec<f64> = (0..=self.ntheta)
+                    .map(|j| {
+                        if j == self.ntheta {
+                            2.0
+                        } else {
+                            crate::targets::one_minus_cos(self.theta_edges(j).0)
+                        }
+                    })
+                    .collect();
+                return crate::stats::density_cells::ring_sector_probabilities(
+                    &lobe, &edges, self.nphi,
+                );
+            }
+        }
         let d = AxialDensity::of(target, &self.name())?;
         let per_cell = 1.0 / self.nphi as f64;
         let mut p = Vec::with_capacity(self.len());

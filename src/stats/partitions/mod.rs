@@ -19,11 +19,13 @@
 
 mod cube_face;
 mod cube_face_cap;
+mod fitted_rings;
 mod healpix;
 mod lat_long_cells;
 mod rotated;
 
 pub use cube_face::CubeFacePartition;
+pub use fitted_rings::{versine_about_z, FittedRings};
 pub use healpix::Healpix;
 pub use lat_long_cells::LatLongCells;
 pub use rotated::{Rotated, RotatedPartition};
@@ -39,6 +41,37 @@ pub const MAX_CELLS: usize = 1 << 26;
 
 /// The spec forms [`parse_partition`] accepts.
 pub const PARTITION_FORMS: [&str; 3] = ["cube:M", "healpix:NSIDE", "lat-long:NPHIxNTHETA"];
+
+/// The spec form of cells fitted to a lobe target, which [`parse_partition_for`] accepts.
+pub const FITTED_FORM: &str = "fitted:RINGSxSECTORS";
+
+/// [`parse_partition`], and also `fitted:RINGSxSECTORS` for a lobe target (cells fitted to
+/// that lobe about +z, [`FittedRings`]).
+pub fn parse_partition_for(
+    spec: &str,
+    rotation_seed: u64,
+    target: &Target,
+) -> Result<Box<dyn Partition>, HatboxError> {
+    let Some(arg) = spec.strip_prefix("fitted:") else {
+        return parse_partition(spec, rotation_seed);
+    };
+    let bad = || {
+        HatboxError::Invalid(format!(
+            "partition '{spec}': expected {FITTED_FORM} with two positive integers, as in fitted:64x16"
+        ))
+    };
+    let (r, s) = arg.split_once('x').ok_or_else(bad)?;
+    let r = r.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(bad)?;
+    let s = s.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(bad)?;
+    match target.about_z() {
+        Target::Lobe { lobe, .. } => Ok(Box::new(FittedRings::new(lobe, r, s)?)),
+        other => Err(HatboxError::Invalid(format!(
+            "partition '{spec}': fitted cells are built from a lobe target (vmf, hg, ggx, phong); \
+             target '{}' has exact cell probabilities on cube, healpix and lat-long cells",
+            other.name()
+        ))),
+    }
+}
 
 impl<P: Partition + ?Sized> Partition for Box<P> {
     fn name(&self) -> String {
