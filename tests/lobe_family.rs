@@ -16,7 +16,10 @@ fn lobe(family: &str, x: f64) -> Lobe {
 }
 
 fn target(l: Lobe) -> Target {
-    Target::Lobe { axis: Z_AXIS, lobe: l }
+    Target::Lobe {
+        axis: Z_AXIS,
+        lobe: l,
+    }
 }
 
 /// A direction of the lobe about +z (forward lobes only), in f64.
@@ -60,11 +63,23 @@ fn a_correct_vmf_of_kappa_1e6_is_accepted_in_f64_and_f32() {
     let r32 = check.run_f32(move |rng| draw32(&l, rng));
     assert!(r32.passed(), "f32: {}", r32.one_line());
     let names: Vec<&str> = r64.verdict.rows.iter().map(|r| r.name.as_str()).collect();
-    for want in ["fitted-", "lat-long-", "pit:cube-", "pit:healpix-", "sobolev", "ks-w"] {
-        assert!(names.iter().any(|n| n.starts_with(want)), "{want} missing: {names:?}");
+    for want in [
+        "fitted-",
+        "lat-long-",
+        "pit:cube-",
+        "pit:healpix-",
+        "sobolev",
+        "ks-w",
+    ] {
+        assert!(
+            names.iter().any(|n| n.starts_with(want)),
+            "{want} missing: {names:?}"
+        );
     }
     // The cube and HEALPix cells are used only after the PIT for a lobe.
-    assert!(!names.iter().any(|n| n.starts_with("cube-") || n.starts_with("healpix-")));
+    assert!(!names
+        .iter()
+        .any(|n| n.starts_with("cube-") || n.starts_with("healpix-")));
 }
 
 #[test]
@@ -75,12 +90,19 @@ fn binned_tests_carry_the_cubature_error_and_the_integral_is_reported() {
         .run_f64(move |rng| draw64(&l, rng));
     assert!(r.passed(), "{}", r.one_line());
     let i = r.result.pdf_integral.expect("a lobe's pdf integral");
-    assert!((i.value - 1.0).abs() < 1e-10 && i.abs_error < 1e-10, "{i:?}");
+    assert!(
+        (i.value - 1.0).abs() < 1e-10 && i.abs_error < 1e-10,
+        "{i:?}"
+    );
     for t in &r.result.tests {
         let local = t.name.starts_with("fitted-") || t.name.starts_with("lat-long-");
         assert_eq!(t.cubature_p_range.is_some(), local, "{}", t.name);
         if let (Some((lo, hi)), Ok(s)) = (t.cubature_p_range, &t.result) {
-            assert!(lo.value <= s.p_value.value && s.p_value.value <= hi.value, "{}", t.name);
+            assert!(
+                lo.value <= s.p_value.value && s.p_value.value <= hi.value,
+                "{}",
+                t.name
+            );
             // An error of 1e-12 a cell moves no p-value visibly.
             assert!(hi.value - lo.value < 1e-6, "{}: {lo:?} {hi:?}", t.name);
         }

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 #[command(
     about = "Test directions made by any program against a target distribution",
     long_about = "Runs the whole uniformity family (chi-square on cube-map, HEALPix, lat-long and rotated \
-partitions, Sobolev degrees 1-4, serial tests of successive directions, KS and Anderson-Darling on the \
+partitions, and for a lobe target on cells fitted to it, Sobolev degrees 1-4, serial tests of successive directions, KS and Anderson-Darling on the \
 marginals), Holm-corrected at --alpha, on directions read from a file, after checking that every vector \
 is finite, unit and in the target's support.\n\nThe serial tests read the file in order: they ask \
 whether each direction is independent of the one before it. Pass --unordered for a file whose order \
@@ -29,10 +29,13 @@ pub struct CheckArgs {
     /// Default: from the file extension.
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
-    /// uniform | hemisphere | cosine | cap:THETA_MAX (radians).
+    /// uniform | hemisphere | cosine | cap:THETA_MAX (radians) | vmf:KAPPA (0..=1e8) |
+    /// hg:G (-1 < G < 1, G > 0 puts the mass around the axis) | ggx:ALPHA (1e-6..=100: GGX
+    /// normals, density D(h) cos theta_h in the hemisphere about the axis) |
+    /// phong:EXPONENT (0..=1e8: (n + 1) / (2 pi) cos^n theta).
     #[arg(long, value_name = "TARGET")]
     pub expect: String,
-    /// Axis of hemisphere, cosine and cap targets.
+    /// Axis of hemisphere, cosine, cap and lobe targets.
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1")]
     pub axis: String,
     /// Family-wise error rate (Holm-Bonferroni across the tests), in (0, 1).
@@ -128,10 +131,17 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             .rows
             .iter()
             .map(|r| {
+                let range = result
+                    .tests
+                    .iter()
+                    .find(|t| t.name == r.name)
+                    .and_then(|t| t.cubature_p_range)
+                    .map(|(lo, hi)| [lo.value, hi.value]);
                 serde_json::json!({
                     "name": r.name, "statistic": r.statistic, "dof": r.dof,
                     "p_value": r.p_value.value, "p_value_is_bound": r.p_value.is_upper_bound,
                     "threshold": r.threshold, "passed": !r.rejected,
+                    "cubature_p_range": range,
                 })
             })
             .collect();
@@ -158,6 +168,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
                 "norm_tolerance": hatbox::stats::vectors::norm_tolerance(precision),
             },
             "max_cell_probability_error": result.max_cell_probability_error,
+            "pdf_integral": result.pdf_integral,
         });
         say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -194,6 +205,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             say!("vector check failed: {f}");
         }
         say!("max |norm - 1| = {:.3e}", result.vectors.max_norm_error);
+        if let Some(i) = result.pdf_integral {
+            say!(
+                "target pdf: integral {:.12} +- {:.1e} by cubature; cell probabilities within {:.1e} (carried into every binned p-value)",
+                i.value,
+                i.abs_error,
+                result.max_cell_probability_error
+            );
+        }
         say!("{}", verdict.one_line());
     }
     Ok(if verdict.passed {

@@ -426,7 +426,12 @@ pub fn pearson_statistic_range(
     let nf = n as f64;
     let term = |o: f64, e: f64| (o - e) * (o - e) / e;
     let (mut lo, mut hi) = (0.0, 0.0);
-    for ((&o, &p), &k) in grouped.counts.iter().zip(&pooling.group_prob).zip(&cells_in) {
+    for ((&o, &p), &k) in grouped
+        .counts
+        .iter()
+        .zip(&pooling.group_prob)
+        .zip(&cells_in)
+    {
         let (o, e) = (o as f64, nf * p);
         let d = nf * cell_error * k as f64;
         let (a, b) = ((e - d).max(e * 1e-3), e + d);

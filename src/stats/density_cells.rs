@@ -135,10 +135,22 @@ mod tests {
 
     #[test]
     fn bands_of_narrow_lobes_match_their_cdf() {
-        for (f, x) in [("vmf", 1e6), ("vmf", 1e8), ("ggx", 1e-4), ("phong", 1e6), ("hg", 0.999999)] {
+        for (f, x) in [
+            ("vmf", 1e6),
+            ("vmf", 1e8),
+            ("ggx", 1e-4),
+            ("phong", 1e6),
+            ("hg", 0.999999),
+        ] {
             let l = Lobe::new(f, x).unwrap();
             let edges: Vec<f64> = (0..=16)
-                .map(|i| if i == 16 { 2.0 } else { l.versine_of(i as f64 / 16.0) })
+                .map(|i| {
+                    if i == 16 {
+                        2.0
+                    } else {
+                        l.versine_of(i as f64 / 16.0)
+                    }
+                })
                 .collect();
             let bands = band_masses(&l, &edges).unwrap();
             for (b, w) in bands.iter().zip(edges.windows(2)) {

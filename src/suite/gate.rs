@@ -27,6 +27,15 @@ pub const FAMILY: &str = "family";
 pub const GATE: &str = "gate";
 /// `metrics` key: in a reject family, the tests that rejected.
 pub const REJECTED_BY: &str = "family_rejected_by";
+/// `metrics` key: `[lowest, highest]` p-value of a test on cells whose probabilities come from
+/// cubature, over every set of probabilities within the cubature's error bound.
+pub const CUBATURE_P_RANGE: &str = "cubature_p_range";
+
+/// The ends of a row's cubature p-value range, when it has one.
+fn cubature_range(r: &CheckResult) -> Option<(f64, f64)> {
+    let v = r.metrics.get(CUBATURE_P_RANGE)?.as_array()?;
+    Some((v.first()?.as_f64()?, v.get(1)?.as_f64()?))
+}
 
 /// Whether a row counts toward the verdict.
 pub fn counts(r: &CheckResult) -> bool {
@@ -58,6 +67,38 @@ pub fn apply(results: &mut [CheckResult], alpha: f64) {
         } else {
             Outcome::Accept
         };
+    }
+    // Holm is monotone in every p-value, so running it at the low and at the high ends of the
+    // cubature ranges bounds every decision the true cell probabilities could give. A row
+    // decided differently at the two ends is undecided, and is held as a test that did not
+    // run: the cubature never decides a verdict.
+    if gates.iter().any(|&i| cubature_range(&results[i]).is_some()) {
+        let end = |pick: fn((f64, f64)) -> f64| -> Vec<bool> {
+            let p: Vec<PValue> = gates
+                .iter()
+                .zip(&p)
+                .map(|(&i, &q)| match cubature_range(&results[i]) {
+                    Some(r) => PValue {
+                        value: pick(r),
+                        is_upper_bound: false,
+                    },
+                    None => q,
+                })
+                .collect();
+            holm_thresholds(&p, alpha)
+                .iter()
+                .map(|d| d.reject)
+                .collect()
+        };
+        let (low, high) = (end(|r| r.0), end(|r| r.1));
+        for (k, &i) in gates.iter().enumerate() {
+            if low[k] != high[k] {
+                results[i].skip(
+                    "the cubature error of the cell probabilities could change this test's \
+                     decision (see cubature_p_range)",
+                );
+            }
+        }
     }
     for r in results.iter_mut() {
         if counts(r) && r.p_value.is_some_and(f64::is_nan) {
@@ -159,6 +200,31 @@ mod tests {
             seconds: 0.0,
             metrics,
         }
+    }
+
+    #[test]
+    fn a_test_the_cubature_error_could_decide_is_inconclusive() {
+        let mut rows = vec![
+            row("a/t1", "a", Some(0.5), Expect::Accept),
+            row("a/t2", "a", Some(0.01), Expect::Accept),
+        ];
+        // Holm at 0.01 over two rows: the second is held to 0.005. Its range straddles it.
+        rows[1]
+            .metrics
+            .insert(CUBATURE_P_RANGE.into(), serde_json::json!([0.001, 0.02]));
+        apply(&mut rows, 0.01);
+        assert_eq!(rows[1].outcome, Outcome::Skipped);
+        assert!(rows[1].skip_reason().unwrap().contains("cubature"));
+        assert_eq!(verdict(&rows), Verdict::Inconclusive);
+        // A range on one side of the threshold decides as the nominal p-value does.
+        rows[1]
+            .metrics
+            .insert(CUBATURE_P_RANGE.into(), serde_json::json!([0.009, 0.011]));
+        rows[1].outcome = Outcome::Accept;
+        rows[1].metrics.remove(crate::results::SKIP_REASON);
+        apply(&mut rows, 0.01);
+        assert_eq!(rows[1].outcome, Outcome::Accept);
+        assert_eq!(verdict(&rows), Verdict::Pass);
     }
 
     #[test]

@@ -55,7 +55,13 @@ impl UniformityFamily {
             });
             let shifted = |sign: f64| -> Vec<f64> {
                 p.iter()
-                    .map(|&q| if q > 0.0 { (q + sign * b.max_abs_error).max(0.0) } else { q })
+                    .map(|&q| {
+                        if q > 0.0 {
+                            (q + sign * b.max_abs_error).max(0.0)
+                        } else {
+                            q
+                        }
+                    })
                     .collect()
             };
             // The scan and G tests are not convex in each cell: their range is taken over
@@ -64,8 +70,14 @@ impl UniformityFamily {
             let ends_range = |f: &dyn Fn(&[f64]) -> Option<PValue>, at: PValue| {
                 b.cubature.then(|| {
                     let ends = [f(&shifted(-1.0)), f(&shifted(1.0))];
-                    let lo = ends.iter().flatten().fold(at, |m, q| if q.value < m.value { *q } else { m });
-                    let hi = ends.iter().flatten().fold(at, |m, q| if q.value > m.value { *q } else { m });
+                    let lo = ends
+                        .iter()
+                        .flatten()
+                        .fold(at, |m, q| if q.value < m.value { *q } else { m });
+                    let hi = ends
+                        .iter()
+                        .flatten()
+                        .fold(at, |m, q| if q.value > m.value { *q } else { m });
                     (lo, hi)
                 })
             };

@@ -88,8 +88,7 @@ impl FamilyResult {
     /// the low ends of every range and nothing at the high ends; empty when the verdict is the
     /// same at both (Holm is monotone in each p-value, so the two ends bound every case).
     fn cubature_undecided(&self, alpha: f64) -> Vec<String> {
-        let ran: Vec<&super::FamilyTest> =
-            self.tests.iter().filter(|t| t.result.is_ok()).collect();
+        let ran: Vec<&super::FamilyTest> = self.tests.iter().filter(|t| t.result.is_ok()).collect();
         if ran.iter().all(|t| t.cubature_p_range.is_none()) {
             return Vec::new();
         }

@@ -15,8 +15,8 @@
 //! Cells are numbered ring by ring from the mode, sector by sector within a ring, so that
 //! consecutive indices are neighbours (the pooling of sparse cells relies on it).
 
-use super::lat_long_cells::diamond_angle;
 use super::check_size;
+use super::lat_long_cells::diamond_angle;
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
 use crate::stats::{CellProbabilities, Partition};

@@ -168,6 +168,12 @@ impl CheckKind for UniformityKind {
                     json!(result.max_cell_probability_error),
                 );
             }
+            if let Some((lo, hi)) = t.cubature_p_range {
+                row.metrics.insert(
+                    crate::suite::gate::CUBATURE_P_RANGE.into(),
+                    json!([lo.value, hi.value]),
+                );
+            }
             rows.push(row);
         }
 

@@ -1,0 +1,28 @@
+#!/usr/bin/env python3
+"""GGX (Trowbridge-Reitz) microfacet normals about +z, written by a program that is not hatbox.
+
+Walter et al. 2007, eqs. 35-36: tan^2(theta) = alpha^2 xi / (1 - xi), phi = 2 pi xi'. The
+normals have density D(h) cos(theta_h), what `hatbox check --expect ggx:ALPHA` tests.
+
+    python3 examples/ggx_normals.py ALPHA N SEED > normals.txt
+"""
+import math
+import random
+import sys
+
+
+def main():
+    alpha, n, seed = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
+    rng = random.Random(seed)
+    out = sys.stdout
+    for _ in range(n):
+        xi, xi2 = rng.random(), rng.random()
+        t2 = alpha * alpha * xi / (1.0 - xi)
+        r = math.sqrt(1.0 + t2)
+        sin_t, cos_t = math.sqrt(t2) / r, 1.0 / r
+        phi = 2.0 * math.pi * xi2
+        out.write(f"{sin_t * math.cos(phi):.17g} {sin_t * math.sin(phi):.17g} {cos_t:.17g}\n")
+
+
+if __name__ == "__main__":
+    main()
