@@ -98,7 +98,7 @@ impl UniformityCheck {
         let mut spec = self
             .family
             .clone()
-            .unwrap_or_else(|| FamilySpec::default_for(self.target, n, precision));
+            .unwrap_or_else(|| FamilySpec::default_for(self.target.clone(), n, precision));
         if self.unordered {
             spec.serial = None;
         }
@@ -139,7 +139,7 @@ impl UniformityCheck {
         F: Fn(&mut HatRng) -> Vec3<f64> + Send + Sync,
     {
         let s = ClosureSampler::new(
-            self.target,
+            self.target.clone(),
             move |rng: &mut HatRng| f(rng),
             |_: &mut HatRng| [0.0f32; 3],
         );
@@ -156,7 +156,7 @@ impl UniformityCheck {
         F: Fn(&mut HatRng) -> Vec3<f32> + Send + Sync,
     {
         let s = ClosureSampler::new(
-            self.target,
+            self.target.clone(),
             |_: &mut HatRng| [0.0f64; 3],
             move |rng: &mut HatRng| f(rng),
         );

@@ -77,7 +77,7 @@ fn every_entry_runs_through_the_uniformity_family() {
     for e in catalog() {
         let s = (e.build)(&params(&e)).unwrap();
         for precision in Precision::BOTH {
-            let report = UniformityCheck::new(s.info().claims)
+            let report = UniformityCheck::new(s.info().claims.clone())
                 .samples(1 << 12)
                 .run_sampler(s.as_ref(), precision)
                 .unwrap();

@@ -30,7 +30,7 @@ fn verdicts(defects: bool) -> Vec<(String, Precision, bool, String)> {
         };
         let n = if defects { DEFECT_N } else { CORRECT_N };
         for &precision in precisions {
-            let target = sampler.info().claims;
+            let target = sampler.info().claims.clone();
             let family =
                 UniformityFamily::new(FamilySpec::default_for(target, n, precision)).unwrap();
             let stream = stream_id(&format!("power-test/{}", entry.name));

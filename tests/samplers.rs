@@ -132,7 +132,7 @@ proptest! {
 fn samples_lie_in_the_support_where_the_pdf_is_positive() {
     for (name, p, f32_ok) in correct_configs() {
         let s = build(name, &p);
-        let target = s.info().claims;
+        let target = s.info().claims.clone();
         let hm = target.support_versine();
         let mut rng = chunk_rng(11, stream_id(name), 0);
         for _ in 0..2000 {
@@ -169,6 +169,28 @@ fn axial_moments(t: &Target) -> (f64, f64) {
             let h = t.support_versine();
             (1.0 - h / 2.0, 1.0 - h + h * h / 3.0)
         }
+        Target::Lobe { lobe, .. } => {
+            // By quadrature of the pdf in the versine, cut at the lobe's quantiles.
+            let (flip, l) = lobe.canonical();
+            let mut pts = vec![0.0];
+            for q in [0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 0.999, 0.9999] {
+                pts.push(l.versine_of(q));
+            }
+            pts.push(l.support_versine());
+            pts.sort_by(f64::total_cmp);
+            let moment = |k: i32| {
+                hatbox::stats::quadrature::integrate(
+                    |h| std::f64::consts::TAU * l.pdf_versine(h) * (1.0 - h).powi(k),
+                    &pts,
+                    1e-13,
+                    10_000,
+                )
+                .value
+            };
+            let m1 = moment(1);
+            (if flip { -m1 } else { m1 }, moment(2))
+        }
+        Target::Density { .. } => unreachable!("no catalog sampler claims a pdf-only density"),
     }
 }
 
@@ -189,7 +211,7 @@ fn moments_match_the_claimed_target() {
     let n = 100_000;
     for (name, p, f32_ok) in correct_configs() {
         let s = build(name, &p);
-        let target = s.info().claims;
+        let target = s.info().claims.clone();
         let axis = target.axis();
         let (et, et2) = axial_moments(&target);
         for prec in ["f64", "f32"] {

@@ -16,7 +16,7 @@ use std::f64::consts::{PI, TAU};
 /// `TV(sampler, claimed target)`, or `None` when the sampler has no density (all its mass on
 /// a curve or a point: the distance is then 1, and says nothing a test needs).
 pub fn total_variation_from_target(sampler: &dyn Sampler) -> Option<f64> {
-    let target = sampler.info().claims;
+    let target = sampler.info().claims.clone();
     let frame = frame_from_axis(target.axis());
     let edges: Vec<f64> = match target {
         Target::UniformSphere => vec![0.0, PI],
@@ -25,6 +25,14 @@ pub fn total_variation_from_target(sampler: &dyn Sampler) -> Option<f64> {
         }
         Target::Cap { theta_max, .. } if theta_max < PI => vec![0.0, theta_max, PI],
         Target::Cap { .. } => vec![0.0, PI],
+        Target::Density { .. } => {
+            let edge = (1.0 - target.support_versine()).clamp(-1.0, 1.0).acos();
+            if edge < PI {
+                vec![0.0, edge, PI]
+            } else {
+                vec![0.0, PI]
+            }
+        }
         Target::Lobe { lobe, .. } => {
             // Pieces between the lobe's quantiles, so a narrow lobe gets all 1024 steps of
             // each piece where its mass is.

@@ -38,9 +38,12 @@ pub fn samples_to_reject(
     max_log2: u32,
     seed: u64,
 ) -> Result<PowerRow, HatboxError> {
-    let target = sampler.info().claims;
-    let family =
-        UniformityFamily::new(FamilySpec::default_for(target, 1u64 << max_log2, precision))?;
+    let target = sampler.info().claims.clone();
+    let family = UniformityFamily::new(FamilySpec::default_for(
+        target.clone(),
+        1u64 << max_log2,
+        precision,
+    ))?;
     let mut row = PowerRow {
         sampler: sampler.info().name.clone(),
         target: target.name(),

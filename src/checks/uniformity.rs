@@ -110,18 +110,23 @@ impl FamilySpec {
             format!("lat-long:{}x{ntheta}", 2 * ntheta),
             format!("cube:{cube}@rot:1"),
         ];
-        if target.lobe().is_some() {
+        if target.lobe().is_some() || !target.has_pit() {
             // Rings from the mode outwards resolve a lobe's scale, sectors its azimuth: twice
             // as many rings as sectors, about 40 directions a cell, at most 64 x 32.
             let sectors = (((nf / (2.0 * per_cell)).sqrt() / 2.0).floor() as usize).clamp(1, 32);
             partitions.insert(0, format!("fitted:{}x{sectors}", 2 * sectors));
         }
+        let pit = target.has_pit();
+        if !pit {
+            // Without a transform only the cells in the target's own frame apply.
+            partitions.retain(|p| p.starts_with("fitted:") || p.starts_with("lat-long:"));
+        }
         FamilySpec {
             target,
             partitions,
-            sobolev: true,
-            serial: Some(default_pair_cube(n)),
-            marginals: true,
+            sobolev: pit,
+            serial: pit.then(|| default_pair_cube(n)),
+            marginals: pit,
             g_test: false,
             max_cell: true,
             min_expected: 5.0,
@@ -264,7 +269,16 @@ impl UniformityFamily {
         let axis = spec.target.axis();
         let frame = (axis != Z_AXIS).then(|| frame_from_axis(axis));
         let sphere = matches!(spec.target, Target::UniformSphere);
-        let lobe = spec.target.lobe().is_some();
+        let has_pit = spec.target.has_pit();
+        // Targets whose cells in their own frame come from cubature of the pdf.
+        let lobe = spec.target.lobe().is_some() || !has_pit;
+        if !has_pit && (spec.sobolev || spec.serial.is_some() || spec.marginals) {
+            return Err(HatboxError::Invalid(format!(
+                "target '{}' is given by its pdf alone and has no probability integral transform: \
+                 the Sobolev, serial and marginal tests do not apply to it (turn them off in the FamilySpec)",
+                spec.target.name()
+            )));
+        }
         let mut binnings = Vec::new();
         for p in &spec.partitions {
             let rotated = p.contains("@rot");
@@ -278,15 +292,22 @@ impl UniformityFamily {
             if (sphere || !rotated) && local_cells {
                 spaces.push(Space::Local);
             }
-            if !sphere && !fitted {
+            if !sphere && !fitted && has_pit {
                 spaces.push(Space::Pit);
+            }
+            if spaces.is_empty() {
+                return Err(HatboxError::Invalid(format!(
+                    "partition '{p}' has no cell probabilities for target '{}': it is a density \
+                     given by its pdf, tested on fitted and lat-long cells in its own frame",
+                    spec.target.name()
+                )));
             }
             for space in spaces {
                 let partition = parse_partition_for(p, spec.rotation_seed, &target_z)?;
                 let t = if space == Space::Pit {
                     Target::UniformSphere
                 } else {
-                    target_z
+                    target_z.clone()
                 };
                 let (probs, err, cubature) = match partition.cell_probabilities(&t) {
                     Ok(cp) => {
@@ -312,18 +333,19 @@ impl UniformityFamily {
                 });
             }
         }
-        let needs_pit = !sphere;
+        let needs_pit = !sphere && has_pit;
         let serial_pairs = spec.serial.map(SerialPairs::new).transpose()?;
-        let pdf_integral = match target_z.lobe() {
-            Some(l) => {
-                let e = crate::stats::density_cells::pdf_integral(&l)?;
-                Some(PdfIntegral {
-                    value: e.value,
-                    abs_error: e.abs_error,
-                })
+        let integral = match &target_z {
+            Target::Lobe { lobe, .. } => Some(crate::stats::density_cells::pdf_integral(lobe)?),
+            Target::Density { density, .. } => {
+                Some(crate::stats::density_cells::density_integral_and_rings(density, 1)?.0)
             }
-            None => None,
+            _ => None,
         };
+        let pdf_integral = integral.map(|e| PdfIntegral {
+            value: e.value,
+            abs_error: e.abs_error,
+        });
         Ok(UniformityFamily {
             pdf_integral,
             spec,

@@ -40,7 +40,7 @@ impl Cone {
         let target = Target::Cap { axis, theta_max };
         Ok(Cone {
             frame: AxisFrame::new(axis),
-            target,
+            target: target.clone(),
             info: SamplerInfo {
                 name: name.to_string(),
                 claims: target,

@@ -33,7 +33,7 @@ impl CosineHemisphere {
         let target = Target::CosineHemisphere { axis };
         Ok(CosineHemisphere {
             frame: AxisFrame::new(axis),
-            target,
+            target: target.clone(),
             info: SamplerInfo {
                 name: "cosine-hemisphere".into(),
                 claims: target,

@@ -27,7 +27,7 @@ impl Hemisphere {
         let target = Target::UniformHemisphere { axis };
         Ok(Hemisphere {
             frame: AxisFrame::new(axis),
-            target,
+            target: target.clone(),
             info: SamplerInfo {
                 name: "hemisphere".into(),
                 claims: target,

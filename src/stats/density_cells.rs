@@ -20,7 +20,7 @@
 
 use crate::error::HatboxError;
 use crate::stats::quadrature::{integrate, Estimate};
-use crate::targets::Lobe;
+use crate::targets::{Density, Lobe};
 use std::f64::consts::TAU;
 
 /// Relative tolerance of each band's mass: at `n = 1e9` a cell of probability `1e-4` has
@@ -174,5 +174,264 @@ mod tests {
         let l = Lobe::new("ggx", 0.3).unwrap();
         let b = band_mass(&l, 1.0, 2.0).unwrap();
         assert_eq!((b.value, b.abs_error), (0.0, 0.0));
+    }
+}
+
+/// The direction at versine `h` and azimuth `phi` about +z.
+#[inline]
+fn direction(h: f64, phi: f64) -> crate::geometry::Vec3<f64> {
+    let s = (h * (2.0 - h)).max(0.0).sqrt();
+    let (sp, cp) = phi.sin_cos();
+    [s * cp, s * sp, 1.0 - h]
+}
+
+/// `h0`, the points `h1 2^-k` above `max(h0, 1e-18 h1)` when the band spans more than a
+/// factor 4 (so a mode at either end is resolved on every scale), the support edge, `h1`.
+fn band_points(h0: f64, h1: f64, support: f64) -> Vec<f64> {
+    let mut p = vec![h0];
+    if h0 == 0.0 || h1 / h0 > 4.0 {
+        let floor = h0.max(1e-18 * h1);
+        let mut x = h1 * 0.5;
+        let mut inner = Vec::new();
+        while x > floor {
+            inner.push(x);
+            x *= 0.5;
+        }
+        inner.reverse();
+        p.extend(inner);
+    }
+    if support > h0 && support < h1 {
+        p.push(support);
+        p.sort_by(f64::total_cmp);
+    }
+    p.push(h1);
+    p
+}
+
+/// A pdf value a density may take: finite and `>= 0`; otherwise the place it failed.
+struct PdfGuard {
+    bad: std::sync::Mutex<Option<(f64, f64, f64)>>,
+}
+
+impl PdfGuard {
+    fn eval(&self, d: &Density, h: f64, phi: f64) -> f64 {
+        let p = d.pdf(direction(h, phi));
+        if p.is_finite() && p >= 0.0 {
+            p
+        } else {
+            self.bad.lock().unwrap().get_or_insert((h, phi, p));
+            0.0
+        }
+    }
+}
+
+/// The mass of the cell `h0 <= h <= h1`, `phi0 <= phi <= phi1` of a density about +z (its
+/// pdf in local coordinates) by nested adaptive Gauss-Kronrod: in `phi` inside, in `h`
+/// outside. The error adds the outer estimate and the inner ones at their largest relative
+/// size times the cell's mass.
+fn cell_mass(
+    d: &Density,
+    guard: &PdfGuard,
+    (h0, h1): (f64, f64),
+    (phi0, phi1): (f64, f64),
+) -> Result<Estimate, HatboxError> {
+    let phi_points: Vec<f64> = (0..=4)
+        .map(|i| phi0 + (phi1 - phi0) * i as f64 / 4.0)
+        .collect();
+    let worst_inner = std::cell::Cell::new(0.0f64);
+    let inner_failed = std::cell::Cell::new(false);
+    let inner = |h: f64| {
+        let f = |phi: f64| guard.eval(d, h, phi);
+        let coarse = integrate(f, &phi_points, f64::INFINITY, 1).value.abs();
+        let e = integrate(f, &phi_points, REL_TOL * 0.1 * coarse, MAX_PIECES);
+        if !e.converged && e.abs_error > 1e-9 * e.value.abs() {
+            inner_failed.set(true);
+        }
+        if e.value != 0.0 {
+            worst_inner.set(worst_inner.get().max(e.abs_error / e.value.abs()));
+        }
+        e.value
+    };
+    let points = band_points(h0, h1, d.support());
+    let coarse = integrate(&inner, &points, f64::INFINITY, 1).value.abs();
+    let e = integrate(&inner, &points, REL_TOL * coarse, MAX_PIECES);
+    if !e.converged && e.abs_error > 1e-9 * coarse.max(e.value.abs()) || inner_failed.get() {
+        return Err(HatboxError::Invalid(format!(
+            "target '{}': the cubature of its pdf over 1 - cos(theta) in [{h0:e}, {h1:e}], phi in [{phi0:.4}, {phi1:.4}] \
+             did not converge ({} +- {:e}); its cell probabilities cannot be found",
+            d.name(),
+            e.value,
+            e.abs_error
+        )));
+    }
+    Ok(Estimate {
+        abs_error: e.abs_error + worst_inner.get() * e.value.abs(),
+        ..e
+    })
+}
+
+fn refuse_bad_values(d: &Density, guard: &PdfGuard) -> Result<(), HatboxError> {
+    match *guard.bad.lock().unwrap() {
+        Some((h, phi, p)) => Err(HatboxError::Invalid(format!(
+            "target '{}': its pdf is {p} at 1 - cos(theta) = {h:e}, phi = {phi:.6} about its axis; \
+             a density must be finite and >= 0 everywhere",
+            d.name()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Cell probabilities of `nphi` equal sectors of each band between `edges`, for a density
+/// given by its pdf alone (in local coordinates about +z), cell by cell in parallel.
+pub fn density_ring_sector_probabilities(
+    d: &Density,
+    edges: &[f64],
+    nphi: usize,
+) -> Result<super::CellProbabilities, HatboxError> {
+    use rayon::prelude::*;
+    let guard = PdfGuard {
+        bad: std::sync::Mutex::new(None),
+    };
+    let step = TAU / nphi as f64;
+    let cells: Vec<(usize, usize)> = (0..edges.len() - 1)
+        .flat_map(|j| (0..nphi).map(move |i| (j, i)))
+        .collect();
+    let masses: Result<Vec<Estimate>, HatboxError> = cells
+        .par_iter()
+        .map(|&(j, i)| {
+            cell_mass(
+                d,
+                &guard,
+                (edges[j], edges[j + 1]),
+                (step * i as f64, step * (i + 1) as f64),
+            )
+        })
+        .collect();
+    refuse_bad_values(d, &guard)?;
+    let masses = masses?;
+    let err = masses.iter().map(|m| m.abs_error).fold(0.0, f64::max);
+    Ok(super::CellProbabilities {
+        p: masses.iter().map(|m| m.value).collect(),
+        max_abs_error: err + 4.0 * f64::EPSILON / (edges.len() * nphi) as f64,
+        method: METHOD,
+    })
+}
+
+/// The integral of a density's pdf (local coordinates about +z) over the sphere, and ring
+/// edges of about equal mass: `rings + 1` versines from 0 to 2, from the cumulative mass of
+/// 242 bands (geometric in `h` down to `2^-59`), interpolated linearly inside a band. The
+/// edges only shape the cells; their probabilities come from [`density_ring_sector_probabilities`].
+pub fn density_integral_and_rings(
+    d: &Density,
+    rings: usize,
+) -> Result<(Estimate, Vec<f64>), HatboxError> {
+    use rayon::prelude::*;
+    let guard = PdfGuard {
+        bad: std::sync::Mutex::new(None),
+    };
+    let mut grid: Vec<f64> = (0..=240)
+        .map(|k| 2.0 * 2f64.powf(-(k as f64) / 4.0))
+        .collect();
+    grid.push(0.0);
+    let s = d.support();
+    if s < 2.0 {
+        grid.push(s);
+    }
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+    let bands: Result<Vec<Estimate>, HatboxError> = grid
+        .par_windows(2)
+        .map(|w| cell_mass(d, &guard, (w[0], w[1]), (0.0, TAU)))
+        .collect();
+    refuse_bad_values(d, &guard)?;
+    let bands = bands?;
+    let total = Estimate {
+        value: bands.iter().map(|b| b.value).sum(),
+        abs_error: bands.iter().map(|b| b.abs_error).sum(),
+        converged: true,
+        evaluations: bands.iter().map(|b| b.evaluations).sum(),
+    };
+    if !(total.value > 0.0 && total.value.is_finite()) {
+        return Err(HatboxError::Invalid(format!(
+            "target '{}': its pdf integrates to {} over the sphere; a density has integral 1",
+            d.name(),
+            total.value
+        )));
+    }
+    let mut edges = vec![0.0];
+    let mut cum = 0.0;
+    let mut j = 1;
+    for (w, b) in grid.windows(2).zip(&bands) {
+        while j < rings && cum + b.value >= total.value * j as f64 / rings as f64 {
+            let want = total.value * j as f64 / rings as f64 - cum;
+            let t = if b.value > 0.0 {
+                (want / b.value).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let h = (w[0] + t * (w[1] - w[0])).max(*edges.last().unwrap());
+            edges.push(h);
+            j += 1;
+        }
+        cum += b.value;
+    }
+    while edges.len() < rings {
+        edges.push(*edges.last().unwrap());
+    }
+    edges.push(2.0);
+    Ok((total, edges))
+}
+
+#[cfg(test)]
+mod density_tests {
+    use super::*;
+
+    #[test]
+    fn a_closure_density_matches_the_lobe_it_computes() {
+        for (f, x) in [("vmf", 1e4), ("ggx", 0.05), ("hg", 0.9)] {
+            let lobe = Lobe::new(f, x).unwrap();
+            let d = Density::new(lobe.name(), move |w| {
+                lobe.pdf_versine(crate::stats::partitions::versine_about_z(w))
+            })
+            .support_versine(lobe.support_versine());
+            let (total, edges) = density_integral_and_rings(&d, 8).unwrap();
+            assert!((total.value - 1.0).abs() < 1e-10, "{f}: {total:?}");
+            let cp = density_ring_sector_probabilities(&d, &edges, 4).unwrap();
+            let exact = ring_sector_probabilities(&lobe, &edges, 4).unwrap();
+            for (a, b) in cp.p.iter().zip(&exact.p) {
+                assert!(
+                    (a - b).abs() <= 1e-11 * b.max(1e-6) + cp.max_abs_error,
+                    "{f}: {a} vs {b}"
+                );
+            }
+            // The rings hold about equal mass.
+            for k in 0..8 {
+                let ring: f64 = exact.p[4 * k..4 * k + 4].iter().sum();
+                assert!((ring - 0.125).abs() < 0.02, "{f}: ring {k} holds {ring}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pdf_with_a_nan_or_a_negative_value_is_refused() {
+        let d = Density::new("bad", |w: crate::geometry::Vec3<f64>| {
+            if w[2] < -0.5 {
+                f64::NAN
+            } else {
+                0.25 / std::f64::consts::PI
+            }
+        });
+        let e = density_integral_and_rings(&d, 4).unwrap_err().to_string();
+        assert!(e.contains("NaN") && e.contains("finite and >= 0"), "{e}");
+        let d = Density::new("neg", |w: crate::geometry::Vec3<f64>| w[0]);
+        let e = density_integral_and_rings(&d, 4).unwrap_err().to_string();
+        assert!(e.contains("finite and >= 0"), "{e}");
+    }
+
+    #[test]
+    fn an_unnormalized_pdf_reports_its_integral() {
+        let d = Density::new("twice", |_| 0.5 / std::f64::consts::PI);
+        let (total, _) = density_integral_and_rings(&d, 4).unwrap();
+        assert!((total.value - 2.0).abs() < 1e-10, "{total:?}");
     }
 }

@@ -9,11 +9,13 @@
 use crate::geometry::{frame_from_axis, to_frame, versine_to_axis, Vec3};
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
+mod density;
 pub mod lobes;
+pub use density::{Density, PdfFn};
 pub use lobes::Lobe;
 
 /// A distribution of directions with a known density.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Target {
     /// Uniform on the sphere, pdf `1 / (4 pi)`.
     UniformSphere,
@@ -27,6 +29,9 @@ pub enum Target {
     /// An axis-symmetric lobe (von Mises-Fisher, Henyey-Greenstein, GGX normals, Phong) about
     /// `axis`, with the pdf of [`Lobe::pdf_versine`].
     Lobe { axis: Vec3<f64>, lobe: Lobe },
+    /// Any density, given by its pdf (world coordinates), with `axis` pointing at its mode:
+    /// the fitted cells are rings about it. It has no probability integral transform.
+    Density { axis: Vec3<f64>, density: Density },
 }
 
 pub const Z_AXIS: Vec3<f64> = [0.0, 0.0, 1.0];
@@ -53,19 +58,42 @@ pub fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
 impl Target {
     /// The same target about +z (what it is in its own frame).
     pub fn about_z(&self) -> Target {
-        match *self {
+        match self {
             Target::UniformSphere => Target::UniformSphere,
             Target::UniformHemisphere { .. } => Target::UniformHemisphere { axis: Z_AXIS },
             Target::CosineHemisphere { .. } => Target::CosineHemisphere { axis: Z_AXIS },
             Target::Cap { theta_max, .. } => Target::Cap {
                 axis: Z_AXIS,
-                theta_max,
+                theta_max: *theta_max,
             },
             Target::Lobe { lobe, .. } => Target::Lobe {
                 axis: Z_AXIS,
                 lobe: lobe.canonical().1,
             },
+            Target::Density { axis, density } => Target::Density {
+                axis: Z_AXIS,
+                density: density.in_frame_of(*axis),
+            },
         }
+    }
+
+    /// A target given by its pdf alone ([`Density`]), with `axis` (normalized here) pointing
+    /// at its mode.
+    pub fn density(axis: Vec3<f64>, density: Density) -> Target {
+        let n = crate::geometry::norm(axis);
+        let axis = if n.is_finite() && n > 0.0 {
+            crate::geometry::scale(axis, 1.0 / n)
+        } else {
+            Z_AXIS
+        };
+        Target::Density { axis, density }
+    }
+
+    /// Whether the target has a probability integral transform ([`Target::to_uniform`]), on
+    /// which the PIT-space binnings, the Sobolev, serial and marginal tests run. Every target
+    /// but a [`Density`] given by its pdf alone has one.
+    pub fn has_pit(&self) -> bool {
+        !matches!(self, Target::Density { .. })
     }
 
     /// The lobe, for a lobe target.
@@ -135,6 +163,7 @@ impl Target {
             Target::CosineHemisphere { .. } => "cosine".into(),
             Target::Cap { theta_max, .. } => format!("cap:{theta_max}"),
             Target::Lobe { lobe, .. } => lobe.name(),
+            Target::Density { density, .. } => density.name().to_string(),
         }
     }
 
@@ -147,7 +176,8 @@ impl Target {
             Target::UniformSphere => Z_AXIS,
             Target::UniformHemisphere { axis }
             | Target::CosineHemisphere { axis }
-            | Target::Cap { axis, .. } => axis,
+            | Target::Cap { axis, .. }
+            | Target::Density { axis, .. } => axis,
             Target::Lobe { axis, lobe } => {
                 if lobe.canonical().0 {
                     crate::geometry::scale(axis, -1.0)
@@ -165,6 +195,7 @@ impl Target {
             Target::UniformHemisphere { .. } | Target::CosineHemisphere { .. } => 1.0,
             Target::Cap { theta_max, .. } => one_minus_cos(theta_max),
             Target::Lobe { lobe, .. } => lobe.support_versine(),
+            Target::Density { ref density, .. } => density.support(),
         }
     }
 
@@ -190,6 +221,13 @@ impl Target {
                 }
             }
             Target::Lobe { lobe, .. } => lobe.canonical().1.pdf_versine(h),
+            Target::Density { ref density, .. } => {
+                if h <= density.support() {
+                    density.pdf(omega)
+                } else {
+                    0.0
+                }
+            }
         }
     }
 
@@ -228,6 +266,9 @@ impl Target {
                     1.0 + h
                 }
             }
+            // No transform: the uniform sphere's coordinates, which the family never uses
+            // as a PIT for such a target ([`Target::has_pit`]).
+            Target::Density { .. } => 0.5 * h,
         };
         let local = if axis == Z_AXIS {
             omega

@@ -1,5 +1,5 @@
-//! Cells fitted to a lobe: rings of equal mass under the target, each cut into equal azimuth
-//! sectors.
+//! Cells fitted to a lobe or to any density given by its pdf: rings of equal mass under the
+//! target, each cut into equal azimuth sectors.
 //!
 //! The partition comes from the target density, the null hypothesis, and never from a sampler,
 //! so binning by it is not circular (DESIGN.md, "Densities, lobes and scenes"). Ring `j` of `R`
@@ -20,13 +20,21 @@ use super::lat_long_cells::diamond_angle;
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
 use crate::stats::{CellProbabilities, Partition};
-use crate::targets::{Lobe, Target, Z_AXIS};
+use crate::targets::{Density, Lobe, Target, Z_AXIS};
 use std::f64::consts::TAU;
 
-/// `R` equal-mass rings of `S` sectors about +z, fitted to one lobe.
+/// What the rings were fitted to: a lobe (edges from its CDF) or a density given by its pdf
+/// alone (edges from the cumulative mass of its cubature).
+#[derive(Clone, Debug, PartialEq)]
+enum FittedTo {
+    Lobe(Lobe),
+    Density(Density),
+}
+
+/// `R` equal-mass rings of `S` sectors about +z, fitted to one target.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FittedRings {
-    lobe: Lobe,
+    fitted_to: FittedTo,
     rings: usize,
     sectors: usize,
     /// Versine edges `h_0 = 0 < h_1 < ... < h_R = 2`.
@@ -57,8 +65,7 @@ impl FittedRings {
     /// The most rings or sectors one side may have.
     pub const MAX_SIDE: usize = 4096;
 
-    /// `rings x sectors` cells fitted to `lobe` (about +z).
-    pub fn new(lobe: Lobe, rings: usize, sectors: usize) -> Result<FittedRings, HatboxError> {
+    fn check_sides(rings: usize, sectors: usize) -> Result<(), HatboxError> {
         let name = format!("fitted:{rings}x{sectors}");
         if !(1..=Self::MAX_SIDE).contains(&rings) || !(1..=Self::MAX_SIDE).contains(&sectors) {
             return Err(HatboxError::Invalid(format!(
@@ -66,7 +73,40 @@ impl FittedRings {
                 Self::MAX_SIDE
             )));
         }
-        check_size(&name, rings.checked_mul(sectors))?;
+        check_size(&name, rings.checked_mul(sectors)).map(|_| ())
+    }
+
+    fn diamond_edges(sectors: usize) -> Vec<f64> {
+        (1..sectors)
+            .map(|i| {
+                let (s, c) = (TAU * i as f64 / sectors as f64).sin_cos();
+                diamond_angle(c, s)
+            })
+            .collect()
+    }
+
+    /// `rings x sectors` cells fitted to a density given by its pdf alone (local coordinates
+    /// about +z): ring edges from the cumulative mass of its cubature
+    /// ([`crate::stats::density_cells::density_integral_and_rings`]).
+    pub fn for_density(
+        density: Density,
+        rings: usize,
+        sectors: usize,
+    ) -> Result<FittedRings, HatboxError> {
+        Self::check_sides(rings, sectors)?;
+        let (_, edges) = crate::stats::density_cells::density_integral_and_rings(&density, rings)?;
+        Ok(FittedRings {
+            fitted_to: FittedTo::Density(density),
+            rings,
+            sectors,
+            edges,
+            diamond_edges: Self::diamond_edges(sectors),
+        })
+    }
+
+    /// `rings x sectors` cells fitted to `lobe` (about +z).
+    pub fn new(lobe: Lobe, rings: usize, sectors: usize) -> Result<FittedRings, HatboxError> {
+        Self::check_sides(rings, sectors)?;
         let mut edges = vec![0.0];
         for j in 1..rings {
             let h = lobe.versine_of(j as f64 / rings as f64);
@@ -75,14 +115,9 @@ impl FittedRings {
             edges.push(h.max(*edges.last().unwrap()));
         }
         edges.push(2.0);
-        let diamond_edges = (1..sectors)
-            .map(|i| {
-                let (s, c) = (TAU * i as f64 / sectors as f64).sin_cos();
-                diamond_angle(c, s)
-            })
-            .collect();
+        let diamond_edges = Self::diamond_edges(sectors);
         Ok(FittedRings {
-            lobe,
+            fitted_to: FittedTo::Lobe(lobe),
             rings,
             sectors,
             edges,
@@ -115,20 +150,27 @@ impl Partition for FittedRings {
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {
-        match *target {
-            Target::Lobe { axis, lobe } if axis == Z_AXIS && lobe == self.lobe => {
-                crate::stats::density_cells::ring_sector_probabilities(
-                    &lobe,
-                    &self.edges,
-                    self.sectors,
-                )
+        use crate::stats::density_cells as cells;
+        match (target, &self.fitted_to) {
+            (Target::Lobe { axis, lobe }, FittedTo::Lobe(mine))
+                if *axis == Z_AXIS && lobe == mine =>
+            {
+                cells::ring_sector_probabilities(lobe, &self.edges, self.sectors)
             }
-            _ => Err(super::no_exact_probabilities(
+            (Target::Density { axis, density }, FittedTo::Density(mine))
+                if *axis == Z_AXIS && density == mine =>
+            {
+                cells::density_ring_sector_probabilities(density, &self.edges, self.sectors)
+            }
+            (_, fitted) => Err(super::no_exact_probabilities(
                 &self.name(),
                 target,
                 &format!(
-                    "the cells were fitted to '{}' about +z; they are tested against that lobe only",
-                    self.lobe.name()
+                    "the cells were fitted to '{}' about +z; they are tested against that target only",
+                    match fitted {
+                        FittedTo::Lobe(l) => l.name(),
+                        FittedTo::Density(d) => d.name().to_string(),
+                    }
                 ),
             )),
         }

@@ -131,22 +131,34 @@ impl Partition for LatLongCells {
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {
-        if let Target::Lobe { axis, lobe } = *target {
-            if axis == crate::targets::Z_AXIS {
-                // Rows are versine bands: h_j = 1 - cos(theta_j) = 2 sin^2(theta_j / 2).
-                let edges: Vec<f64> = (0..=self.ntheta)
-                    .map(|j| {
-                        if j == self.ntheta {
-                            2.0
-                        } else {
-                            crate::targets::one_minus_cos(self.theta_edges(j).0)
-                        }
-                    })
-                    .collect();
+        // Rows are versine bands: h_j = 1 - cos(theta_j) = 2 sin^2(theta_j / 2).
+        let edges = || -> Vec<f64> {
+            (0..=self.ntheta)
+                .map(|j| {
+                    if j == self.ntheta {
+                        2.0
+                    } else {
+                        crate::targets::one_minus_cos(self.theta_edges(j).0)
+                    }
+                })
+                .collect()
+        };
+        match target {
+            Target::Lobe { axis, lobe } if *axis == crate::targets::Z_AXIS => {
                 return crate::stats::density_cells::ring_sector_probabilities(
-                    &lobe, &edges, self.nphi,
+                    lobe,
+                    &edges(),
+                    self.nphi,
                 );
             }
+            Target::Density { axis, density } if *axis == crate::targets::Z_AXIS => {
+                return crate::stats::density_cells::density_ring_sector_probabilities(
+                    density,
+                    &edges(),
+                    self.nphi,
+                );
+            }
+            _ => {}
         }
         let d = AxialDensity::of(target, &self.name())?;
         let per_cell = 1.0 / self.nphi as f64;

@@ -65,8 +65,18 @@ pub fn parse_partition_for(
     let s = s.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(bad)?;
     match target.about_z() {
         Target::Lobe { lobe, .. } => Ok(Box::new(FittedRings::new(lobe, r, s)?)),
+        Target::Density { .. } => match target {
+            // The caller's own frame (target about +z already): the cells and the
+            // probabilities must share one closure.
+            Target::Density { axis, density } if *axis == Z_AXIS => {
+                Ok(Box::new(FittedRings::for_density(density.clone(), r, s)?))
+            }
+            _ => Err(HatboxError::Invalid(format!(
+                "partition '{spec}': fitted cells for a density are built about +z; pass the target in its own frame (Target::about_z)"
+            ))),
+        },
         other => Err(HatboxError::Invalid(format!(
-            "partition '{spec}': fitted cells are built from a lobe target (vmf, hg, ggx, phong); \
+            "partition '{spec}': fitted cells are built from a lobe target (vmf, hg, ggx, phong) or a density given by its pdf; \
              target '{}' has exact cell probabilities on cube, healpix and lat-long cells",
             other.name()
         ))),
@@ -158,6 +168,14 @@ impl AxialDensity {
                     vcut_complement: 2.0 * c * c,
                     kind: AxialKind::Cap { theta_max },
                 }
+            }
+            Target::Density { .. } => {
+                return Err(no_exact_probabilities(
+                    partition,
+                    target,
+                    "a density given by its pdf is tested in its own frame on lat-long and \
+                     fitted cells, whose probabilities come from cubature",
+                ))
             }
             Target::Lobe { .. } => {
                 return Err(no_exact_probabilities(

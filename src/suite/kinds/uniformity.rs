@@ -123,7 +123,7 @@ impl CheckKind for UniformityKind {
             .sampler()
             .ok_or_else(|| HatboxError::Invalid(format!("unit {}: no sampler", unit.id)))?;
         let sampler = build(name, &unit.params)?;
-        let target = sampler.info().claims;
+        let target = sampler.info().claims.clone();
         let (spec, wanted) = Self::family_spec(unit, target);
         let key = format!("uniformity-family:{spec:?}");
         let family: Arc<UniformityFamily> =

@@ -73,7 +73,7 @@ fn reference(face: usize, s: [f64; 2], t: [f64; 2], target: &Target) -> f64 {
         Target::UniformSphere => None,
         Target::UniformHemisphere { .. } | Target::CosineHemisphere { .. } => Some(0.0),
         Target::Cap { theta_max, .. } => Some(theta_max.cos()),
-        Target::Lobe { lobe, .. } => Some(1.0 - lobe.support_versine()),
+        Target::Lobe { .. } | Target::Density { .. } => Some(1.0 - target.support_versine()),
     };
     // Tolerances relative to the largest density (at +z) and the cell's size, as the
     // round-off floor of the error estimates is.
@@ -136,7 +136,7 @@ fn closed_forms_match_a_nested_quadrature() {
     let cosine = Target::CosineHemisphere { axis: Z };
     for m in [3, 4] {
         let p = CubeFacePartition::new(m).unwrap();
-        for target in [Target::UniformSphere, hemi, cosine] {
+        for target in [Target::UniformSphere, hemi.clone(), cosine.clone()] {
             let cp = p.cell_probabilities(&target).unwrap();
             for cell in 0..p.len() {
                 let (face, s, t) = p.cell_bounds(cell);
