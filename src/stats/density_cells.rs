@@ -235,15 +235,27 @@ fn cell_mass(
     (h0, h1): (f64, f64),
     (phi0, phi1): (f64, f64),
 ) -> Result<Estimate, HatboxError> {
-    let phi_points: Vec<f64> = (0..=4)
+    let base_phi: Vec<f64> = (0..=4)
         .map(|i| phi0 + (phi1 - phi0) * i as f64 / 4.0)
         .collect();
+    let phi_points = |h: f64| -> Vec<f64> {
+        let mut p = base_phi.clone();
+        p.extend(
+            d.azimuth_breakpoints(h)
+                .into_iter()
+                .map(|x| x.rem_euclid(TAU))
+                .filter(|&x| x > phi0 && x < phi1),
+        );
+        p.sort_by(f64::total_cmp);
+        p
+    };
     let worst_inner = std::cell::Cell::new(0.0f64);
     let inner_failed = std::cell::Cell::new(false);
     let inner = |h: f64| {
         let f = |phi: f64| guard.eval(d, h, phi);
-        let coarse = integrate(f, &phi_points, f64::INFINITY, 1).value.abs();
-        let e = integrate(f, &phi_points, REL_TOL * 0.1 * coarse, MAX_PIECES);
+        let pts = phi_points(h);
+        let coarse = integrate(f, &pts, f64::INFINITY, 1).value.abs();
+        let e = integrate(f, &pts, REL_TOL * 0.1 * coarse, MAX_PIECES);
         if !e.converged && e.abs_error > 1e-9 * e.value.abs() {
             inner_failed.set(true);
         }
@@ -252,7 +264,14 @@ fn cell_mass(
         }
         e.value
     };
-    let points = band_points(h0, h1, d.support());
+    let mut points = band_points(h0, h1, d.support());
+    points.extend(
+        d.versine_breakpoints()
+            .iter()
+            .copied()
+            .filter(|&x| x > h0 && x < h1),
+    );
+    points.sort_by(f64::total_cmp);
     let coarse = integrate(&inner, &points, f64::INFINITY, 1).value.abs();
     let e = integrate(&inner, &points, REL_TOL * coarse, MAX_PIECES);
     if !e.converged && e.abs_error > 1e-9 * coarse.max(e.value.abs()) || inner_failed.get() {

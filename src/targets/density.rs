@@ -14,12 +14,18 @@ use std::sync::Arc;
 /// The pdf a [`Density`] evaluates: world direction in, density out.
 pub type PdfFn = dyn Fn(Vec3<f64>) -> f64 + Send + Sync;
 
+/// The azimuths (radians, in [0, 2 pi)) at which a pdf has a kink or jump on the circle of a
+/// given versine, in the frame about the target's axis.
+pub type AzimuthBreaksFn = dyn Fn(f64) -> Vec<f64> + Send + Sync;
+
 /// A density on the sphere given by its pdf.
 #[derive(Clone)]
 pub struct Density {
     name: String,
     pdf: Arc<PdfFn>,
     support_versine: f64,
+    versine_breaks: Vec<f64>,
+    azimuth_breaks: Option<Arc<AzimuthBreaksFn>>,
 }
 
 impl Density {
@@ -33,7 +39,38 @@ impl Density {
             name: name.into(),
             pdf: Arc::new(pdf),
             support_versine: 2.0,
+            versine_breaks: Vec::new(),
+            azimuth_breaks: None,
         }
+    }
+
+    /// Declares the versines `1 - cos theta` (about the target's axis) where the pdf, or its
+    /// integral around the circle, has a kink or a jump. The cubature's error estimate
+    /// assumes a smooth integrand between breakpoints: a kink it is not told of can make it
+    /// report 1e-13 where the error is 1e-8.
+    pub fn versine_breaks(mut self, breaks: Vec<f64>) -> Density {
+        self.versine_breaks = breaks.into_iter().filter(|h| h.is_finite()).collect();
+        self
+    }
+
+    /// Declares, for each versine, the azimuths where the pdf has a kink or a jump (a
+    /// `max(0, wi . h)` factor, say), as [`Density::versine_breaks`] does for the polar angle.
+    pub fn azimuth_breaks(
+        mut self,
+        breaks: impl Fn(f64) -> Vec<f64> + Send + Sync + 'static,
+    ) -> Density {
+        self.azimuth_breaks = Some(Arc::new(breaks));
+        self
+    }
+
+    /// The declared versine breakpoints.
+    pub fn versine_breakpoints(&self) -> &[f64] {
+        &self.versine_breaks
+    }
+
+    /// The declared azimuth breakpoints on the circle of versine `h` (none by default).
+    pub fn azimuth_breakpoints(&self, h: f64) -> Vec<f64> {
+        self.azimuth_breaks.as_ref().map_or_else(Vec::new, |f| f(h))
     }
 
     /// Declares the support to be the cap `1 - cos theta <= h` about the target's axis (1 for a
@@ -75,6 +112,9 @@ impl Density {
             name: self.name.clone(),
             pdf: Arc::new(move |local| inner(from_frame(&frame, local))),
             support_versine: self.support_versine,
+            // Breakpoints are stated in the frame about the axis already.
+            versine_breaks: self.versine_breaks.clone(),
+            azimuth_breaks: self.azimuth_breaks.clone(),
         }
     }
 }

@@ -11,8 +11,10 @@ use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
 mod density;
 pub mod lobes;
+mod visible_normals;
 pub use density::{Density, PdfFn};
 pub use lobes::Lobe;
+pub use visible_normals::ggx_visible_normals;
 
 /// A distribution of directions with a known density.
 #[derive(Clone, Debug, PartialEq)]
@@ -105,7 +107,7 @@ impl Target {
     }
 
     /// The names `parse` accepts, for error messages.
-    pub const NAMES: [&'static str; 8] = [
+    pub const NAMES: [&'static str; 9] = [
         "uniform",
         "hemisphere",
         "cosine",
@@ -114,6 +116,7 @@ impl Target {
         "hg:G",
         "ggx:ALPHA",
         "phong:EXPONENT",
+        "ggx-visible:ALPHA:THETA_I",
     ];
 
     /// Parses `uniform`, `hemisphere`, `cosine`, `cap:THETA_MAX` (radians, in
@@ -146,6 +149,21 @@ impl Target {
                         )));
                     }
                     Ok(Target::Cap { axis, theta_max })
+                } else if let Some(rest) = s.strip_prefix("ggx-visible:") {
+                    let bad = || {
+                        HatboxError::Invalid(format!(
+                            "target '{s}': expected ggx-visible:ALPHA:THETA_I (roughness, and the incident polar angle in radians)"
+                        ))
+                    };
+                    let (a, t) = rest.split_once(':').ok_or_else(bad)?;
+                    let a: f64 = a.parse().map_err(|_| bad())?;
+                    let t: f64 = t.parse().map_err(|_| bad())?;
+                    if axis != Z_AXIS {
+                        return Err(HatboxError::Invalid(format!(
+                            "target '{s}': visible normals are about +z (the incident direction is in the xz-plane); --axis is not used"
+                        )));
+                    }
+                    ggx_visible_normals(a, t)
                 } else if let Some(lobe) = Lobe::parse(s) {
                     Ok(Target::Lobe { axis, lobe: lobe? })
                 } else {
