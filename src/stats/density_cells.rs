@@ -29,6 +29,10 @@ pub const REL_TOL: f64 = 1e-12;
 /// [`CellProbabilities::method`](super::CellProbabilities) of cells computed here: their
 /// error bound is carried into the tests' verdicts.
 pub const METHOD: &str = "adaptive Gauss-Kronrod (7, 15) on the pdf, per versine band";
+/// An absolute floor under every tolerance: a cell probability known to 1e-20 is exact for any
+/// sample count hatbox accepts (2^53 directions expect at most 1e-4 of a count from it), and
+/// cells far out in a lobe's tail, whose mass is 1e-217, need not be integrated to 1e-229.
+pub const ABS_FLOOR: f64 = 1e-20;
 /// Pieces per band before the cubature gives up and the target is refused.
 const MAX_PIECES: usize = 4096;
 
@@ -65,14 +69,19 @@ pub fn band_mass(lobe: &Lobe, h0: f64, h1: f64) -> Result<Estimate, HatboxError>
         TAU * p
     };
     let scale = (lobe.cdf_versine(h1) - lobe.cdf_versine(h0)).abs();
-    let e = integrate(f, &breakpoints(lobe, h0, h1), REL_TOL * scale, MAX_PIECES);
+    let e = integrate(
+        f,
+        &breakpoints(lobe, h0, h1),
+        REL_TOL * scale + ABS_FLOOR,
+        MAX_PIECES,
+    );
     if let Some((h, p)) = bad {
         return Err(HatboxError::Invalid(format!(
             "target '{}': its pdf is {p} at 1 - cos(theta) = {h:e}; a density must be finite and >= 0",
             lobe.name()
         )));
     }
-    if !e.converged && e.abs_error > 1e-9 * scale.max(e.value) {
+    if !e.converged && e.abs_error > 1e-9 * scale.max(e.value) + ABS_FLOOR {
         return Err(HatboxError::Invalid(format!(
             "target '{}': the cubature of its pdf over 1 - cos(theta) in [{h0:e}, {h1:e}] did not converge \
              ({} +- {:e} after {} evaluations); its cell probabilities cannot be found",
@@ -255,8 +264,8 @@ fn cell_mass(
         let f = |phi: f64| guard.eval(d, h, phi);
         let pts = phi_points(h);
         let coarse = integrate(f, &pts, f64::INFINITY, 1).value.abs();
-        let e = integrate(f, &pts, REL_TOL * 0.1 * coarse, MAX_PIECES);
-        if !e.converged && e.abs_error > 1e-9 * e.value.abs() {
+        let e = integrate(f, &pts, REL_TOL * 0.1 * coarse + ABS_FLOOR, MAX_PIECES);
+        if !e.converged && e.abs_error > 1e-9 * e.value.abs() + ABS_FLOOR {
             inner_failed.set(true);
         }
         if e.value != 0.0 {
@@ -273,8 +282,10 @@ fn cell_mass(
     );
     points.sort_by(f64::total_cmp);
     let coarse = integrate(&inner, &points, f64::INFINITY, 1).value.abs();
-    let e = integrate(&inner, &points, REL_TOL * coarse, MAX_PIECES);
-    if !e.converged && e.abs_error > 1e-9 * coarse.max(e.value.abs()) || inner_failed.get() {
+    let e = integrate(&inner, &points, REL_TOL * coarse + ABS_FLOOR, MAX_PIECES);
+    if !e.converged && e.abs_error > 1e-9 * coarse.max(e.value.abs()) + ABS_FLOOR
+        || inner_failed.get()
+    {
         return Err(HatboxError::Invalid(format!(
             "target '{}': the cubature of its pdf over 1 - cos(theta) in [{h0:e}, {h1:e}], phi in [{phi0:.4}, {phi1:.4}] \
              did not converge ({} +- {:e}); its cell probabilities cannot be found",
