@@ -31,7 +31,7 @@ fn rng() -> HatRng {
 fn sphere_samplers() -> Vec<(&'static str, Box<dyn Sampler>)> {
     catalog()
         .into_iter()
-        .filter(|e| !e.needs_theta_max)
+        .filter(|e| e.needs().is_none())
         .filter_map(|e| {
             let s = (e.build)(&SamplerParams::default()).ok()?;
             let i = s.info();

@@ -12,10 +12,7 @@ use hatbox::real::Precision;
 use hatbox::samplers::{catalog, SamplerEntry, SamplerParams, SweepRole};
 
 fn params(e: &SamplerEntry) -> SamplerParams {
-    SamplerParams {
-        theta_max: e.needs_theta_max.then_some(0.5),
-        ..SamplerParams::default()
-    }
+    e.listing_params()
 }
 
 #[test]

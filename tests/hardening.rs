@@ -304,6 +304,7 @@ fn wide_caps_keep_their_cube_tests() {
     let params = hatbox::samplers::SamplerParams {
         theta_max: Some(2.0),
         axis: Z_AXIS,
+        ..Default::default()
     };
     let sampler = hatbox::samplers::build("cone-versine", &params).unwrap();
     let report = UniformityCheck::new(target)

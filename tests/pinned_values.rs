@@ -12,7 +12,7 @@
 // was printed from.
 #![allow(clippy::excessive_precision)]
 
-use hatbox::samplers::{catalog, SamplerParams};
+use hatbox::samplers::catalog;
 
 const SEED: u64 = 2007;
 
@@ -20,11 +20,8 @@ const SEED: u64 = 2007;
 fn outputs() -> Vec<(String, &'static str, Vec<[f64; 3]>)> {
     let mut rows = Vec::new();
     for e in catalog() {
-        let params = SamplerParams {
-            theta_max: e.needs_theta_max.then_some(0.5),
-            ..SamplerParams::default()
-        };
-        let s = (e.build)(&params).unwrap();
+        // Cones at theta_max = 0.5, lobes at the catalog's listing parameter.
+        let s = (e.build)(&e.listing_params()).unwrap();
         let mut rng = hatbox::rng::chunk_rng(SEED, 0, 0);
         let f64s = (0..3).map(|_| s.sample_f64(&mut rng)).collect();
         rows.push((e.name.to_string(), "f64", f64s));

@@ -6,7 +6,7 @@
 use hatbox::checks::uniformity::{FamilySpec, UniformityFamily};
 use hatbox::real::Precision;
 use hatbox::rng::stream_id;
-use hatbox::samplers::{catalog, SamplerParams};
+use hatbox::samplers::{catalog, Param};
 
 const DEFECT_N: u64 = 1 << 22;
 const CORRECT_N: u64 = 1 << 20;
@@ -15,10 +15,10 @@ const ALPHA: f64 = 1e-3;
 fn verdicts(defects: bool) -> Vec<(String, Precision, bool, String)> {
     let mut out = Vec::new();
     for entry in catalog() {
-        let params = SamplerParams {
-            theta_max: entry.needs_theta_max.then_some(0.3),
-            ..SamplerParams::default()
-        };
+        let mut params = entry.listing_params();
+        if entry.needs() == Some(Param::ThetaMax) {
+            params.theta_max = Some(0.3);
+        }
         let sampler = (entry.build)(&params).unwrap();
         if sampler.info().defect.is_some() != defects {
             continue;

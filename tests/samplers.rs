@@ -8,7 +8,7 @@ use hatbox::geometry::{angle_between, dot, norm, normalize, scale, to_f64, Vec3}
 use hatbox::maps;
 use hatbox::rng::{chunk_rng, stream_id, uniform_f64};
 use hatbox::samplers::equal_area_cylindrical_fast::EqualAreaCylindricalFast;
-use hatbox::samplers::{self, Sampler, SamplerParams};
+use hatbox::samplers::{self, Param, Sampler, SamplerParams};
 use hatbox::targets::{Target, Z_AXIS};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -16,7 +16,22 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 const TILTED: Vec3<f64> = [1.0 / 3.0, -2.0 / 3.0, 2.0 / 3.0];
 
 fn params(theta_max: Option<f64>, axis: Vec3<f64>) -> SamplerParams {
-    SamplerParams { theta_max, axis }
+    SamplerParams {
+        theta_max,
+        axis,
+        ..SamplerParams::default()
+    }
+}
+
+/// A value in range of each parameter, to show that a sampler refuses one it does not take.
+fn valid_value(p: Param) -> f64 {
+    match p {
+        Param::ThetaMax => 0.5,
+        Param::Kappa => 1.0,
+        Param::G => 0.5,
+        Param::Alpha => 0.5,
+        Param::Exponent => 2.0,
+    }
 }
 
 /// The correct samplers, each in the configurations to test, and whether its f32 form is
@@ -58,7 +73,7 @@ fn catalog_is_complete_and_ordered() {
     let mut seen_defect = false;
     let mut no_pdf = Vec::new();
     for e in &cat {
-        let p = params(if e.needs_theta_max { Some(0.5) } else { None }, Z_AXIS);
+        let p = e.listing_params();
         let s = (e.build)(&p).unwrap();
         let info = s.info();
         assert_eq!(info.name, e.name);
@@ -79,10 +94,23 @@ fn catalog_is_complete_and_ordered() {
         if s.pdf([0.0, 0.6, 0.8]).is_none() {
             no_pdf.push(e.name);
         }
-        if e.needs_theta_max {
-            assert!((e.build)(&SamplerParams::default()).is_err());
-        } else if e.default_theta_max.is_none() {
-            assert!((e.build)(&params(Some(0.5), Z_AXIS)).is_err(), "{}", e.name);
+        if let Some(needed) = e.needs() {
+            let err = (e.build)(&SamplerParams::default())
+                .err()
+                .unwrap()
+                .to_string();
+            assert!(err.contains(needed.name()), "{}: {err}", e.name);
+        }
+        for other in Param::ALL.into_iter().filter(|&o| Some(o) != e.takes()) {
+            let err = (e.build)(&p.with(other, valid_value(other)))
+                .err()
+                .unwrap_or_else(|| panic!("{} took {}", e.name, other.name()))
+                .to_string();
+            assert!(
+                err.contains(&format!("takes no {}", other.name())),
+                "{}: {err}",
+                e.name
+            );
         }
     }
     assert!(cat.len() >= 19);
@@ -92,7 +120,8 @@ fn catalog_is_complete_and_ordered() {
         [
             "mutant:cone-naive-f32",
             "mutant:non-unit",
-            "mutant:shared-uniform"
+            "mutant:shared-uniform",
+            "mutant:vmf-naive-f32"
         ]
     );
     let e = samplers::build("marsagla", &SamplerParams::default())
@@ -310,7 +339,7 @@ fn every_pdf_integrates_to_one() {
     let theta_of_versine = |h: f64| 2.0 * (0.5 * h).sqrt().asin();
     let mut cases: Vec<(String, SamplerParams)> = Vec::new();
     for e in samplers::catalog() {
-        if e.needs_theta_max || e.default_theta_max.is_some() {
+        if e.takes() == Some(Param::ThetaMax) {
             // About a tilted axis, directions within 1e-16 of the axis round onto it, where
             // the theta-uniform mutant's pdf is (truly) infinite: integrate that one about z.
             let axes: &[Vec3<f64>] = if e.name == "mutant:cone-theta-uniform" {
@@ -322,6 +351,17 @@ fn every_pdf_integrates_to_one() {
                 for &axis in axes {
                     cases.push((e.name.to_string(), params(Some(t), axis)));
                 }
+            }
+        } else if let Some((param, value)) = e.listing_value() {
+            // A lobe sampler: its listing lobe about z and a tilted axis, and for g the
+            // backward lobe too.
+            for axis in [Z_AXIS, TILTED] {
+                let mut p = e.listing_params().with(param, value);
+                p.axis = axis;
+                cases.push((e.name.to_string(), p));
+            }
+            if param == Param::G {
+                cases.push((e.name.to_string(), e.listing_params().with(param, -value)));
             }
         } else {
             cases.push((e.name.to_string(), SamplerParams::default()));
@@ -339,26 +379,42 @@ fn every_pdf_integrates_to_one() {
         let t = p.theta_max.unwrap_or(PI);
         let full = [0.0, PI];
         let turn = [0.0, TAU];
-        let total = match name.as_str() {
-            "mutant:cube-no-rejection" => integrate_cube_faces(s.as_ref()),
-            "hemisphere" | "cosine-hemisphere" | "mutant:hemisphere-only" => {
-                integrate_polar(s.as_ref(), p.axis, &[0.0, FRAC_PI_2, PI], &turn)
+        let total = if let Some(lobe) = s.info().claims.lobe() {
+            // Breaks at the claimed lobe's quantiles and on a geometric grid of angles from
+            // both poles, so that the narrow (and, for a mutant, other) lobe is resolved.
+            let mut th = vec![0.0, FRAC_PI_2, PI];
+            for q in [0.1f64, 0.25, 0.5, 0.75, 0.9, 0.99, 0.999] {
+                th.push(theta_of_versine(lobe.canonical().1.versine_of(q)));
             }
-            "mutant:phi-short" => {
-                integrate_polar(s.as_ref(), Z_AXIS, &full, &[0.0, 0.99 * TAU, TAU])
+            for k in -8..=0 {
+                let a = 10f64.powf(k as f64 / 2.0);
+                th.extend([a, PI - a]);
             }
-            "cone-naive" | "cone-versine" | "mutant:cone-theta-uniform" => {
-                let mut th = vec![0.0, t, PI];
-                th.dedup();
-                integrate_polar(s.as_ref(), p.axis, &th, &turn)
+            th.sort_by(f64::total_cmp);
+            th.dedup();
+            integrate_polar(s.as_ref(), s.info().claims.axis(), &th, &turn)
+        } else {
+            match name.as_str() {
+                "mutant:cube-no-rejection" => integrate_cube_faces(s.as_ref()),
+                "hemisphere" | "cosine-hemisphere" | "mutant:hemisphere-only" => {
+                    integrate_polar(s.as_ref(), p.axis, &[0.0, FRAC_PI_2, PI], &turn)
+                }
+                "mutant:phi-short" => {
+                    integrate_polar(s.as_ref(), Z_AXIS, &full, &[0.0, 0.99 * TAU, TAU])
+                }
+                "cone-naive" | "cone-versine" | "mutant:cone-theta-uniform" => {
+                    let mut th = vec![0.0, t, PI];
+                    th.dedup();
+                    integrate_polar(s.as_ref(), p.axis, &th, &turn)
+                }
+                "mutant:cone-naive-f32" => {
+                    let h = 1.0 - (t.cos() as f32) as f64;
+                    let mut th = vec![0.0, theta_of_versine(h), PI];
+                    th.dedup();
+                    integrate_polar(s.as_ref(), p.axis, &th, &turn)
+                }
+                _ => integrate_polar(s.as_ref(), Z_AXIS, &full, &turn),
             }
-            "mutant:cone-naive-f32" => {
-                let h = 1.0 - (t.cos() as f32) as f64;
-                let mut th = vec![0.0, theta_of_versine(h), PI];
-                th.dedup();
-                integrate_polar(s.as_ref(), p.axis, &th, &turn)
-            }
-            _ => integrate_polar(s.as_ref(), Z_AXIS, &full, &turn),
         };
         assert!((total - 1.0).abs() < 1e-9, "{name} {p:?}: integral {total}");
         integrated += 1;
@@ -370,7 +426,7 @@ fn every_pdf_integrates_to_one() {
 fn map_based_pdfs_are_the_inverse_area_element() {
     let mut checked = Vec::new();
     for e in samplers::catalog() {
-        if e.needs_theta_max {
+        if e.needs().is_some() {
             continue;
         }
         let s = (e.build)(&SamplerParams::default()).unwrap();

@@ -48,7 +48,7 @@ pub use smoothness::Grid;
 
 use crate::geometry::{cross, norm};
 use crate::maps::SphereMap;
-use crate::samplers::{Sampler, SamplerEntry, SamplerParams};
+use crate::samplers::{Sampler, SamplerEntry};
 use rayon::prelude::*;
 use smoothness::{stencil, Axis, Shape};
 use std::f64::consts::PI;
@@ -82,8 +82,9 @@ pub const LAT_LONG_RATIO_TOLERANCE: f64 = 1e-3;
 /// Texel grid widths; the height is `width / aspect` (so 512x256 and 4096x2048 for the
 /// cylindrical maps, 512x512 and 4096x4096 for the octahedral one).
 pub const TEXEL_WIDTHS: [usize; 2] = [512, 4096];
-/// `theta_max` given to samplers that need one, when building them to read their pdf.
-pub const DEFAULT_THETA_MAX: f64 = 0.5;
+/// `theta_max` given to samplers that need one, when building them to read their pdf: the
+/// catalog's listing value.
+pub const DEFAULT_THETA_MAX: f64 = crate::samplers::LISTING_THETA_MAX;
 
 /// What to run: the grid and the texel sizes whose sums are checked.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -199,19 +200,16 @@ pub fn jacobian_check(config: &JacobianConfig) -> JacobianReport {
     jacobian_check_with(&crate::maps::catalog(), &samplers, config)
 }
 
-/// Builds every entry with default parameters (`theta_max =` [`DEFAULT_THETA_MAX`] for those
-/// that need one), keeping the error of any that fails.
+/// Builds every entry at its listing parameters ([`SamplerEntry::listing_params`]: a needed
+/// `theta_max` or lobe parameter at the catalog's listing value), keeping the error of any
+/// that fails.
 pub fn build_with_defaults(
     entries: &[SamplerEntry],
 ) -> Vec<Result<Box<dyn Sampler>, SamplerError>> {
     entries
         .iter()
         .map(|entry| {
-            let params = SamplerParams {
-                theta_max: entry.needs_theta_max.then_some(DEFAULT_THETA_MAX),
-                ..SamplerParams::default()
-            };
-            (entry.build)(&params).map_err(|e| SamplerError {
+            (entry.build)(&entry.listing_params()).map_err(|e| SamplerError {
                 sampler: entry.name.to_string(),
                 error: e.to_string(),
             })

@@ -26,7 +26,7 @@ use crate::geometry::{angle_between, normalize, to_f64, Vec3};
 use crate::maps::{self, SphereMap};
 use crate::real::{Precision, Real};
 use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
-use crate::samplers::{self, Sampler, SamplerFacts, SamplerParams, SweepRole};
+use crate::samplers::{self, Param, Sampler, SamplerFacts, SweepRole};
 use serde::Serialize;
 
 mod cone;
@@ -214,11 +214,12 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
     }
     let mut sampler_rows = Vec::new();
     for entry in samplers::catalog() {
-        let theta_max = entry.needs_theta_max.then_some(config.sweep_theta_max);
-        let params = SamplerParams {
-            theta_max,
-            ..SamplerParams::default()
-        };
+        // At its listing parameters, a needed theta_max at the sweep's.
+        let mut params = entry.listing_params();
+        if entry.needs() == Some(Param::ThetaMax) {
+            params.theta_max = Some(config.sweep_theta_max);
+        }
+        let theta_max = params.theta_max;
         let s = (entry.build)(&params)?;
         sampler_rows.push(sampler_row::<f32>(
             s.as_ref(),

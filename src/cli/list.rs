@@ -1,13 +1,13 @@
 //! `hatbox list [--json]`: the maps, samplers, targets, tests, environment-map scenes and
 //! envmap samplers that exist.
 //!
-//! Each sampler is built with default parameters (cone samplers with `theta_max = 0.5`) to
-//! read its info; one that fails to build is listed with the error and makes the exit code 1,
+//! Each sampler is built at its listing parameters (`SamplerEntry::listing_params`: cone
+//! samplers with `theta_max = 0.5`, lobe samplers at a moderate lobe) to read its info; one that fails to build is listed with the error and makes the exit code 1,
 //! since the registry itself is then broken.
 
 use super::stdout::say;
 use super::Outcome;
-use hatbox::samplers::{SamplerParams, Uniforms};
+use hatbox::samplers::Uniforms;
 
 #[derive(clap::Args, Debug)]
 pub struct ListArgs {
@@ -17,7 +17,7 @@ pub struct ListArgs {
 }
 
 /// `theta_max` the listing builds cone samplers with.
-const LIST_THETA_MAX: f64 = 0.5;
+const LIST_THETA_MAX: f64 = hatbox::samplers::LISTING_THETA_MAX;
 
 #[derive(serde::Serialize)]
 struct Listing {
@@ -96,6 +96,8 @@ struct SamplerRow {
     precisions: [&'static str; 2],
     /// Parameters the listing built it with (`theta_max`, when it needs one).
     theta_max: Option<f64>,
+    /// The scalar parameter it takes (`theta_max`, `kappa`, `g`, `alpha`, `exponent`), if any.
+    param: Option<ParamRow>,
     /// What it claims to sample, as `hatbox check --expect` spells it.
     target: Option<String>,
     /// The density it really has, where that differs from `target`.
@@ -107,6 +109,16 @@ struct SamplerRow {
     /// The catalog's facts: equal-area, acceptance of a rejection sampler, precision role.
     facts: hatbox::samplers::SamplerFacts,
     error: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct ParamRow {
+    name: &'static str,
+    /// It must be given; otherwise the sampler has a default, `value`.
+    required: bool,
+    /// The value it is listed at.
+    value: f64,
+    range: &'static str,
 }
 
 fn listing() -> Listing {
@@ -122,10 +134,7 @@ fn listing() -> Listing {
     let samplers = hatbox::samplers::catalog()
         .iter()
         .map(|e| {
-            let params = SamplerParams {
-                theta_max: e.needs_theta_max.then_some(LIST_THETA_MAX),
-                ..SamplerParams::default()
-            };
+            let params = e.listing_params();
             let mut row = SamplerRow {
                 name: e.name,
                 summary: e.summary,
@@ -133,6 +142,12 @@ fn listing() -> Listing {
                 // exists in both.
                 precisions: ["f32", "f64"],
                 theta_max: params.theta_max,
+                param: e.param.map(|p| ParamRow {
+                    name: p.param.name(),
+                    required: p.needs,
+                    value: p.default,
+                    range: p.param.range(),
+                }),
                 target: None,
                 true_density: None,
                 uniforms: None,
@@ -197,7 +212,7 @@ pub fn run(args: &ListArgs) -> anyhow::Result<Outcome> {
             say!("  {:<24} {}", m.name, m.summary);
         }
         say!(
-            "\nSamplers (every one in f32 and f64; cones listed at theta_max = {LIST_THETA_MAX}):"
+            "\nSamplers (every one in f32 and f64; cones listed at theta_max = {LIST_THETA_MAX}, lobes at the parameter shown in their target):"
         );
         say!(
             "  {:<28} {:<10} {:<14} {:<16} {:<6} map",

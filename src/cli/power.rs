@@ -4,7 +4,7 @@ use super::stdout::{say, say_raw};
 use super::Outcome;
 use hatbox::checks::power::{samples_to_reject, PowerRow};
 use hatbox::real::Precision;
-use hatbox::samplers::{catalog, SamplerParams};
+use hatbox::samplers::catalog;
 use hatbox::HatboxError;
 
 #[derive(clap::Args, Debug)]
@@ -63,11 +63,7 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
     // Every known defect, built once; `--only` picks among them.
     let mut defects = Vec::new();
     for entry in catalog() {
-        let params = SamplerParams {
-            theta_max: entry.needs_theta_max.then_some(0.3),
-            ..SamplerParams::default()
-        };
-        let sampler = (entry.build)(&params)?;
+        let sampler = (entry.build)(&entry.listing_params())?;
         if sampler.info().defect.is_some() {
             defects.push((entry.name, sampler));
         }

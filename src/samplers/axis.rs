@@ -1,11 +1,12 @@
-//! What the samplers share about their parameters: checking `theta_max` and the axis, and
-//! turning coordinates about an axis into world coordinates.
+//! What the samplers share about their parameters: checking `theta_max`, the lobe
+//! parameters and the axis, refusing parameters a sampler does not take, and turning
+//! coordinates about an axis into world coordinates.
 
-use super::SamplerParams;
+use super::{Param, SamplerParams};
 use crate::error::HatboxError;
 use crate::geometry::{frame_from_axis, from_frame, norm, scale, Vec3};
 use crate::real::Real;
-use crate::targets::Z_AXIS;
+use crate::targets::{Lobe, Z_AXIS};
 
 /// The smallest cone half-angle a cone sampler accepts, radians. Below it even the versine
 /// form's `2 sin^2(theta_max / 2)` (about 5e-17) is far under the resolution any check has,
@@ -19,6 +20,7 @@ pub(crate) fn theta_max(
     params: &SamplerParams,
     default: Option<f64>,
 ) -> Result<f64, HatboxError> {
+    only_param(name, params, Some(Param::ThetaMax))?;
     let t = params.theta_max.or(default).ok_or_else(|| {
         HatboxError::Invalid(format!(
             "sampler '{name}' needs theta_max (radians, in [{THETA_MAX_MIN:e}, pi])"
@@ -32,15 +34,57 @@ pub(crate) fn theta_max(
     Ok(t)
 }
 
-/// An error when a sampler that takes no `theta_max` is given one: silently ignoring it
-/// would test something other than what the user asked for.
-pub(crate) fn no_theta_max(name: &str, params: &SamplerParams) -> Result<(), HatboxError> {
-    match params.theta_max {
+/// The lobe of a lobe sampler: `param` as given, else `default`, made into the lobe of
+/// `param`'s family; an error naming the parameter and its range when it is missing or out
+/// of range, or when another scalar parameter is given.
+pub(crate) fn lobe(
+    name: &str,
+    params: &SamplerParams,
+    param: Param,
+    default: Option<f64>,
+) -> Result<Lobe, HatboxError> {
+    only_param(name, params, Some(param))?;
+    let family = param.lobe_family().ok_or_else(|| {
+        HatboxError::Invalid(format!(
+            "sampler '{name}': {} is no lobe parameter",
+            param.name()
+        ))
+    })?;
+    let x = params.get(param).or(default).ok_or_else(|| {
+        HatboxError::Invalid(format!(
+            "sampler '{name}' needs {} ({})",
+            param.name(),
+            param.range()
+        ))
+    })?;
+    Lobe::new(family, x).map_err(|e| HatboxError::Invalid(format!("sampler '{name}': {e}")))
+}
+
+/// An error when a sampler is given a scalar parameter other than the one it takes
+/// (`takes`; `None` for a sampler that takes none): silently ignoring it would test
+/// something other than what the user asked for.
+pub(crate) fn only_param(
+    name: &str,
+    params: &SamplerParams,
+    takes: Option<Param>,
+) -> Result<(), HatboxError> {
+    match params.given().find(|&(p, _)| Some(p) != takes) {
         None => Ok(()),
-        Some(t) => Err(HatboxError::Invalid(format!(
-            "sampler '{name}' takes no theta_max (got {t:e})"
-        ))),
+        Some((p, v)) => Err(HatboxError::Invalid(match takes {
+            None => format!("sampler '{name}' takes no {} (got {v:e})", p.name()),
+            Some(t) => format!(
+                "sampler '{name}' takes no {} (got {v:e}); its parameter is {}",
+                p.name(),
+                t.name()
+            ),
+        })),
     }
+}
+
+/// An error when a sampler that takes no scalar parameter (`theta_max`, `kappa`, `g`,
+/// `alpha`, `exponent`) is given one.
+pub(crate) fn no_scalar_params(name: &str, params: &SamplerParams) -> Result<(), HatboxError> {
+    only_param(name, params, None)
 }
 
 /// An error when a sampler without an axis (the uniform-sphere samplers and their mutants)
@@ -56,9 +100,9 @@ pub(crate) fn no_axis(name: &str, params: &SamplerParams) -> Result<(), HatboxEr
     }
 }
 
-/// Both parameter checks of a sampler that takes neither `theta_max` nor an axis.
+/// Both parameter checks of a sampler that takes neither a scalar parameter nor an axis.
 pub(crate) fn no_params(name: &str, params: &SamplerParams) -> Result<(), HatboxError> {
-    no_theta_max(name, params)?;
+    no_scalar_params(name, params)?;
     no_axis(name, params)
 }
 

@@ -136,6 +136,7 @@ mod tests {
         SamplerParams {
             theta_max: Some(theta_max),
             axis,
+            ..SamplerParams::default()
         }
     }
 

@@ -28,7 +28,7 @@ pub struct CosineHemisphere {
 
 impl CosineHemisphere {
     pub fn new(params: &SamplerParams) -> Result<CosineHemisphere, HatboxError> {
-        axis::no_theta_max("cosine-hemisphere", params)?;
+        axis::no_scalar_params("cosine-hemisphere", params)?;
         let axis = axis::unit_axis("cosine-hemisphere", params)?;
         let target = Target::CosineHemisphere { axis };
         Ok(CosineHemisphere {

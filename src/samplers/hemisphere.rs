@@ -22,7 +22,7 @@ pub struct Hemisphere {
 
 impl Hemisphere {
     pub fn new(params: &SamplerParams) -> Result<Hemisphere, HatboxError> {
-        axis::no_theta_max("hemisphere", params)?;
+        axis::no_scalar_params("hemisphere", params)?;
         let axis = axis::unit_axis("hemisphere", params)?;
         let target = Target::UniformHemisphere { axis };
         Ok(Hemisphere {

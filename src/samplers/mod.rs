@@ -17,6 +17,7 @@ mod dispatch;
 mod facts;
 mod gaussian;
 mod hemisphere;
+mod lobes;
 mod marsaglia;
 pub mod mutants;
 mod rand_distr_unit_sphere;
@@ -31,6 +32,10 @@ pub use cube_rejection::CubeRejection;
 pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
+pub use lobes::{
+    GgxNaive, GgxStable, HgNaive, HgStable, PhongNaive, PhongStable, VmfNaive, VmfStable,
+    NAIVE_F32_COLLAPSE_BELOW,
+};
 pub use marsaglia::Marsaglia;
 pub use rand_distr_unit_sphere::RandDistrUnitSphere;
 pub use through_map::ThroughMap;
@@ -112,11 +117,21 @@ pub trait Sampler: Send + Sync {
     }
 }
 
-/// Parameters a sampler may take: the cone samplers need `theta_max` (radians) and every
-/// axis-symmetric sampler an `axis` (unit, default z).
+/// Parameters a sampler may take: the cone samplers need `theta_max` (radians), the lobe
+/// samplers their lobe's parameter (`kappa`, `g`, `alpha` or `exponent`), and every
+/// axis-symmetric sampler an `axis` (unit, default z). A sampler refuses a parameter it does
+/// not take.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SamplerParams {
     pub theta_max: Option<f64>,
+    /// von Mises-Fisher concentration, in [0, 1e8].
+    pub kappa: Option<f64>,
+    /// Henyey-Greenstein mean cosine, in (-1, 1).
+    pub g: Option<f64>,
+    /// GGX (Trowbridge-Reitz) roughness alpha, in [1e-6, 100].
+    pub alpha: Option<f64>,
+    /// Phong exponent, in [0, 1e8].
+    pub exponent: Option<f64>,
     pub axis: Vec3<f64>,
 }
 
@@ -124,20 +139,148 @@ impl Default for SamplerParams {
     fn default() -> Self {
         SamplerParams {
             theta_max: None,
+            kappa: None,
+            g: None,
+            alpha: None,
+            exponent: None,
             axis: crate::targets::Z_AXIS,
         }
     }
+}
+
+impl SamplerParams {
+    /// The value given for `param`, if any.
+    pub fn get(&self, param: Param) -> Option<f64> {
+        match param {
+            Param::ThetaMax => self.theta_max,
+            Param::Kappa => self.kappa,
+            Param::G => self.g,
+            Param::Alpha => self.alpha,
+            Param::Exponent => self.exponent,
+        }
+    }
+
+    /// Sets (or clears) the value of `param`.
+    pub fn set(&mut self, param: Param, value: Option<f64>) {
+        let slot = match param {
+            Param::ThetaMax => &mut self.theta_max,
+            Param::Kappa => &mut self.kappa,
+            Param::G => &mut self.g,
+            Param::Alpha => &mut self.alpha,
+            Param::Exponent => &mut self.exponent,
+        };
+        *slot = value;
+    }
+
+    /// These parameters with `param` set to `value`.
+    pub fn with(mut self, param: Param, value: f64) -> SamplerParams {
+        self.set(param, Some(value));
+        self
+    }
+
+    /// The scalar parameters given, in [`Param::ALL`] order.
+    pub fn given(&self) -> impl Iterator<Item = (Param, f64)> + '_ {
+        Param::ALL
+            .into_iter()
+            .filter_map(|p| self.get(p).map(|v| (p, v)))
+    }
+}
+
+/// The scalar parameters a sampler may take (besides its axis); each sampler takes at most
+/// one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    /// Cone half-angle, radians, in [[`THETA_MAX_MIN`], pi].
+    ThetaMax,
+    /// von Mises-Fisher concentration.
+    Kappa,
+    /// Henyey-Greenstein mean cosine.
+    G,
+    /// GGX roughness.
+    Alpha,
+    /// Phong exponent.
+    Exponent,
+}
+
+impl Param {
+    pub const ALL: [Param; 5] = [
+        Param::ThetaMax,
+        Param::Kappa,
+        Param::G,
+        Param::Alpha,
+        Param::Exponent,
+    ];
+
+    /// The key, as `SamplerParams` and a suite's `params` table spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::ThetaMax => "theta_max",
+            Param::Kappa => "kappa",
+            Param::G => "g",
+            Param::Alpha => "alpha",
+            Param::Exponent => "exponent",
+        }
+    }
+
+    /// What it is and its range, for messages.
+    pub fn range(self) -> &'static str {
+        match self {
+            Param::ThetaMax => "radians, in [1e-8, pi]",
+            Param::Kappa => "the vMF concentration, in [0, 1e8]",
+            Param::G => "the HG mean cosine, in (-1, 1)",
+            Param::Alpha => "the GGX roughness, in [1e-6, 100]",
+            Param::Exponent => "the Phong exponent, in [0, 1e8]",
+        }
+    }
+
+    /// The lobe family the parameter belongs to (`None` for `theta_max`).
+    pub fn lobe_family(self) -> Option<&'static str> {
+        match self {
+            Param::ThetaMax => None,
+            Param::Kappa => Some("vmf"),
+            Param::G => Some("hg"),
+            Param::Alpha => Some("ggx"),
+            Param::Exponent => Some("phong"),
+        }
+    }
+
+    /// Checks a value of the parameter against its range (the one its sampler's constructor
+    /// applies; a mutant may narrow it): an error naming the parameter and the range.
+    pub fn validate(self, value: f64) -> Result<f64, HatboxError> {
+        match self.lobe_family() {
+            None => {
+                if (THETA_MAX_MIN..=std::f64::consts::PI).contains(&value) {
+                    Ok(value)
+                } else {
+                    Err(HatboxError::Invalid(format!(
+                        "theta_max is in radians and must lie in [{THETA_MAX_MIN:e}, pi], got {value:e}"
+                    )))
+                }
+            }
+            Some(family) => crate::targets::Lobe::new(family, value).map(|_| value),
+        }
+    }
+}
+
+/// The scalar parameter a catalog entry takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EntryParam {
+    pub param: Param,
+    /// It must be given (the correct cone and lobe samplers); otherwise the sampler has a
+    /// default of its own (the mutants), which is `default`.
+    pub needs: bool,
+    /// The value the catalog lists, sweeps, times and pins the entry at: for a needed
+    /// parameter a listing default, for an optional one the sampler's own default.
+    pub default: f64,
 }
 
 /// A registry entry: a name, one line of description, and a constructor.
 pub struct SamplerEntry {
     pub name: &'static str,
     pub summary: &'static str,
-    /// Whether the constructor needs `theta_max` (it is an error to leave it out).
-    pub needs_theta_max: bool,
-    /// For a sampler that takes `theta_max` but does not need it (the cone mutants): the value
-    /// used when none is given. A sampler with neither flag rejects a given `theta_max`.
-    pub default_theta_max: Option<f64>,
+    /// The scalar parameter it takes, if any; a sampler refuses every other one.
+    pub param: Option<EntryParam>,
     /// What the checks and claims need to know of it beyond its pdf.
     pub facts: SamplerFacts,
     pub build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
@@ -147,6 +290,32 @@ impl SamplerEntry {
     fn with(mut self, facts: SamplerFacts) -> SamplerEntry {
         self.facts = facts;
         self
+    }
+
+    /// The parameter it needs (an error to leave out), if any.
+    pub fn needs(&self) -> Option<Param> {
+        self.param.filter(|p| p.needs).map(|p| p.param)
+    }
+
+    /// The parameter it takes, needed or with a default, if any.
+    pub fn takes(&self) -> Option<Param> {
+        self.param.map(|p| p.param)
+    }
+
+    /// The parameters the catalog builds it with to list, sweep, time and pin it: a needed
+    /// parameter at the entry's listing default, an optional one left to the sampler's own
+    /// default, the axis z.
+    pub fn listing_params(&self) -> SamplerParams {
+        let mut p = SamplerParams::default();
+        if let Some(e) = self.param.filter(|e| e.needs) {
+            p.set(e.param, Some(e.default));
+        }
+        p
+    }
+
+    /// The value of its parameter it is listed at (needed or default), with the parameter.
+    pub fn listing_value(&self) -> Option<(Param, f64)> {
+        self.param.map(|e| (e.param, e.default))
     }
 }
 
@@ -163,12 +332,69 @@ fn plain(
     SamplerEntry {
         name,
         summary,
-        needs_theta_max: false,
-        default_theta_max: None,
+        param: None,
         facts: SamplerFacts::default(),
         build,
     }
 }
+
+/// An entry for a sampler that needs `param`, listed at `default`.
+fn needing(
+    name: &'static str,
+    summary: &'static str,
+    param: Param,
+    default: f64,
+    build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
+) -> SamplerEntry {
+    SamplerEntry {
+        param: Some(EntryParam {
+            param,
+            needs: true,
+            default,
+        }),
+        ..plain(name, summary, build)
+    }
+}
+
+/// An entry for a sampler that takes `param` with its own `default` (a mutant).
+fn defaulting(
+    name: &'static str,
+    summary: &'static str,
+    param: Param,
+    default: f64,
+    build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
+) -> SamplerEntry {
+    SamplerEntry {
+        param: Some(EntryParam {
+            param,
+            needs: false,
+            default,
+        }),
+        ..plain(name, summary, build)
+    }
+}
+
+/// The `theta_max` the catalog lists, sweeps and pins the cone samplers at, radians.
+pub const LISTING_THETA_MAX: f64 = 0.5;
+/// The lobe parameters the catalog lists, sweeps and pins the lobe samplers at: moderate
+/// lobes (median polar angle 0.03 to 0.3 rad), which every stable form and, in f64, every
+/// naive one samples right; the unit tests and `tests/lobe_histograms.rs` take the extremes.
+pub const LISTING_KAPPA: f64 = 1e3;
+pub const LISTING_G: f64 = 0.9;
+pub const LISTING_ALPHA: f64 = 0.1;
+pub const LISTING_EXPONENT: f64 = 1e3;
+
+/// The precision role of a naive lobe form: measured and shown, not gated (its f32 form
+/// collapses below [`NAIVE_F32_COLLAPSE_BELOW`] rad of median polar angle).
+const NAIVE_LOBE: SamplerFacts = SamplerFacts {
+    equal_area: false,
+    rejection: None,
+    paired_streams: false,
+    sweep: SweepRole::Shown {
+        f32_collapse_below: NAIVE_F32_COLLAPSE_BELOW,
+    },
+    cone_table: false,
+};
 
 const EQUAL_AREA: SamplerFacts = SamplerFacts {
     equal_area: true,
@@ -244,28 +470,26 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "rand_distr::UnitSphere (Marsaglia 1972), a peer",
             |p| boxed(RandDistrUnitSphere::new(p)),
         ),
-        SamplerEntry {
-            name: "cone-naive",
-            summary: "uniform cap, cos theta = (1-u) + u cos theta_max (pbrt's form; collapses in f32 below 2.4e-4 rad)",
-            needs_theta_max: true,
-            default_theta_max: None,
-            facts: SamplerFacts::default(),
-            build: |p| boxed(ConeNaive::new(p)),
-        }.with(SamplerFacts {
+        needing(
+            "cone-naive",
+            "uniform cap, cos theta = (1-u) + u cos theta_max (pbrt's form; collapses in f32 below 2.4e-4 rad)",
+            Param::ThetaMax,
+            LISTING_THETA_MAX,
+            |p| boxed(ConeNaive::new(p)),
+        ).with(SamplerFacts {
             sweep: SweepRole::Shown {
                 f32_collapse_below: ConeNaive::F32_COLLAPSE_BELOW,
             },
             cone_table: true,
             ..SamplerFacts::default()
         }),
-        SamplerEntry {
-            name: "cone-versine",
-            summary: "uniform cap, h = u 2 sin^2(theta_max/2), cos = 1-h, sin = sqrt(h(2-h)) (stable)",
-            needs_theta_max: true,
-            default_theta_max: None,
-            facts: SamplerFacts::default(),
-            build: |p| boxed(ConeVersine::new(p)),
-        }.with(SamplerFacts {
+        needing(
+            "cone-versine",
+            "uniform cap, h = u 2 sin^2(theta_max/2), cos = 1-h, sin = sqrt(h(2-h)) (stable)",
+            Param::ThetaMax,
+            LISTING_THETA_MAX,
+            |p| boxed(ConeVersine::new(p)),
+        ).with(SamplerFacts {
             cone_table: true,
             ..SamplerFacts::default()
         }),
@@ -279,6 +503,62 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "cosine-weighted hemisphere, Malley's method on the Shirley-Chiu concentric disk",
             |p| boxed(CosineHemisphere::new(p)),
         ),
+        needing(
+            VmfStable::NAME,
+            "von Mises-Fisher lobe, h = -log1p(xi expm1(-2 kappa)) / kappa (Jakob 2012, stable)",
+            Param::Kappa,
+            LISTING_KAPPA,
+            |p| boxed(VmfStable::new(p)),
+        ),
+        needing(
+            VmfNaive::NAME,
+            "von Mises-Fisher lobe, cos = 1 + ln(xi + (1-xi) e^{-2 kappa}) / kappa (textbook; collapses in f32 for kappa above ~1e7)",
+            Param::Kappa,
+            LISTING_KAPPA,
+            |p| boxed(VmfNaive::new(p)),
+        ).with(NAIVE_LOBE),
+        needing(
+            HgStable::NAME,
+            "Henyey-Greenstein lobe, stable inverse in the versine; g < 0 drawn about the antipode",
+            Param::G,
+            LISTING_G,
+            |p| boxed(HgStable::new(p)),
+        ),
+        needing(
+            HgNaive::NAME,
+            "Henyey-Greenstein lobe, cos = (1 + g^2 - ((1-g^2)/(1+g-2g xi))^2) / (2g) (textbook; cancels in f32 as g -> 0 and |g| -> 1)",
+            Param::G,
+            LISTING_G,
+            |p| boxed(HgNaive::new(p)),
+        ).with(NAIVE_LOBE),
+        needing(
+            GgxStable::NAME,
+            "GGX normals D cos, tan^2 = alpha^2 xi/(1-xi), h = t^2/(1+t^2+sqrt(1+t^2)) (Walter 2007, stable)",
+            Param::Alpha,
+            LISTING_ALPHA,
+            |p| boxed(GgxStable::new(p)),
+        ),
+        needing(
+            GgxNaive::NAME,
+            "GGX normals D cos, cos = 1/sqrt(1 + alpha^2 xi/(1-xi)) (textbook; collapses in f32 below alpha ~3e-4)",
+            Param::Alpha,
+            LISTING_ALPHA,
+            |p| boxed(GgxNaive::new(p)),
+        ).with(NAIVE_LOBE),
+        needing(
+            PhongStable::NAME,
+            "Phong lobe (n+1)/(2 pi) cos^n, h = -expm1(log1p(-xi)/(n+1)) (stable)",
+            Param::Exponent,
+            LISTING_EXPONENT,
+            |p| boxed(PhongStable::new(p)),
+        ),
+        needing(
+            PhongNaive::NAME,
+            "Phong lobe (n+1)/(2 pi) cos^n, cos = xi^{1/(n+1)} (textbook; collapses in f32 for n above ~1e7)",
+            Param::Exponent,
+            LISTING_EXPONENT,
+            |p| boxed(PhongNaive::new(p)),
+        ).with(NAIVE_LOBE),
         plain(
             "lat-long-naive",
             "defect: uniform (u,v) through lat-long (theta = pi v); pdf 1/(2 pi^2 sin theta)",
@@ -307,22 +587,48 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "defect: v' = v^1.01 through the cylindrical map; slight south-pole bias",
             |p| boxed(PoleBias::new(p)),
         ),
-        SamplerEntry {
-            name: ConeThetaUniform::NAME,
-            summary: "defect: cone with theta uniform instead of cos theta (default theta_max 0.5)",
-            needs_theta_max: false,
-            default_theta_max: Some(ConeThetaUniform::DEFAULT_THETA_MAX),
-            facts: SamplerFacts::default(),
-            build: |p| boxed(ConeThetaUniform::new(p)),
-        },
-        SamplerEntry {
-            name: ConeNaiveF32::NAME,
-            summary: "defect: the naive cone formula in f32 (default theta_max 1e-4: collapses onto the axis)",
-            needs_theta_max: false,
-            default_theta_max: Some(ConeNaiveF32::DEFAULT_THETA_MAX),
-            facts: SamplerFacts::default(),
-            build: |p| boxed(ConeNaiveF32::new(p)),
-        },
+        defaulting(
+            ConeThetaUniform::NAME,
+            "defect: cone with theta uniform instead of cos theta (default theta_max 0.5)",
+            Param::ThetaMax,
+            ConeThetaUniform::DEFAULT_THETA_MAX,
+            |p| boxed(ConeThetaUniform::new(p)),
+        ),
+        defaulting(
+            ConeNaiveF32::NAME,
+            "defect: the naive cone formula in f32 (default theta_max 1e-4: collapses onto the axis)",
+            Param::ThetaMax,
+            ConeNaiveF32::DEFAULT_THETA_MAX,
+            |p| boxed(ConeNaiveF32::new(p)),
+        ),
+        defaulting(
+            VmfNaiveF32::NAME,
+            "defect: the textbook vMF formula in f32 (default kappa 1e6: a few rings and the axis)",
+            Param::Kappa,
+            VmfNaiveF32::DEFAULT_KAPPA,
+            |p| boxed(VmfNaiveF32::new(p)),
+        ),
+        defaulting(
+            HgFlippedG::NAME,
+            "defect: Henyey-Greenstein sampled with -g (default g 0.7: scatters backward)",
+            Param::G,
+            HgFlippedG::DEFAULT_G,
+            |p| boxed(HgFlippedG::new(p)),
+        ),
+        defaulting(
+            PhongOffByOne::NAME,
+            "defect: Phong inverse with 1/n for 1/(n+1), samples exponent n-1 (default n 20)",
+            Param::Exponent,
+            PhongOffByOne::DEFAULT_EXPONENT,
+            |p| boxed(PhongOffByOne::new(p)),
+        ),
+        defaulting(
+            GgxAlphaSquared::NAME,
+            "defect: GGX sampled with alpha^2 for alpha, the roughness mix-up (default alpha 0.3)",
+            Param::Alpha,
+            GgxAlphaSquared::DEFAULT_ALPHA,
+            |p| boxed(GgxAlphaSquared::new(p)),
+        ),
         plain(
             "mutant:non-unit",
             "defect: r = 1 - z^2 with the sqrt forgotten; non-unit outputs",

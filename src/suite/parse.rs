@@ -293,21 +293,17 @@ impl Source<'_> {
             },
         };
         if let (Kind::Jacobian | Kind::Envmap, Some(p)) = (kind, &raw.params) {
-            let span = p
-                .theta_max
-                .as_ref()
-                .map(|t| t.span())
-                .or_else(|| p.axis.as_ref().map(|a| a.span()));
+            let span = p.first_span();
             return Err(self.err(
                 &span.unwrap_or_else(|| raw.kind.span()),
                 format!(
-                    "a {} check takes no params (theta_max and axis are sampler parameters of uniformity, timing and precision checks)",
+                    "a {} check takes no params (theta_max, kappa, g, alpha, exponent and axis are sampler parameters of uniformity, timing and precision checks)",
                     kind.name()
                 ),
             ));
         }
         let params = self.params(raw.params.as_ref())?;
-        self.theta_max_present(raw, &params)?;
+        self.needed_params_present(raw, &params)?;
         Ok(CheckSpec {
             id,
             kind,
@@ -327,11 +323,11 @@ impl Source<'_> {
             line: self.line(&raw.kind.span()),
             key_lines: super::KeyLines {
                 samples: raw.samples.as_ref().map(|b| self.line(&b.span())),
-                params: raw.params.as_ref().and_then(|p| {
-                    let span = p.theta_max.as_ref().map(|t| t.span());
-                    span.or_else(|| p.axis.as_ref().map(|a| a.span()))
-                        .map(|s| self.line(&s))
-                }),
+                params: raw
+                    .params
+                    .as_ref()
+                    .and_then(|p| p.first_span())
+                    .map(|s| self.line(&s)),
                 expect: raw.expect.as_ref().map(|e| self.line(&e.span())),
             },
         })
@@ -453,16 +449,11 @@ impl Source<'_> {
     fn params(&self, raw: Option<&RawParams>) -> Result<SamplerParams, HatboxError> {
         let mut p = SamplerParams::default();
         let Some(raw) = raw else { return Ok(p) };
-        if let Some(t) = &raw.theta_max {
-            let v = *t.get_ref();
-            let min = crate::samplers::THETA_MAX_MIN;
-            if !(min..=std::f64::consts::PI).contains(&v) {
-                return Err(self.err(
-                    &t.span(),
-                    format!("theta_max is in radians and must lie in [{min:e}, pi], got {v:e}"),
-                ));
-            }
-            p.theta_max = Some(v);
+        for (param, t) in raw.scalars() {
+            let v = param
+                .validate(*t.get_ref())
+                .map_err(|e| self.err(&t.span(), e.to_string()))?;
+            p.set(param, Some(v));
         }
         if let Some(a) = &raw.axis {
             let v = a.get_ref();
@@ -482,19 +473,28 @@ impl Source<'_> {
         Ok(p)
     }
 
-    fn theta_max_present(&self, raw: &RawCheck, params: &SamplerParams) -> Result<(), HatboxError> {
-        if params.theta_max.is_some() {
-            return Ok(());
-        }
+    /// Every sampler of the check that needs a parameter (`theta_max` of a cone, a lobe's
+    /// `kappa`, `g`, `alpha` or `exponent`) is given it.
+    fn needed_params_present(
+        &self,
+        raw: &RawCheck,
+        params: &SamplerParams,
+    ) -> Result<(), HatboxError> {
         let catalog = crate::samplers::catalog();
         for s in &raw.samplers {
-            if catalog
+            let needs = catalog
                 .iter()
-                .any(|e| e.name == s.get_ref() && e.needs_theta_max)
-            {
+                .find(|e| e.name == s.get_ref())
+                .and_then(|e| e.needs());
+            if let Some(param) = needs.filter(|&p| params.get(p).is_none()) {
                 return Err(self.err(
                     &s.span(),
-                    format!("sampler '{}' needs params.theta_max (radians)", s.get_ref()),
+                    format!(
+                        "sampler '{}' needs params.{} ({})",
+                        s.get_ref(),
+                        param.name(),
+                        param.range()
+                    ),
                 ));
             }
         }

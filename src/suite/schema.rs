@@ -64,9 +64,46 @@ pub struct RawParams {
     /// Cone half-angle, radians.
     #[serde(default)]
     pub theta_max: Option<Spanned<f64>>,
+    /// von Mises-Fisher concentration of the `vmf` samplers, in [0, 1e8].
+    #[serde(default)]
+    pub kappa: Option<Spanned<f64>>,
+    /// Henyey-Greenstein mean cosine of the `hg` samplers, in (-1, 1).
+    #[serde(default)]
+    pub g: Option<Spanned<f64>>,
+    /// GGX roughness of the `ggx` samplers, in [1e-6, 100].
+    #[serde(default)]
+    pub alpha: Option<Spanned<f64>>,
+    /// Phong exponent of the `phong` samplers, in [0, 1e8].
+    #[serde(default)]
+    pub exponent: Option<Spanned<f64>>,
     /// Axis of axis-symmetric samplers and targets, `[x, y, z]`, normalized on reading.
     #[serde(default)]
     pub axis: Option<Spanned<Vec<f64>>>,
+}
+
+impl RawParams {
+    /// The scalar parameters given, in [`Param::ALL`](crate::samplers::Param::ALL) order.
+    pub fn scalars(&self) -> Vec<(crate::samplers::Param, &Spanned<f64>)> {
+        use crate::samplers::Param;
+        [
+            (Param::ThetaMax, &self.theta_max),
+            (Param::Kappa, &self.kappa),
+            (Param::G, &self.g),
+            (Param::Alpha, &self.alpha),
+            (Param::Exponent, &self.exponent),
+        ]
+        .into_iter()
+        .filter_map(|(p, v)| v.as_ref().map(|v| (p, v)))
+        .collect()
+    }
+
+    /// The span of the first key given (a scalar parameter, else the axis).
+    pub fn first_span(&self) -> Option<std::ops::Range<usize>> {
+        self.scalars()
+            .first()
+            .map(|(_, v)| v.span())
+            .or_else(|| self.axis.as_ref().map(|a| a.span()))
+    }
 }
 
 /// One `[[claim]]` table.

@@ -42,6 +42,7 @@ pub(super) fn cone_row(
         &SamplerParams {
             theta_max: Some(theta_max),
             axis: Z_AXIS,
+            ..SamplerParams::default()
         },
     )?;
     let id = format!("precision/cone/{name}/{}/{theta_max:e}", prec.name());

@@ -39,6 +39,7 @@ impl ConeNaiveF32 {
         let naive = ConeNaive::new(&SamplerParams {
             theta_max: Some(theta_max),
             axis,
+            ..SamplerParams::default()
         })?;
         // fl32(cos) >= -1 and 1 - c is exact in f64 for any f32 c in [-1, 1].
         let h_max_f32 = 1.0 - (theta_max.cos() as f32) as f64;

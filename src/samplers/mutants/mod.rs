@@ -5,19 +5,27 @@
 mod cone_naive_f32;
 mod cone_theta_uniform;
 mod cube_no_rejection;
+mod ggx_alpha_squared;
 mod hemisphere_only;
+mod hg_flipped_g;
 mod non_unit;
 mod overlapping_uniforms;
 mod phi_short;
+mod phong_off_by_one;
 mod pole_bias;
 mod shared_uniform;
+mod vmf_naive_f32;
 
 pub use cone_naive_f32::ConeNaiveF32;
 pub use cone_theta_uniform::ConeThetaUniform;
 pub use cube_no_rejection::CubeNoRejection;
+pub use ggx_alpha_squared::GgxAlphaSquared;
 pub use hemisphere_only::HemisphereOnly;
+pub use hg_flipped_g::HgFlippedG;
 pub use non_unit::NonUnit;
 pub use overlapping_uniforms::OverlappingUniforms;
 pub use phi_short::PhiShort;
+pub use phong_off_by_one::PhongOffByOne;
 pub use pole_bias::PoleBias;
 pub use shared_uniform::SharedUniform;
+pub use vmf_naive_f32::VmfNaiveF32;
