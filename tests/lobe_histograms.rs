@@ -33,7 +33,16 @@ fn bins(target: &Target) -> (Vec<f64>, Vec<f64>) {
     let probs: Vec<f64> = edges
         .windows(2)
         .map(|w| {
-            let e = integrate(|h| TAU * lobe.pdf_versine(h), &[w[0], w[1]], 1e-13, 256);
+            // Breaks at w[0] 2^j: the last bin runs from the lobe's tail to the support's edge,
+            // where a narrow lobe's pdf vanishes at every node of one Gauss-Kronrod rule.
+            let mut points = vec![w[0]];
+            let mut x = w[0] * 2.0;
+            while w[0] > 0.0 && x < w[1] {
+                points.push(x);
+                x *= 2.0;
+            }
+            points.push(w[1]);
+            let e = integrate(|h| TAU * lobe.pdf_versine(h), &points, 1e-13, 1024);
             assert!(e.converged, "quadrature on [{:e}, {:e}]: {e:?}", w[0], w[1]);
             e.value
         })
