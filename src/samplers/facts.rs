@@ -14,7 +14,10 @@ pub enum SweepRole {
     /// Correct in exact arithmetic but known to lose its digits in f32, so measured and
     /// shown, not gated. `f32_collapse_below`: the cone half-angle (radians) below which its
     /// f32 form is known to collapse onto the axis (CLAIMS.md: `cos theta_max` rounds to 1),
-    /// which the sweep must reproduce to be trusted.
+    /// which the sweep must reproduce to be trusted (for an entry in the cone table); for a
+    /// naive lobe sampler, the lobe's median polar angle below which its f32 `cos theta`
+    /// rounds to 1 for most samples (stated, not swept: the lobe is swept at its listing
+    /// parameter only).
     Shown { f32_collapse_below: f64 },
 }
 
