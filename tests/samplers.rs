@@ -51,6 +51,21 @@ fn correct_configs() -> Vec<(&'static str, SamplerParams, bool)> {
         ("cosine-hemisphere", d, true),
         ("cosine-hemisphere", params(None, TILTED), true),
     ];
+    // The lobe samplers at moderate lobes (f32 included: the textbook forms keep enough
+    // digits there); the extremes are tests/lobe_histograms.rs's and the unit tests'.
+    for (name, param, value, axis) in [
+        ("vmf", Param::Kappa, 30.0, TILTED),
+        ("vmf-naive", Param::Kappa, 30.0, Z_AXIS),
+        ("hg", Param::G, 0.5, TILTED),
+        ("hg", Param::G, -0.7, Z_AXIS),
+        ("hg-naive", Param::G, 0.5, Z_AXIS),
+        ("ggx", Param::Alpha, 0.3, TILTED),
+        ("ggx-naive", Param::Alpha, 0.3, Z_AXIS),
+        ("phong", Param::Exponent, 20.0, TILTED),
+        ("phong-naive", Param::Exponent, 20.0, Z_AXIS),
+    ] {
+        v.push((name, params(None, axis).with(param, value), true));
+    }
     for (t, axis) in [(0.5, Z_AXIS), (0.5, TILTED), (PI, Z_AXIS), (1e-3, TILTED)] {
         v.push(("cone-versine", params(Some(t), axis), true));
         v.push(("cone-naive", params(Some(t), axis), t >= 0.5));
@@ -197,6 +212,24 @@ fn axial_moments(t: &Target) -> (f64, f64) {
         Target::Cap { .. } => {
             let h = t.support_versine();
             (1.0 - h / 2.0, 1.0 - h + h * h / 3.0)
+        }
+        Target::Lobe { lobe, .. } => {
+            // By quadrature of the pdf in the versine about the axis of the lobe's mass
+            // (`axis()`), broken at the lobe's quantiles.
+            let lobe = lobe.canonical().1;
+            let mut points = vec![0.0];
+            points.extend([0.25, 0.5, 0.75, 0.9, 0.99].map(|q: f64| lobe.versine_of(q)));
+            points.push(lobe.support_versine());
+            let m = |k: i32| {
+                hatbox::stats::quadrature::integrate(
+                    |h| TAU * lobe.pdf_versine(h) * (1.0 - h).powi(k),
+                    &points,
+                    1e-14,
+                    4096,
+                )
+                .value
+            };
+            (m(1), m(2))
         }
     }
 }

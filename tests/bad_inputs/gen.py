@@ -600,6 +600,35 @@ def run_cases():
     bad("theta_max_on_marsaglia", UNI + 'params = { theta_max = 0.5 }\n', 7, ["theta_max"],
         note="issue 10 item 9: theta_max on a sampler that takes none")
     bad("theta_max_on_jacobian", OK_SUITE + 'params = { theta_max = 0.5 }\n', 7, ["theta_max"])
+    # Lobe parameters: required by their samplers, range-checked with the key's line, refused
+    # by every other sampler and by a jacobian check.
+    timing = 'name = "s"\n[[check]]\nkind = "timing"\nsamplers = ["%s"]\nsamples = 1000\n'
+    for sampler, key in [("vmf", "kappa"), ("hg-naive", "g"), ("ggx", "alpha"), ("phong-naive", "exponent")]:
+        bad("%s_missing_%s" % (sampler.replace("-", "_"), key), timing % sampler, 4, [sampler, key],
+            note="a lobe sampler needs its parameter")
+    for label, key, v in [("kappa_negative", "kappa", "-1.0"), ("kappa_2e8", "kappa", "2e8"),
+                          ("kappa_nan", "kappa", "nan"), ("kappa_string", "kappa", '"1e4"'),
+                          ("g_one", "g", "1.0"), ("g_minus_one", "g", "-1.0"), ("g_inf", "g", "inf"),
+                          ("alpha_zero", "alpha", "0.0"), ("alpha_1e3", "alpha", "1e3"),
+                          ("exponent_negative", "exponent", "-0.5"), ("exponent_1e9", "exponent", "1e9")]:
+        sampler = {"kappa": "vmf", "g": "hg", "alpha": "ggx", "exponent": "phong"}[key]
+        bad("lobe_" + label, (timing % sampler) + 'params = { %s = %s }\n' % (key, v), 6, [key],
+            note="a lobe parameter outside its range, refused at --dry-run with its line")
+    bad("kappa_on_marsaglia", UNI + 'params = { kappa = 10.0 }\n', 7, ["kappa"],
+        note="a lobe parameter on a sampler that takes none")
+    bad("theta_max_on_vmf", (timing % "vmf") + 'params = { kappa = 10.0, theta_max = 0.5 }\n', 6,
+        ["theta_max"], note="theta_max on a lobe sampler")
+    bad("g_on_vmf", (timing % "vmf") + 'params = { kappa = 10.0, g = 0.5 }\n', 6, ["takes no g"])
+    bad("kappa_on_jacobian", OK_SUITE + 'params = { kappa = 10.0 }\n', 7, ["kappa"])
+    bad("phong_off_by_one_exponent_half", (timing % "mutant:phong-off-by-one") + 'params = { exponent = 0.5 }\n',
+        6, ["exponent"], note="the mutant narrows its parameter's range")
+    for sampler, key, v in [("vmf", "kappa", "1e4"), ("hg", "g", "-0.999999"), ("ggx-naive", "alpha", "1e-4"),
+                            ("phong", "exponent", "1e8"), ("mutant:hg-flipped-g", "g", "0.3")]:
+        bad("lobe_ok_" + sampler.replace("-", "_").replace(":", "_"),
+            (timing % sampler) + 'params = { %s = %s }\n' % (key, v), 0, [], exit=0,
+            note="control: a lobe sampler with its parameter in range")
+    bad("lobe_mutant_default", timing % "mutant:vmf-naive-f32", 0, [], exit=0,
+        note="control: a lobe mutant's parameter has a default")
     # samples
     for label, v in [("zero", "0"), ("negative", "-5"), ("fraction", "1.5"), ("2p60", "1152921504606846976"),
                      ("2p53_plus_1", "9007199254740993"), ("string", '"1e7"'), ("inf", "inf"), ("nan", "nan"),
