@@ -193,7 +193,7 @@ fn render(r: &PrecisionReport) -> String {
     }
     let _ = writeln!(
         out,
-        "\nSamplers (theta_max {} where needed): chosen inputs through the warp form, then random ones",
+        "\nSamplers (theta_max {} where needed, lobe samplers at their listing parameter): chosen inputs through the warp form, then random ones",
         r.sweep_theta_max
     );
     let _ = writeln!(

@@ -376,13 +376,16 @@ fn defaulting(
 
 /// The `theta_max` the catalog lists, sweeps and pins the cone samplers at, radians.
 pub const LISTING_THETA_MAX: f64 = 0.5;
-/// The lobe parameters the catalog lists, sweeps and pins the lobe samplers at: moderate
-/// lobes (median polar angle 0.03 to 0.3 rad), which every stable form and, in f64, every
-/// naive one samples right; the unit tests and `tests/lobe_histograms.rs` take the extremes.
-pub const LISTING_KAPPA: f64 = 1e3;
+/// The lobe parameters the catalog lists, sweeps, times and pins the lobe samplers at:
+/// moderate lobes (median polar angle 0.15 to 0.3 rad), which every stable form and, at the
+/// budgets of `tests/power.rs`, every naive one samples right in f32 too (narrower ones put
+/// a visible point mass on the axis in f32: `vmf-naive` at `kappa = 1e3` fails
+/// `pit:lat-long-128x64-max` at 2^20 samples). The unit tests and `tests/lobe_histograms.rs`
+/// take the extremes.
+pub const LISTING_KAPPA: f64 = 30.0;
 pub const LISTING_G: f64 = 0.9;
-pub const LISTING_ALPHA: f64 = 0.1;
-pub const LISTING_EXPONENT: f64 = 1e3;
+pub const LISTING_ALPHA: f64 = 0.3;
+pub const LISTING_EXPONENT: f64 = 20.0;
 
 /// The precision role of a naive lobe form: measured and shown, not gated (its f32 form
 /// collapses below [`NAIVE_F32_COLLAPSE_BELOW`] rad of median polar angle).
