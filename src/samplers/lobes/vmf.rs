@@ -63,11 +63,13 @@ impl VmfNaive {
     /// `cos theta` by the textbook formula, in `F`.
     #[inline(always)]
     pub(crate) fn cos<F: Real>(&self, xi: F) -> F {
-        if self.kappa == 0.0 {
+        let k = F::lit(self.kappa);
+        if k == F::zero() {
+            // kappa = 0, or below the smallest subnormal of F: the uniform sphere, the limit.
             return F::one() - F::lit(2.0) * xi;
         }
         let e = F::lit(self.e2k);
-        F::one() + (xi + (F::one() - xi) * e).ln() / F::lit(self.kappa)
+        F::one() + (xi + (F::one() - xi) * e).ln() / k
     }
 
     pub(crate) fn core(&self) -> &NaiveCore {
@@ -120,6 +122,10 @@ mod tests {
             .to_string();
         assert!(e.contains("takes no g"), "{e}");
         assert!(VmfStable::new(&p(0.0)).is_ok());
+        // A kappa below f32's smallest subnormal is the uniform limit, not a division by 0.
+        let tiny = VmfNaive::new(&p(1e-50)).unwrap();
+        let o = tiny.warp(0.25f32, 0.1);
+        assert!((crate::geometry::norm(o) - 1.0).abs() < 1e-6, "{o:?}");
     }
 
     #[test]
