@@ -31,11 +31,13 @@ use serde::Serialize;
 
 mod cone;
 mod inputs;
+mod lobe;
 mod measure;
 
 use cone::cone_row;
 pub use cone::ConeRow;
 use inputs::{grid_step, special_directions, special_tuples, widen};
+pub use lobe::{lobe_entries, sweep_values, LobeRow};
 pub use measure::{AngleStats, VectorStats};
 
 /// What to sweep.
@@ -183,6 +185,8 @@ pub struct PrecisionReport {
     pub samplers: Vec<SamplerRow>,
     pub cones: Vec<ConeRow>,
     pub cone_naive_collapse: Vec<Collapse>,
+    /// Every lobe sampler at its family's extreme parameters ([`lobe::sweep_values`]).
+    pub lobes: Vec<LobeRow>,
     pub passed: bool,
     pub failures: Vec<String>,
 }
@@ -269,42 +273,9 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
             r.ks_p
         ));
     }
-    // The samplers known to collapse in f32: where each does, and whether the sweep sees the
-    // collapse its facts predict (a sweep that did not would not be measuring f32 at all).
-    let mut cone_naive_collapse = Vec::new();
-    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
-        let SweepRole::Shown { f32_collapse_below } = entry.facts.sweep else {
-            continue;
-        };
-        for p in Precision::BOTH {
-            let rows = cones
-                .iter()
-                .filter(|r| r.sampler == entry.name && r.precision == p);
-            let fail = rows.clone().filter(|r| !r.meets_bound).map(|r| r.theta_max);
-            let pass = rows.filter(|r| r.meets_bound).map(|r| r.theta_max);
-            cone_naive_collapse.push(Collapse {
-                sampler: entry.name.to_string(),
-                precision: p,
-                largest_failing_theta_max: fail.reduce(f64::max),
-                smallest_passing_theta_max: pass.reduce(f64::min),
-            });
-        }
-        let swept_tiny = config
-            .cone_theta_maxes
-            .iter()
-            .any(|&t| t < f32_collapse_below);
-        let f32_collapsed = cone_naive_collapse.iter().any(|c| {
-            c.sampler == entry.name
-                && c.precision == Precision::F32
-                && c.largest_failing_theta_max.is_some()
-        });
-        if swept_tiny && !f32_collapsed {
-            failures.push(format!(
-                "{} f32 did not collapse at any swept theta_max below {f32_collapse_below:e}: the sweep did not reproduce the f32 rounding of cos(theta_max)",
-                entry.name
-            ));
-        }
-    }
+    let cone_naive_collapse = cone::collapses(&cones, config, &mut failures);
+    let (lobes, lobe_failures) = lobe::lobe_table(config, &tol)?;
+    failures.extend(lobe_failures);
     Ok(PrecisionReport {
         seed: config.seed,
         random_inputs: config.random_inputs,
@@ -316,6 +287,7 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
         samplers: sampler_rows,
         cones,
         cone_naive_collapse,
+        lobes,
         passed: failures.is_empty(),
         failures,
     })

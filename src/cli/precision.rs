@@ -236,7 +236,36 @@ fn render(r: &PrecisionReport) -> String {
     }
     let _ = writeln!(
         out,
-        "\nBounds: |norm-1| <= {} (f32), {} (f64); angle errors <= {}u + {}g rad; cone rows: > {} distinct polar angles and KS p > {}",
+        "\nLobes at their extreme parameters: w = the lobe's mass below the output's 1 - cos theta, against U(0,1)"
+    );
+    let _ = writeln!(
+        out,
+        "{:<13} {:<4} {:>16} {:>8} {:>9} {:>11} {:>5}  bound",
+        "sampler", "type", "target", "distinct", "KS D", "KS p", "nonf"
+    );
+    for l in &r.lobes {
+        let bound = match (l.gated, l.meets_bound) {
+            (true, true) => "holds",
+            (true, false) => "FAIL",
+            (false, true) => "holds (shown)",
+            (false, false) => "collapsed (shown)",
+        };
+        let _ = writeln!(
+            out,
+            "{:<13} {:<4} {:>16} {:>8} {:>9} {:>11} {:>5}  {}",
+            l.sampler,
+            l.precision.name(),
+            l.target,
+            l.distinct_polar_angles,
+            e(l.ks_statistic),
+            l.ks_p.to_string(),
+            l.non_finite,
+            bound
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nBounds: |norm-1| <= {} (f32), {} (f64); angle errors <= {}u + {}g rad; cone and lobe rows: > {} distinct polar angles and KS p > {}",
         e(t.norm_f32),
         e(t.norm_f64),
         t.angle_ulps,

@@ -100,3 +100,51 @@ pub(super) fn cone_row(
         gated: facts.sweep == crate::samplers::SweepRole::Gated,
     })
 }
+
+/// The samplers known to collapse in f32 ([`crate::samplers::SweepRole::Shown`]): where each
+/// does, per float type, and a failure when the sweep does not see the collapse their facts
+/// predict (a sweep that did not would not be measuring f32 at all).
+pub(super) fn collapses(
+    cones: &[ConeRow],
+    config: &PrecisionConfig,
+    failures: &mut Vec<String>,
+) -> Vec<super::Collapse> {
+    use crate::samplers::SweepRole;
+    // The samplers known to collapse in f32: where each does, and whether the sweep sees the
+    // collapse its facts predict (a sweep that did not would not be measuring f32 at all).
+    let mut cone_naive_collapse = Vec::new();
+    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
+        let SweepRole::Shown { f32_collapse_below } = entry.facts.sweep else {
+            continue;
+        };
+        for p in Precision::BOTH {
+            let rows = cones
+                .iter()
+                .filter(|r| r.sampler == entry.name && r.precision == p);
+            let fail = rows.clone().filter(|r| !r.meets_bound).map(|r| r.theta_max);
+            let pass = rows.filter(|r| r.meets_bound).map(|r| r.theta_max);
+            cone_naive_collapse.push(super::Collapse {
+                sampler: entry.name.to_string(),
+                precision: p,
+                largest_failing_theta_max: fail.reduce(f64::max),
+                smallest_passing_theta_max: pass.reduce(f64::min),
+            });
+        }
+        let swept_tiny = config
+            .cone_theta_maxes
+            .iter()
+            .any(|&t| t < f32_collapse_below);
+        let f32_collapsed = cone_naive_collapse.iter().any(|c| {
+            c.sampler == entry.name
+                && c.precision == Precision::F32
+                && c.largest_failing_theta_max.is_some()
+        });
+        if swept_tiny && !f32_collapsed {
+            failures.push(format!(
+            "{} f32 did not collapse at any swept theta_max below {f32_collapse_below:e}: the sweep did not reproduce the f32 rounding of cos(theta_max)",
+            entry.name
+        ));
+        }
+    }
+    cone_naive_collapse
+}

@@ -1,7 +1,8 @@
 //! The `precision` check kind: one map or sampler in one float type from the precision sweep
 //! ([`crate::checks::precision`]). Rows: `sweep` (the extremes and random inputs against an
 //! f64 reference: non-finite outputs, |norm - 1|, angle error) and, for the cone samplers,
-//! `cone-<theta_max>` (distinct polar angles and KS of w at each swept theta_max).
+//! `cone-<theta_max>` (distinct polar angles and KS of w at each swept theta_max), and for the
+//! lobe samplers `lobe-<target>` (the same at each of the family's extreme parameters).
 //!
 //! Samplers the sweep only shows (known defects, and `cone-naive`, whose f32 collapse is the
 //! point) get `metrics.gate = false`: reported, not gated.
@@ -111,6 +112,26 @@ impl CheckKind for PrecisionKind {
                     row.metrics.insert("ks_p".into(), json!(c.ks_p.value));
                     row.metrics
                         .insert("ks_statistic".into(), json!(c.ks_statistic));
+                    rows.push(row);
+                }
+                for l in report
+                    .lobes
+                    .iter()
+                    .filter(|l| &l.sampler == name && l.precision == unit.precision)
+                {
+                    let mut row = unit.result(&format!("lobe-{}", l.target));
+                    row.seconds = seconds;
+                    row.outcome = outcome(l.meets_bound);
+                    if !l.gated {
+                        row.metrics.insert("gate".into(), json!(false));
+                    }
+                    row.metrics.insert(
+                        "distinct_polar_angles".into(),
+                        json!(l.distinct_polar_angles),
+                    );
+                    row.metrics.insert("ks_p".into(), json!(l.ks_p.value));
+                    row.metrics
+                        .insert("ks_statistic".into(), json!(l.ks_statistic));
                     rows.push(row);
                 }
             }
