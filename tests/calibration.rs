@@ -30,9 +30,12 @@ fn p_values_are_uniform_under_a_correct_sampler() {
 
 /// Lobe samplers that share no code with the lobes' warps: each draws by a textbook method of
 /// its own (a truncated exponential from `rand_distr`, rejection, the maximum of uniforms).
+/// A direction from a generator, by one textbook method.
+type Draw = fn(&mut HatRng) -> Vec3<f64>;
+
 struct IndependentLobe {
     info: SamplerInfo,
-    draw: fn(&mut HatRng) -> Vec3<f64>,
+    draw: Draw,
 }
 
 impl Sampler for IndependentLobe {
@@ -101,7 +104,7 @@ fn ggx_by_rejection(rng: &mut HatRng) -> Vec3<f64> {
 
 #[test]
 fn p_values_are_uniform_under_correct_lobe_samplers() {
-    let cases: [(&str, fn(&mut HatRng) -> Vec3<f64>); 4] = [
+    let cases: [(&str, Draw); 4] = [
         ("vmf:10000", vmf_by_exponential),
         ("phong:20", phong_by_maximum),
         ("hg:0.5", hg_by_rejection),

@@ -99,8 +99,7 @@ fn a_pdf_with_nan_values_is_refused_before_any_sample() {
     let e = UniformityCheck::new(target)
         .samples(1 << 12)
         .run_sampler(s.as_ref(), hatbox::real::Precision::F64)
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string();
     assert!(e.contains("NaN") && e.contains("nan-below"), "{e}");
 }

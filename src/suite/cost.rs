@@ -54,7 +54,7 @@ pub fn unit_seconds(unit: &PlannedUnit, threads: usize) -> f64 {
     let threads = threads.max(1) as f64;
     let n = unit.samples as f64;
     let (parallel_ns, serial_ns) = match unit.kind {
-        Kind::Uniformity => {
+        Kind::Uniformity | Kind::Density => {
             let mut per_sample = NS_GENERATE;
             let mut setup = NS_UNIFORMITY_UNIT;
             let g = unit.tests.contains(&TestSpec::G);

@@ -39,18 +39,28 @@ pub enum Kind {
     Timing,
     /// Environment-map importance sampling.
     Envmap,
+    /// Goodness of fit of a sampler of a density (a lobe, or a pdf): the uniformity family
+    /// with cells fitted to the target.
+    Density,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 5] = [
+    pub const ALL: [Kind; 6] = [
         Kind::Uniformity,
         Kind::Jacobian,
         Kind::Precision,
         Kind::Timing,
         Kind::Envmap,
+        Kind::Density,
     ];
-    pub const NAMES: [&'static str; 5] =
-        ["uniformity", "jacobian", "precision", "timing", "envmap"];
+    pub const NAMES: [&'static str; 6] = [
+        "uniformity",
+        "jacobian",
+        "precision",
+        "timing",
+        "envmap",
+        "density",
+    ];
 
     /// The name written in suites and returned by [`CheckKind::kind`].
     pub fn name(self) -> &'static str {
@@ -76,7 +86,7 @@ impl Kind {
 
     pub fn default_samples(self) -> u64 {
         match self {
-            Kind::Uniformity => 1_000_000,
+            Kind::Uniformity | Kind::Density => 1_000_000,
             Kind::Jacobian => 1 << 20,
             Kind::Precision => 1_000_000,
             Kind::Timing => 1 << 22,

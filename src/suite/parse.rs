@@ -367,7 +367,7 @@ impl Source<'_> {
             ("scenes", &raw.scenes),
         ];
         let (takes, needs): (&[&str], &str) = match kind {
-            Kind::Uniformity | Kind::Timing => (&["samplers"], "samplers"),
+            Kind::Uniformity | Kind::Timing | Kind::Density => (&["samplers"], "samplers"),
             Kind::Jacobian => (&["maps"], "maps"),
             Kind::Precision => (&["samplers", "maps"], "samplers or maps"),
             Kind::Envmap => (&["scenes", "maps"], "scenes"),
@@ -387,7 +387,7 @@ impl Source<'_> {
             }
         }
         let has = match kind {
-            Kind::Uniformity | Kind::Timing => !raw.samplers.is_empty(),
+            Kind::Uniformity | Kind::Timing | Kind::Density => !raw.samplers.is_empty(),
             Kind::Jacobian => !raw.maps.is_empty(),
             Kind::Precision => !raw.samplers.is_empty() || !raw.maps.is_empty(),
             Kind::Envmap => !raw.scenes.is_empty(),

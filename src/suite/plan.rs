@@ -178,7 +178,7 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
     let mut units = Vec::new();
     for check in &suite.checks {
         let subjects: Vec<Subject> = match check.kind {
-            Kind::Uniformity | Kind::Timing => check
+            Kind::Uniformity | Kind::Timing | Kind::Density => check
                 .samplers
                 .iter()
                 .cloned()
@@ -310,6 +310,11 @@ fn validate_unit(suite: &Suite, check: &CheckSpec, unit: &PlannedUnit) -> Result
         // A precision check's theta_max is the sweep's cone, not a parameter of its samplers.
         (Subject::Sampler(name), Kind::Uniformity | Kind::Timing) => (
             crate::samplers::build(name, &unit.params).map(drop),
+            check.key_lines.params,
+        ),
+        (Subject::Sampler(name), Kind::Density) => (
+            crate::samplers::build(name, &unit.params)
+                .and_then(|s| super::kinds::density_target_of(name, s.as_ref()).map(drop)),
             check.key_lines.params,
         ),
         (Subject::Scene { .. }, Kind::Envmap) => (

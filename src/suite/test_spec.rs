@@ -48,6 +48,7 @@ pub const UNIFORMITY_FORMS: &[&str] = &[
     "cube:M",
     "healpix:NSIDE",
     "lat-long:WxH",
+    "fitted:RINGSxSECTORS",
     "sobolev",
     "sobolev:D",
     "serial",
@@ -68,6 +69,9 @@ pub enum PartitionFamily {
     Healpix { nside: u32 },
     /// w x h latitude-longitude cells.
     LatLong { w: u32, h: u32 },
+    /// rings x sectors cells fitted to a lobe or density target
+    /// ([`crate::stats::partitions::FittedRings`]).
+    Fitted { rings: u32, sectors: u32 },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -85,6 +89,7 @@ impl PartitionSpec {
             PartitionFamily::Cube { m } => format!("cube-{m}"),
             PartitionFamily::Healpix { nside } => format!("healpix-{nside}"),
             PartitionFamily::LatLong { w, h } => format!("lat-long-{w}x{h}"),
+            PartitionFamily::Fitted { rings, sectors } => format!("fitted-{rings}x{sectors}"),
         };
         match self.rotation {
             Some(k) => format!("{base}@rot{k}"),
@@ -97,6 +102,7 @@ impl PartitionSpec {
             PartitionFamily::Cube { m } => 6 * u64::from(m) * u64::from(m),
             PartitionFamily::Healpix { nside } => 12 * u64::from(nside) * u64::from(nside),
             PartitionFamily::LatLong { w, h } => u64::from(w) * u64::from(h),
+            PartitionFamily::Fitted { rings, sectors } => u64::from(rings) * u64::from(sectors),
         }
     }
 }
@@ -146,7 +152,7 @@ impl TestSpec {
     /// expected (and the nearest valid name for a misspelt one).
     pub fn parse(kind: Kind, s: &str) -> Result<TestSpec, String> {
         match kind {
-            Kind::Uniformity => parse_uniformity(s),
+            Kind::Uniformity | Kind::Density => parse_uniformity(s),
             Kind::Jacobian => parse_jacobian(s),
             Kind::Precision => parse_named(s, "precision", PRECISION_TESTS),
             Kind::Timing => parse_named(s, "timing", TIMING_TESTS),
@@ -161,6 +167,16 @@ impl TestSpec {
                 "cube:64",
                 "healpix:16",
                 "lat-long:64x32",
+                "cube:16@rot:1",
+                "sobolev",
+                "serial",
+                "ks",
+            ],
+            Kind::Density => &[
+                "fitted:64x32",
+                "lat-long:64x32",
+                "cube:64",
+                "healpix:16",
                 "cube:16@rot:1",
                 "sobolev",
                 "serial",
@@ -264,6 +280,16 @@ fn parse_uniformity(s: &str) -> Result<TestSpec, String> {
         "lat-long" => {
             let (w, h) = parse_grid(arg, "the size in lat-long:WxH")?;
             PartitionFamily::LatLong { w, h }
+        }
+        "fitted" => {
+            let (rings, sectors) = parse_grid(arg, "the size in fitted:RINGSxSECTORS")?;
+            let most = crate::stats::partitions::FittedRings::MAX_SIDE as u32;
+            if rings > most || sectors > most || rotation.is_some() {
+                return Err(format!(
+                    "'{s}': fitted cells take at most {most} rings and {most} sectors, and no rotation (they are fitted about the target's axis)"
+                ));
+            }
+            PartitionFamily::Fitted { rings, sectors }
         }
         _ => return Err(unknown(s, "uniformity", UNIFORMITY_FORMS)),
     };

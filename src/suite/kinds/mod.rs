@@ -1,11 +1,13 @@
 //! The check kinds a suite runs: adapters from the checks (which return data) to result rows.
 
+mod density;
 pub(crate) mod envmap;
 mod jacobian;
 mod precision;
 mod timing;
 mod uniformity;
 
+pub use density::{density_target_of, DensityKind};
 pub use envmap::EnvmapKind;
 pub use jacobian::JacobianKind;
 pub use precision::PrecisionKind;
@@ -20,5 +22,6 @@ pub fn all() -> Vec<Box<dyn crate::suite::CheckKind>> {
         Box::new(PrecisionKind),
         Box::new(TimingKind),
         Box::new(EnvmapKind),
+        Box::new(DensityKind),
     ]
 }

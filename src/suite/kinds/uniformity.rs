@@ -39,6 +39,7 @@ fn partition_spec(p: &crate::suite::test_spec::PartitionSpec) -> String {
         PartitionFamily::Cube { m } => format!("cube:{m}"),
         PartitionFamily::Healpix { nside } => format!("healpix:{nside}"),
         PartitionFamily::LatLong { w, h } => format!("lat-long:{w}x{h}"),
+        PartitionFamily::Fitted { rings, sectors } => format!("fitted:{rings}x{sectors}"),
     };
     match p.rotation {
         Some(k) => format!("{base}@rot:{k}"),
@@ -73,7 +74,13 @@ impl Wanted {
 }
 
 impl UniformityKind {
-    fn family_spec(unit: &PlannedUnit, target: crate::targets::Target) -> (FamilySpec, Wanted) {
+    /// The family a unit's tests ask for, and the tests that do not apply to its target (those
+    /// that need a probability integral transform, for a target given by its pdf alone).
+    fn family_spec(
+        unit: &PlannedUnit,
+        target: crate::targets::Target,
+    ) -> (FamilySpec, Wanted, Vec<String>) {
+        let pit = target.has_pit();
         let mut spec = FamilySpec::default_for(target, unit.samples, unit.precision);
         spec.partitions.clear();
         spec.sobolev = false;
@@ -85,7 +92,17 @@ impl UniformityKind {
             ks: false,
             ad: false,
         };
+        let mut dropped = Vec::new();
         for t in &unit.tests {
+            let local = matches!(
+                t,
+                TestSpec::Partition(p) if p.rotation.is_none()
+                    && matches!(p.family, PartitionFamily::LatLong { .. } | PartitionFamily::Fitted { .. })
+            );
+            if !pit && !local && !matches!(t, TestSpec::G) {
+                dropped.push(t.name());
+                continue;
+            }
             match t {
                 TestSpec::Partition(p) => spec.partitions.push(partition_spec(p)),
                 TestSpec::Sobolev { max_degree } => {
@@ -107,7 +124,7 @@ impl UniformityKind {
                 _ => {}
             }
         }
-        (spec, wanted)
+        (spec, wanted, dropped)
     }
 }
 
@@ -124,7 +141,7 @@ impl CheckKind for UniformityKind {
             .ok_or_else(|| HatboxError::Invalid(format!("unit {}: no sampler", unit.id)))?;
         let sampler = build(name, &unit.params)?;
         let target = sampler.info().claims.clone();
-        let (spec, wanted) = Self::family_spec(unit, target);
+        let (spec, wanted, dropped) = Self::family_spec(unit, target);
         let key = format!("uniformity-family:{spec:?}");
         let family: Arc<UniformityFamily> =
             ctx.cached(&key, || UniformityFamily::new(spec.clone()))?;
@@ -177,6 +194,17 @@ impl CheckKind for UniformityKind {
             rows.push(row);
         }
 
+        if !dropped.is_empty() {
+            let mut row = unit.result("no-pit");
+            row.skip(format!(
+                "target '{}' is given by its pdf alone and has no probability integral transform; not applicable: {}",
+                result.target,
+                dropped.join(", ")
+            ));
+            row.metrics
+                .insert(crate::suite::gate::GATE.into(), json!(false));
+            rows.push(row);
+        }
         let v = &result.vectors;
         let mut row = unit.result("vectors");
         row.seconds = seconds;
@@ -192,6 +220,14 @@ impl CheckKind for UniformityKind {
         );
         row.metrics
             .insert("max_norm_error".into(), json!(v.max_norm_error));
+        if let Some(i) = result.pdf_integral {
+            row.metrics.insert("pdf_integral".into(), json!(i.value));
+            row.metrics
+                .insert("pdf_integral_error".into(), json!(i.abs_error));
+            if !i.is_one() {
+                row.outcome = Outcome::Reject;
+            }
+        }
         if !v.passed() {
             row.metrics.insert("failures".into(), json!(v.failures()));
         }
