@@ -50,7 +50,7 @@ mod evaluate;
 mod readers;
 mod spec;
 mod verdict;
-pub use readers::{with_threads, DirectionReader, IterReader};
+pub use readers::{with_threads, DirectionReader, IterReader, MAX_THREADS};
 pub use spec::FamilySpec;
 pub use verdict::{FamilyVerdict, GateRow};
 

@@ -2,6 +2,7 @@
 
 use super::stdout::say;
 use super::Outcome;
+use hatbox::checks::reported_pdf::ReportedPdfTap;
 use hatbox::checks::uniformity::{with_threads, FamilySpec, UniformityFamily};
 use hatbox::real::Precision;
 use hatbox::sample_files::{open_samples, SampleFormat, StoredPrecision};
@@ -18,15 +19,19 @@ marginals), Holm-corrected at --alpha, on directions read from a file, after che
 is finite, unit and in the target's support.\n\nThe serial tests read the file in order: they ask \
 whether each direction is independent of the one before it. Pass --unordered for a file whose order \
 is not the order the directions were drawn in (sorted, or merged from threads in blocks), or for a \
-low-discrepancy (quasi-Monte Carlo) sequence, which is dependent by design.\n\nExit codes: 0 every test held, 1 a test or a vector check failed, 2 the file or the \
+low-discrepancy (quasi-Monte Carlo) sequence, which is dependent by design.\n\nAn N x 4 file holds, beside \
+each direction, the pdf its sampler reported for it: every reported value must be finite and positive and \
+agree with the target's pdf at that direction (relative error within 1e-3 for f32 data, 1e-6 for f64), \
+or the check fails naming the first record that does not.\n\nExit codes: 0 every test held, 1 a test or a vector check failed, 2 the file or the \
 arguments were wrong."
 )]
 pub struct CheckArgs {
     /// File of directions (`-` for standard input).
     #[arg(long, value_name = "FILE")]
     pub samples: PathBuf,
-    /// npy (N x 3 float32/float64), f32 or f64 (raw little-endian triples), text (x y z a line).
-    /// Default: from the file extension.
+    /// npy (N x 3 or N x 4 float32/float64), f32 or f64 (raw little-endian triples), f32x4 or
+    /// f64x4 (raw quadruples x y z pdf), text (x y z, or x y z pdf, a line). Default: from the
+    /// file extension.
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
     /// uniform | hemisphere | cosine | cap:THETA_MAX (radians) | vmf:KAPPA (0..=1e8) |
@@ -94,17 +99,22 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
         .filter(|m| m.is_file())
         .map(|m| match format {
             SampleFormat::F32 | SampleFormat::Npy if precision == Precision::F32 => m.len() / 12,
+            SampleFormat::F32WithPdf => m.len() / 16,
+            SampleFormat::F64WithPdf => m.len() / 32,
             SampleFormat::Text => m.len() / 20,
             _ => m.len() / 24,
         })
         .unwrap_or(10_000_000)
         .max(1);
-    let mut spec = FamilySpec::default_for(target, n_hint, precision);
+    let mut spec = FamilySpec::default_for(target.clone(), n_hint, precision);
     if args.unordered {
         spec.serial = None;
     }
     let family = UniformityFamily::new(spec)?;
-    let data = with_threads(args.threads, || family.run_reader(reader.as_mut(), &|_| {}))??;
+    let mut tap = ReportedPdfTap::new(reader.as_mut(), target.clone(), precision);
+    let data = with_threads(args.threads, || family.run_reader(&mut tap, &|_| {}))??;
+    let reported = (tap.stats.records > 0).then(|| tap.stats.clone());
+    let reported_failures = reported.as_ref().map_or_else(Vec::new, |r| r.failures());
     if data.vectors.n == 0 {
         return Err(HatboxError::input(&args.samples, "end of file", "no directions").into());
     }
@@ -126,6 +136,21 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
         )
         .into());
     }
+    // The reported pdfs are evidence of their own: a file whose directions pass but whose pdfs
+    // are wrong fails, and says so last.
+    let (verdict_name, summary) =
+        if reported_failures.is_empty() || !verdict.passed && !verdict.inconclusive {
+            (verdict.name(), verdict.one_line())
+        } else {
+            (
+                "fail",
+                format!(
+                    "FAIL: the reported pdfs: {} (the directions alone: {})",
+                    reported_failures.join("; "),
+                    verdict.one_line()
+                ),
+            )
+        };
     if args.json {
         let tests: Vec<serde_json::Value> = verdict
             .rows
@@ -152,8 +177,8 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             .collect();
         let v = &result.vectors;
         let out = serde_json::json!({
-            "verdict": verdict.name(),
-            "summary": verdict.one_line(),
+            "verdict": verdict_name,
+            "summary": summary,
             "n": result.n,
             "target": result.target,
             "alpha": args.alpha,
@@ -169,6 +194,8 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             },
             "max_cell_probability_error": result.max_cell_probability_error,
             "pdf_integral": result.pdf_integral,
+            "reported_pdf": reported,
+            "reported_pdf_failures": reported_failures,
         });
         say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -204,6 +231,18 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
         for f in &verdict.vector_failures {
             say!("vector check failed: {f}");
         }
+        if let Some(r) = &reported {
+            say!(
+                "reported pdf: {} records, {} compared with the target's pdf, largest relative error {:.3e} (tolerance {:e})",
+                r.records,
+                r.compared,
+                r.max_rel_error,
+                r.tolerance
+            );
+            for f in &reported_failures {
+                say!("reported pdf check failed: {f}");
+            }
+        }
         say!("max |norm - 1| = {:.3e}", result.vectors.max_norm_error);
         if let Some(i) = result.pdf_integral {
             say!(
@@ -213,9 +252,9 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
                 result.max_cell_probability_error
             );
         }
-        say!("{}", verdict.one_line());
+        say!("{summary}");
     }
-    Ok(if verdict.passed {
+    Ok(if verdict.passed && reported_failures.is_empty() {
         Outcome::Pass
     } else {
         Outcome::Fail

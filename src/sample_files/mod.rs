@@ -1,6 +1,8 @@
 //! Reading directions written by any program, streaming: NumPy `.npy` (N x 3, float32 or
 //! float64, either byte order, C or Fortran order), raw little-endian f32 or f64 triples, or
-//! text with three numbers a line. Every error names the file and the byte offset or line.
+//! text with three numbers a line. Each form also holds N x 4 records, a direction and the
+//! pdf its sampler reported for it (`.npy` of shape (N, 4) in C order, `f32x4`/`f64x4` raw
+//! quadruples, four numbers a line), read by [`DirectionReader::take_reported_pdfs`]. Every error names the file and the byte offset or line.
 //!
 //! Memory is bounded by what the file really holds and by stated limits, checked before
 //! anything is allocated: an `.npy` header of at most [`NPY_MAX_HEADER_LEN`] bytes, a text
@@ -39,6 +41,10 @@ pub enum SampleFormat {
     F32,
     /// Raw little-endian f64, 24 bytes each.
     F64,
+    /// Raw little-endian f32, x y z and the pdf the sampler reported, 16 bytes each.
+    F32WithPdf,
+    /// Raw little-endian f64, x y z and the reported pdf, 32 bytes each.
+    F64WithPdf,
     /// Three numbers a line, separated by spaces, tabs or commas; blank lines and lines
     /// starting with `#` are skipped. Lines are at most [`MAX_TEXT_LINE`] bytes. The precision
     /// is told from the digits: when every number has at most [`F32_TEXT_DIGITS`] (9)
@@ -48,13 +54,15 @@ pub enum SampleFormat {
 }
 
 impl SampleFormat {
-    pub const NAMES: [&'static str; 4] = ["npy", "f32", "f64", "text"];
+    pub const NAMES: [&'static str; 6] = ["npy", "f32", "f64", "f32x4", "f64x4", "text"];
 
     pub fn parse(s: &str) -> Result<SampleFormat, HatboxError> {
         match s {
             "npy" => Ok(SampleFormat::Npy),
             "f32" => Ok(SampleFormat::F32),
             "f64" => Ok(SampleFormat::F64),
+            "f32x4" => Ok(SampleFormat::F32WithPdf),
+            "f64x4" => Ok(SampleFormat::F64WithPdf),
             "text" | "txt" => Ok(SampleFormat::Text),
             _ => Err(HatboxError::unknown_name("format", s, &Self::NAMES)),
         }
@@ -66,6 +74,8 @@ impl SampleFormat {
             "npy" => Some(SampleFormat::Npy),
             "f32" => Some(SampleFormat::F32),
             "f64" => Some(SampleFormat::F64),
+            "f32x4" => Some(SampleFormat::F32WithPdf),
+            "f64x4" => Some(SampleFormat::F64WithPdf),
             "txt" | "csv" | "tsv" | "text" => Some(SampleFormat::Text),
             _ => None,
         }
@@ -131,15 +141,24 @@ pub fn open_samples(
     };
     let source = Source::open(path, &name)?;
     match format {
-        SampleFormat::F32 | SampleFormat::F64 => {
-            let width = if format == SampleFormat::F32 { 4 } else { 8 };
-            let reader = raw::RawReader::new(
+        SampleFormat::F32
+        | SampleFormat::F64
+        | SampleFormat::F32WithPdf
+        | SampleFormat::F64WithPdf => {
+            let width = match format {
+                SampleFormat::F32 | SampleFormat::F32WithPdf => 4,
+                _ => 8,
+            };
+            let mut reader = raw::RawReader::new(
                 BufReader::with_capacity(1 << 20, source.into_read()),
                 name,
                 width,
                 false,
                 0,
             );
+            if matches!(format, SampleFormat::F32WithPdf | SampleFormat::F64WithPdf) {
+                reader = reader.with_reported_pdf();
+            }
             let precision = if width == 4 {
                 StoredPrecision::F32
             } else {

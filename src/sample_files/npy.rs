@@ -137,26 +137,40 @@ pub(crate) fn open_npy(
         }
     };
     let shape = shape_text(&header.shape);
-    let n = match header.shape.as_slice() {
-        [n, 3] => *n,
+    let (n, columns) = match header.shape.as_slice() {
+        [n, 3] => (*n, 3u64),
+        [n, 4] if !header.fortran_order => (*n, 4),
+        [_, 4] => {
+            return Err(err(
+                hplace,
+                format!("shape {shape} in Fortran order: an (N, 4) array of directions and reported pdfs is read in C order only (np.ascontiguousarray)"),
+            ))
+        }
         _ => {
             return Err(err(
                 hplace,
-                format!("shape {shape} is not (N, 3): expected one direction (x, y, z) a row"),
+                format!("shape {shape} is not (N, 3) or (N, 4): expected one direction (x, y, z) a row, optionally with the pdf its sampler reported"),
             ))
+        }
+    };
+    let with_pdf = |r: RawReader<_>| {
+        if columns == 4 {
+            r.with_reported_pdf()
+        } else {
+            r
         }
     };
     if n == 0 {
         return Err(err(hplace, "no directions: the array has 0 rows".into()));
     }
     let data_end = n
-        .checked_mul(3 * width as u64)
+        .checked_mul(columns * width as u64)
         .and_then(|len| len.checked_add(data_start));
     let Some(data_end) = data_end else {
         return Err(err(
             hplace,
             format!(
-                "shape {shape} of {} is too large: {n} x 3 x {width} bytes is more than 2^64",
+                "shape {shape} of {} is too large: {n} x {columns} x {width} bytes is more than 2^64",
                 header.descr
             ),
         ));
@@ -181,8 +195,10 @@ pub(crate) fn open_npy(
                 let r = FortranFileReader::new(file, name, width, big_endian, data_start, n);
                 Ok((Box::new(r), precision))
             } else {
-                let r = RawReader::new(BufReader::new(file), name, width, big_endian, data_start)
-                    .with_count(n);
+                let r = with_pdf(
+                    RawReader::new(BufReader::new(file), name, width, big_endian, data_start)
+                        .with_count(n),
+                );
                 Ok((Box::new(r), precision))
             }
         }
@@ -196,6 +212,11 @@ pub(crate) fn open_npy(
                     data_start,
                 )
                 .with_count(n);
+                let r = if columns == 4 {
+                    r.with_reported_pdf()
+                } else {
+                    r
+                };
                 return Ok((Box::new(r), precision));
             }
             if data_len > MAX_STREAM_FORTRAN_BYTES {

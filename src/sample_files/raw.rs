@@ -60,6 +60,10 @@ pub(crate) struct RawReader<R> {
     source: R,
     file: PathBuf,
     width: usize,
+    /// Numbers a record: 3 (x y z) or 4 (x y z and the reported pdf).
+    columns: usize,
+    /// Reported pdfs read and not yet taken (4 columns).
+    pdfs: Vec<f64>,
     big_endian: bool,
     /// Byte offset of the next direction in the file.
     offset: u64,
@@ -82,12 +86,20 @@ impl<R: Read> RawReader<R> {
             source,
             file,
             width,
+            columns: 3,
+            pdfs: Vec::new(),
             big_endian,
             offset,
             remaining: None,
             declared: 0,
             buf: Vec::new(),
         }
+    }
+
+    /// Records of 4 numbers: x y z and the pdf the sampler reported.
+    pub(crate) fn with_reported_pdf(mut self) -> Self {
+        self.columns = 4;
+        self
     }
 
     /// Expects exactly `n` directions, and nothing after them.
@@ -126,7 +138,7 @@ impl<R: Read> RawReader<R> {
 
 impl<R: Read + Send> DirectionReader for RawReader<R> {
     fn read(&mut self, out: &mut Vec<Vec3<f64>>, max: usize) -> Result<usize, HatboxError> {
-        let triple = 3 * self.width;
+        let triple = self.columns * self.width;
         let want = match self.remaining {
             Some(0) => return Ok(0),
             Some(r) => (r.min(max as u64)) as usize,
@@ -143,8 +155,9 @@ impl<R: Read + Send> DirectionReader for RawReader<R> {
                 &self.file,
                 format!("byte {}", self.offset + (whole * triple) as u64),
                 format!(
-                    "the file ends {} bytes into a direction; expected {triple} bytes (3 x {}-byte floats) per direction",
+                    "the file ends {} bytes into a direction; expected {triple} bytes ({} x {}-byte floats) per direction",
                     got % triple,
+                    self.columns,
                     self.width
                 ),
             ));
@@ -167,14 +180,24 @@ impl<R: Read + Send> DirectionReader for RawReader<R> {
             out.push([
                 decode(&t[..w], self.big_endian),
                 decode(&t[w..2 * w], self.big_endian),
-                decode(&t[2 * w..], self.big_endian),
+                decode(&t[2 * w..3 * w], self.big_endian),
             ]);
+            if self.columns == 4 {
+                self.pdfs.push(decode(&t[3 * w..], self.big_endian));
+            }
         }
         self.offset += (whole * triple) as u64;
         if self.remaining == Some(0) {
             self.check_end()?;
         }
         Ok(whole)
+    }
+    fn columns(&self) -> usize {
+        self.columns
+    }
+
+    fn take_reported_pdfs(&mut self, out: &mut Vec<f64>) {
+        out.append(&mut self.pdfs);
     }
 }
 

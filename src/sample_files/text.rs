@@ -186,6 +186,8 @@ pub(crate) fn open_text(
             let reader = TextReader {
                 lines: Lines::new(BufReader::with_capacity(1 << 20, file), name.clone()),
                 file: name,
+                columns: None,
+                pdfs: Vec::new(),
             };
             Ok((Box::new(reader), precision_of(digits)))
         }
@@ -208,16 +210,22 @@ pub(crate) fn open_text(
             let reader = TextReader {
                 lines: Lines::new(BufReader::with_capacity(1 << 20, source), name.clone()),
                 file: name,
+                columns: None,
+                pdfs: Vec::new(),
             };
             Ok((Box::new(reader), precision_of(digits)))
         }
     }
 }
 
-/// Text, three numbers a line.
+/// Text, three numbers a line, or four (a direction and its reported pdf) on every line when
+/// the first holds four.
 struct TextReader<R> {
     lines: Lines<R>,
     file: PathBuf,
+    /// Told by the first data line: 3 or 4.
+    columns: Option<usize>,
+    pdfs: Vec<f64>,
 }
 
 impl<R: BufRead + Send> DirectionReader for TextReader<R> {
@@ -232,29 +240,47 @@ impl<R: BufRead + Send> DirectionReader for TextReader<R> {
             if t.is_empty() || t.starts_with('#') {
                 continue;
             }
+            let columns = self.columns;
             let bad = || {
+                let want = match columns {
+                    Some(4) => "four numbers (x y z pdf), as on the first line",
+                    _ => "three numbers (x y z)",
+                };
                 HatboxError::input(
                     &self.file,
                     format!("line {line}"),
-                    format!("expected three numbers (x y z), found '{}'", clip(t)),
+                    format!("expected {want}, found '{}'", clip(t)),
                 )
             };
-            let mut v = [0.0; 3];
+            let mut v = [0.0; 4];
             let mut k = 0;
             for f in fields(t) {
-                if k == 3 {
+                if k == 4 || (k == 3 && columns == Some(3)) {
                     return Err(bad());
                 }
                 v[k] = f.parse::<f64>().map_err(|_| bad())?;
                 k += 1;
             }
-            if k != 3 {
-                return Err(bad());
+            match (columns, k) {
+                (None, 3 | 4) => self.columns = Some(k),
+                (Some(c), _) if c == k => {}
+                _ => return Err(bad()),
             }
-            out.push(v);
+            out.push([v[0], v[1], v[2]]);
+            if k == 4 {
+                self.pdfs.push(v[3]);
+            }
             count += 1;
         }
         Ok(count)
+    }
+
+    fn columns(&self) -> usize {
+        self.columns.unwrap_or(3)
+    }
+
+    fn take_reported_pdfs(&mut self, out: &mut Vec<f64>) {
+        out.append(&mut self.pdfs);
     }
 }
 

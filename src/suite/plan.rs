@@ -266,9 +266,8 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
     })
 }
 
-/// The most worker threads a run starts: a count far past the machine's cores only costs
-/// memory and scheduling, and a mistyped `--threads 100000` would start that many.
-pub const MAX_THREADS: usize = 1024;
+/// The most worker threads a run starts (the engine's limit, for every command).
+pub use crate::checks::uniformity::MAX_THREADS;
 
 /// The check's budget times `scale`, rounded, at least 1; an error above the kind's
 /// [`Kind::max_samples`], where the plain product would saturate.

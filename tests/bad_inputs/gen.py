@@ -251,10 +251,15 @@ def npy_cases():
         "max_u64_div3": ("(6148914691236517205, 3)", F4S), "n3_bool": ("(True, 3)", F4[:12]),
     }
     lenient = {"hex": [0, 2], "underscore": [0, 2], "plus_ok": [0, 2], "n3_bool": [1, 2]}
+    # (N, 4) is a direction and its sampler's reported pdf a row: these rows are directions
+    # cut in fours, so vectors are not unit and some "pdfs" are negative (a measured failure).
+    measured = {"n4": ["reported pdf"]}
     for label, (s, data) in shapes.items():
         fn = "shape_%s.npy" % label
         p = write("npy/" + fn, npy_header(hdict(shape=s)) + data)
-        if label in lenient:
+        if label in measured:
+            case(g, "npy-shape-" + label.replace("_", "-"), chk(p), 1, measured[label])
+        elif label in lenient:
             case(g, "npy-shape-" + label.replace("_", "-"), chk(p), lenient[label],
                  note="Python's literal_eval reads this as an int: read it, or refuse it by name")
         else:
