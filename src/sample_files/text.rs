@@ -310,7 +310,13 @@ mod tests {
         let p = temp("bad.txt", b"0 0 1\n0 0\n");
         let e = read_all(&p, SampleFormat::Text).unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("three numbers"), "{e}");
-        let p = temp("four.txt", b"0 0 1 5\n");
+        // Four numbers on the first line: every line is a direction and its reported pdf.
+        let p = temp("four.txt", b"0 0 1 5\n1 0 0 6\n");
+        assert_eq!(read_all(&p, SampleFormat::Text).unwrap().len(), 2);
+        let p = temp("four_then_three.txt", b"0 0 1 5\n0 0 1\n");
+        let e = read_all(&p, SampleFormat::Text).unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("four numbers"), "{e}");
+        let p = temp("five.txt", b"0 0 1 5 6\n");
         let e = read_all(&p, SampleFormat::Text).unwrap_err().to_string();
         assert!(e.contains("line 1") && e.contains("three numbers"), "{e}");
         let p = temp("nan.txt", b"0 0 x1\n");

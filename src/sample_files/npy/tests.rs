@@ -45,9 +45,30 @@ fn npy_in_every_byte_order_and_layout() {
 }
 
 #[test]
+fn npy_of_directions_and_reported_pdfs() {
+    let rows = [[0.0f64, 0.0, 1.0, 0.5], [1.0, 0.0, 0.0, 0.25]];
+    let data: Vec<u8> = rows
+        .iter()
+        .flatten()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let p = temp("four.npy", &npy("<f8", false, "(2, 4)", &data));
+    let (mut r, _) = open_samples(&p, SampleFormat::Npy).unwrap();
+    assert_eq!(r.columns(), 4);
+    let mut out = Vec::new();
+    while r.read(&mut out, 1).unwrap() > 0 {}
+    let mut pdfs = Vec::new();
+    r.take_reported_pdfs(&mut pdfs);
+    assert_eq!(out, vec![[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]);
+    assert_eq!(pdfs, vec![0.5, 0.25]);
+}
+
+#[test]
 fn npy_errors_name_the_problem() {
-    let e = err_of("shape.npy", &npy("<f8", false, "(2, 4)", &[0u8; 64]));
-    assert!(e.contains("not (N, 3)"), "{e}");
+    let e = err_of("shape.npy", &npy("<f8", false, "(2, 5)", &[0u8; 80]));
+    assert!(e.contains("not (N, 3) or (N, 4)"), "{e}");
+    let e = err_of("fortran4.npy", &npy("<f8", true, "(2, 4)", &[0u8; 64]));
+    assert!(e.contains("C order only"), "{e}");
     let e = err_of("dtype.npy", &npy("<i4", false, "(2, 3)", &[0u8; 24]));
     assert!(e.contains("not float32 or float64"), "{e}");
     let e = err_of("short.npy", &npy("<f8", false, "(2, 3)", &[0u8; 40]));
