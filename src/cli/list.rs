@@ -62,6 +62,10 @@ fn tests() -> Vec<TestsRow> {
             forms: UNIFORMITY_FORMS.to_vec(),
         },
         TestsRow {
+            kind: "density",
+            forms: UNIFORMITY_FORMS.to_vec(),
+        },
+        TestsRow {
             kind: "jacobian",
             forms: JACOBIAN_FORMS.to_vec(),
         },
