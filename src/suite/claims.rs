@@ -4,11 +4,14 @@
 //! `<check id>/`). It is `pending` when the suite names no evidence, when an evidence check
 //! did not run (left out by `--only`, or its kind is not in this build: all rows skipped), or when
 //! the rows lack the metric its rule reads. Otherwise each claim has its own rule, below; the
-//! metric names are documented in suites/README.md so the kinds produce them.
+//! metric names are documented in suites/README.md so the kinds produce them. A claim whose
+//! kind hands it typed figures ([`super::evidence`]) reads those of its evidence rows instead
+//! of their metrics: C7, the envmap efficiency.
 
 mod c5;
 mod c7;
 
+use super::evidence::TypedEvidence;
 use super::ClaimSpec;
 use crate::results::{CheckResult, ClaimResult, ClaimVerdict, Expect, Outcome};
 use std::collections::BTreeMap;
@@ -16,12 +19,16 @@ use std::collections::BTreeMap;
 /// The claims of CLAIMS.md.
 pub const CLAIM_IDS: [&str; 7] = ["C1", "C2", "C3", "C4", "C5", "C6", "C7"];
 
-/// Decides every claim of the suite.
-pub fn decide(claims: &[ClaimSpec], rows: &[CheckResult]) -> Vec<ClaimResult> {
-    claims.iter().map(|c| decide_one(c, rows)).collect()
+/// Decides every claim of the suite from the run's rows and the typed figures of some of them.
+pub fn decide(
+    claims: &[ClaimSpec],
+    rows: &[CheckResult],
+    typed: &TypedEvidence,
+) -> Vec<ClaimResult> {
+    claims.iter().map(|c| decide_one(c, rows, typed)).collect()
 }
 
-fn decide_one(claim: &ClaimSpec, rows: &[CheckResult]) -> ClaimResult {
+fn decide_one(claim: &ClaimSpec, rows: &[CheckResult], typed: &TypedEvidence) -> ClaimResult {
     let (verdict, measured) = match evidence(claim, rows) {
         Err(why) => (ClaimVerdict::Pending, why),
         Ok(ev) => match claim.id.as_str() {
@@ -30,7 +37,7 @@ fn decide_one(claim: &ClaimSpec, rows: &[CheckResult]) -> ClaimResult {
             "C3" | "C6" => accepted(&ev),
             "C4" => rejected(&ev),
             "C5" => c5::timing(&ev),
-            "C7" => c7::envmap_efficiency(&ev),
+            "C7" => c7::envmap_efficiency(&ev, typed),
             _ => all_passed(&ev, "evidence"),
         },
     };

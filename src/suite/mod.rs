@@ -1,10 +1,11 @@
 //! Suites: a TOML file says what to check ([`schema`], [`parse`]); planning expands it into
 //! units of work and estimates their cost ([`plan`]); the runner hands each unit to the
 //! [`CheckKind`] that implements its kind, applies Holm across the run's gates and decides
-//! the claims ([`run`], [`gate`], [`claims`]); [`crate::report`] writes what came out.
+//! the claims ([`run`], [`gate`], [`claims`], with the typed figures of [`evidence`]); [`crate::report`] writes what came out.
 
 pub mod claims;
 pub mod cost;
+pub mod evidence;
 pub mod gate;
 pub mod kinds;
 pub mod parse;

@@ -8,6 +8,7 @@
 //! (seed, unit stream, chunk) ([`RunContext::chunk_rng`]) and merges them in chunk order, so
 //! the rows do not depend on the thread count.
 
+use super::evidence::{Figures, TypedEvidence};
 use super::plan::{Plan, PlannedUnit};
 use super::progress_sink::ProgressSink;
 use super::{claims, gate};
@@ -41,18 +42,20 @@ pub trait CheckKind: Sync {
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError>;
 }
 
-/// What a kind returns for one unit: its rows and the pictures the report draws.
+/// What a kind returns for one unit: its rows, the pictures the report draws, and the typed
+/// figures of some of its rows that a claim reads ([`super::evidence`]), by row id.
 #[derive(Debug, Default)]
 pub struct UnitOutput {
     pub results: Vec<CheckResult>,
     pub artifacts: Vec<Artifact>,
+    pub figures: Vec<(String, Figures)>,
 }
 
 impl From<Vec<CheckResult>> for UnitOutput {
     fn from(results: Vec<CheckResult>) -> UnitOutput {
         UnitOutput {
             results,
-            artifacts: Vec::new(),
+            ..UnitOutput::default()
         }
     }
 }
@@ -188,7 +191,8 @@ pub fn run_plan(
     let mut artifacts: Vec<UnitArtifact> = Vec::new();
     let mut ids: HashSet<String> = HashSet::new();
     let mut files: HashSet<String> = HashSet::new();
-    let mut results = assemble(plan, &mut rows, 0, started, &run_id);
+    let mut typed = TypedEvidence::default();
+    let mut results = assemble(plan, &mut rows, &typed, 0, started, &run_id);
     if total == 0 {
         checkpoint(&results, &artifacts)?;
     }
@@ -236,6 +240,15 @@ pub fn run_plan(
                 r.seconds = seconds;
             }
         }
+        for (row, figures) in output.figures {
+            if !unit_rows.iter().any(|r| r.id == row) {
+                return Err(HatboxError::Invalid(format!(
+                    "check kind '{}' returned figures of a row it did not return, '{row}'",
+                    unit.kind.name()
+                )));
+            }
+            typed.insert(row, &unit.id, figures);
+        }
         for a in output.artifacts {
             let mut file = file_safe(&format!("{}-{}", unit.id, a.name));
             let stem = file.clone();
@@ -252,7 +265,7 @@ pub fn run_plan(
         }
         let first = rows.len();
         rows.extend(unit_rows);
-        results = assemble(plan, &mut rows, index + 1, started, &run_id);
+        results = assemble(plan, &mut rows, &typed, index + 1, started, &run_id);
         checkpoint(&results, &artifacts)?;
         progress.unit_finished(index, total, unit, &results.checks[first..], seconds);
     }
@@ -273,11 +286,13 @@ fn new_run_id() -> String {
     )
 }
 
-/// Gates the rows so far and wraps them as results.json. Until the last unit is done the
-/// verdict is [`Verdict::Incomplete`], never the gate's pass or fail of the rows so far.
+/// Gates the rows so far and wraps them as results.json, the claims decided from them and
+/// their typed figures. Until the last unit is done the verdict is [`Verdict::Incomplete`],
+/// never the gate's pass or fail of the rows so far.
 fn assemble(
     plan: &Plan,
     rows: &mut [CheckResult],
+    typed: &TypedEvidence,
     done: usize,
     started: Instant,
     run_id: &str,
@@ -296,7 +311,7 @@ fn assemble(
         alpha: plan.suite.alpha,
         correction: "holm".into(),
         checks: rows.to_vec(),
-        claims: claims::decide(&plan.suite.claims, rows),
+        claims: claims::decide(&plan.suite.claims, rows, typed),
         run: Some(RunInfo {
             run_id: run_id.to_string(),
             complete,

@@ -2,21 +2,26 @@
 //! kind's rows: correctness first, then the efficiency and ns-per-sample comparison
 //! (suites/README.md, *Claims*).
 
-use super::metric;
+use crate::envmap::efficiency::{EfficiencyEvidence, EfficiencyOver};
+use crate::envmap::EnvSamplerKind;
 use crate::results::{CheckResult, ClaimVerdict};
+use crate::suite::evidence::TypedEvidence;
 use crate::suite::gate;
 
 /// The lat-long sampler C7 compares against, and the equal-area ones it compares.
-const LAT_LONG_SIN: &str = "envmap:lat-long-sin";
-const EQUAL_AREA_SAMPLERS: [&str; 2] = [
-    "envmap:equal-area-cylindrical",
-    "envmap:equal-area-octahedral",
+const LAT_LONG_SIN: EnvSamplerKind = EnvSamplerKind::LatLongSin;
+const EQUAL_AREA_SAMPLERS: [EnvSamplerKind; 2] = [
+    EnvSamplerKind::EqualAreaCylindrical,
+    EnvSamplerKind::EqualAreaOctahedral,
 ];
 /// "Within 10% or better".
 const C7_TOLERANCE: f64 = 0.9;
 
-fn text<'a>(r: &'a CheckResult, key: &str) -> Option<&'a str> {
-    r.metrics.get(key).and_then(|v| v.as_str())
+/// The efficiency figures of one evidence row, with the unit that made them.
+#[derive(Clone, Copy)]
+struct Eff<'a> {
+    unit: &'a str,
+    e: &'a EfficiencyEvidence,
 }
 
 /// One equal-area sampler against lat-long with sin(theta): geometric means over paired rows
@@ -54,34 +59,30 @@ impl Versus {
     }
 }
 
-fn versus(rows: &[&CheckResult], sampler: &str) -> Option<Versus> {
+fn versus(rows: &[Eff<'_>], sampler: EnvSamplerKind) -> Option<Versus> {
     let (mut le, mut lv, mut ns) = (0.0, 0.0, Vec::new());
     let mut pairs = 0usize;
-    for r in rows.iter().filter(|r| text(r, "sampler") == Some(sampler)) {
-        let integral = text(r, "integral");
-        let same = |q: &&&CheckResult| {
-            text(q, "sampler") == Some(LAT_LONG_SIN) && text(q, "integral") == integral
-        };
-        let family = |q: &CheckResult| q.metrics.get(gate::FAMILY).cloned();
+    for r in rows.iter().filter(|r| r.e.sampler == sampler) {
+        let same = |q: &&Eff<'_>| q.e.sampler == LAT_LONG_SIN && q.e.over == r.e.over;
         let Some(l) = rows
             .iter()
             .filter(same)
-            .find(|q| family(q) == family(r))
+            .find(|q| q.unit == r.unit)
             .or_else(|| rows.iter().find(same))
         else {
             continue;
         };
         let (Some(e), Some(el), Some(n), Some(nl)) = (
-            metric(r, "efficiency"),
-            metric(l, "efficiency"),
-            metric(r, "ns_per_sample"),
-            metric(l, "ns_per_sample"),
+            r.e.efficiency,
+            l.e.efficiency,
+            r.e.ns_per_sample,
+            l.e.ns_per_sample,
         ) else {
             continue;
         };
         let (v, vl) = (
-            metric(r, "inverse_variance_per_sample").unwrap_or(f64::NAN),
-            metric(l, "inverse_variance_per_sample").unwrap_or(f64::NAN),
+            r.e.inverse_variance_per_sample.unwrap_or(f64::NAN),
+            l.e.inverse_variance_per_sample.unwrap_or(f64::NAN),
         );
         le += (e / el).ln();
         lv += (v / vl).ln();
@@ -96,7 +97,7 @@ fn versus(rows: &[&CheckResult], sampler: &str) -> Option<Versus> {
         v[v.len() / 2]
     };
     Some(Versus {
-        sampler: sampler.trim_start_matches("envmap:").to_string(),
+        sampler: sampler.name().trim_start_matches("envmap:").to_string(),
         pairs,
         efficiency: (le / pairs as f64).exp(),
         variance: (lv / pairs as f64).exp(),
@@ -119,15 +120,19 @@ fn describe(v: &[Versus]) -> String {
 }
 
 /// C7: every gated envmap row passed (else refuted), then the efficiency comparison of the
-/// issue on the sun-and-sky scene (else the first scene with efficiency rows): each
-/// equal-area sampler against lat-long with sin(theta), by the `efficiency-sun-positions`
-/// rows when present (the mean over sun positions), else by the per-integral rows.
+/// issue on the sun-and-sky scene (else the first scene with efficiency figures): each
+/// equal-area sampler against lat-long with sin(theta), by the figures over sun positions
+/// when present (the `efficiency-sun-positions` rows), else by the per-integral ones.
+/// The figures are the typed ones behind the evidence rows (`typed`), finite efficiency only.
 /// Reproduced when every equal-area sampler's efficiency is at least 0.9 times lat-long's
 /// and it is faster per sample in every pair of side-by-side timings; refuted when every
 /// equal-area sampler is below 0.9 on efficiency and on inverse variance and slower in every
 /// timing; qualified otherwise, saying which way it went (a tie within the timing noise is
 /// not "faster").
-pub(super) fn envmap_efficiency(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
+pub(super) fn envmap_efficiency(
+    ev: &[&CheckResult],
+    typed: &TypedEvidence,
+) -> (ClaimVerdict, String) {
     let failed: Vec<&str> = ev
         .iter()
         .filter(|r| gate::counts(r) && !r.passed)
@@ -144,10 +149,11 @@ pub(super) fn envmap_efficiency(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
             ),
         );
     }
-    let eff: Vec<&CheckResult> = ev
+    let eff: Vec<Eff<'_>> = ev
         .iter()
-        .copied()
-        .filter(|r| metric(r, "efficiency").is_some() && text(r, "sampler").is_some())
+        .filter_map(|r| typed.envmap_efficiency(&r.id))
+        .map(|(unit, e)| Eff { unit, e })
+        .filter(|x| x.e.efficiency.is_some())
         .collect();
     let Some(first) = eff.first() else {
         return (
@@ -155,23 +161,19 @@ pub(super) fn envmap_efficiency(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
             format!("{gated} gated envmap rows passed, but no efficiency rows (the envmap test `efficiency`) to decide the comparison"),
         );
     };
-    let scene = if eff.iter().any(|r| text(r, "scene") == Some("sun-and-sky")) {
+    let scene = if eff.iter().any(|r| r.e.scene == "sun-and-sky") {
         "sun-and-sky"
     } else {
-        text(first, "scene").unwrap_or("?")
+        first.e.scene.as_str()
     };
-    let of_scene: Vec<&CheckResult> = eff
+    let of_scene: Vec<Eff<'_>> = eff.iter().copied().filter(|r| r.e.scene == scene).collect();
+    let (study, single): (Vec<Eff<'_>>, Vec<Eff<'_>>) = of_scene
         .iter()
-        .copied()
-        .filter(|r| text(r, "scene") == Some(scene))
-        .collect();
-    let (study, single): (Vec<&CheckResult>, Vec<&CheckResult>) = of_scene
-        .iter()
-        .partition(|r| text(r, "integral") == Some("sun-positions"));
-    let compare = |rows: &[&CheckResult]| -> Vec<Versus> {
+        .partition(|r| r.e.over == EfficiencyOver::SunPositions);
+    let compare = |rows: &[Eff<'_>]| -> Vec<Versus> {
         EQUAL_AREA_SAMPLERS
             .iter()
-            .filter_map(|s| versus(rows, s))
+            .filter_map(|&s| versus(rows, s))
             .collect()
     };
     let (by_study, by_single) = (compare(&study), compare(&single));
@@ -192,7 +194,7 @@ pub(super) fn envmap_efficiency(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
             format!("{scene}: no equal-area efficiency row paired with an envmap:lat-long-sin row"),
         );
     }
-    let size = text(first, "map_size").unwrap_or("?");
+    let size = format!("{}x{}", first.e.map_size.0, first.e.map_size.1);
     let mut measured = format!(
         "{gated} gated envmap rows passed; {scene} at {size}, {how}: {}",
         describe(decisive)
@@ -255,9 +257,15 @@ pub(super) fn envmap_efficiency(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
 mod tests {
     use super::super::decide;
     use super::super::tests::{claim, row};
-    use crate::results::{CheckResult, ClaimVerdict, Expect, Outcome};
+    use crate::envmap::efficiency::{EfficiencyEvidence, EfficiencyOver};
+    use crate::envmap::EnvSamplerKind;
+    use crate::results::{CheckResult, ClaimResult, ClaimVerdict, Expect, Outcome};
+    use crate::suite::evidence::{Figures, TypedEvidence};
 
-    fn eff(sampler: &str, integral: &str, efficiency: f64, inv_var: f64, ns: f64) -> CheckResult {
+    /// A row and the typed figures behind it, if any.
+    type Row = (CheckResult, Option<EfficiencyEvidence>);
+
+    fn eff(sampler: &str, integral: &str, efficiency: f64, inv_var: f64, ns: f64) -> Row {
         let mut r = row(
             &format!("e/sun-and-sky/f64/efficiency-{integral}@{sampler}"),
             "sun-and-sky",
@@ -267,20 +275,46 @@ mod tests {
         );
         r.kind = "envmap".into();
         r.p_value = None;
-        let m = &mut r.metrics;
-        m.insert("gate".into(), false.into());
-        m.insert("sampler".into(), format!("envmap:{sampler}").into());
-        m.insert("scene".into(), "sun-and-sky".into());
-        m.insert("integral".into(), integral.into());
-        m.insert("efficiency".into(), efficiency.into());
-        m.insert("inverse_variance_per_sample".into(), inv_var.into());
-        m.insert("ns_per_sample".into(), ns.into());
-        r
+        r.metrics.insert("gate".into(), false.into());
+        let kind = EnvSamplerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == format!("envmap:{sampler}"))
+            .unwrap();
+        let e = EfficiencyEvidence {
+            sampler: kind,
+            scene: "sun-and-sky".into(),
+            map_size: (256, 128),
+            over: if integral == "sun-positions" {
+                EfficiencyOver::SunPositions
+            } else {
+                EfficiencyOver::Integral(integral.into())
+            },
+            efficiency: Some(efficiency),
+            inverse_variance_per_sample: Some(inv_var),
+            ns_per_sample: Some(ns),
+        };
+        (r, Some(e))
+    }
+
+    fn plain(r: CheckResult) -> Row {
+        (r, None)
+    }
+
+    /// C7 of the rows, each row's figures made by the unit its id names.
+    fn c7(rows: &[Row]) -> ClaimResult {
+        let mut typed = TypedEvidence::default();
+        for (r, e) in rows {
+            if let Some(e) = e {
+                let unit = r.id.rsplit_once('/').map_or(r.id.as_str(), |(u, _)| u);
+                typed.insert(r.id.clone(), unit, Figures::EnvmapEfficiency(e.clone()));
+            }
+        }
+        let rows: Vec<CheckResult> = rows.iter().map(|(r, _)| r.clone()).collect();
+        decide(&[claim("C7", &["e"])], &rows, &typed)[0].clone()
     }
 
     #[test]
     fn c7_weighs_efficiency_and_time_against_lat_long() {
-        let c7 = |rows: &[CheckResult]| decide(&[claim("C7", &["e"])], rows)[0].clone();
         let ll = eff("lat-long-sin", "power", 100.0, 1.0, 60.0);
         let cyl = |e, v, ns| eff("equal-area-cylindrical", "power", e, v, ns);
         let oct = |e, v, ns| eff("equal-area-octahedral", "power", e, v, ns);
@@ -290,6 +324,11 @@ mod tests {
         assert!(
             c.measured
                 .contains("equal-area-cylindrical efficiency 0.95x"),
+            "{}",
+            c.measured
+        );
+        assert!(
+            c.measured.contains("sun-and-sky at 256x128"),
             "{}",
             c.measured
         );
@@ -314,21 +353,11 @@ mod tests {
         let c = c7(&[ll.clone(), cyl(50.0, 0.6, 70.0), oct(40.0, 0.5, 80.0)]);
         assert_eq!(c.verdict, ClaimVerdict::Refuted, "{}", c.measured);
         // The mean over sun positions decides when present.
-        let mut study = [
-            eff("lat-long-sin", "sun-positions", 100.0, 1.0, 60.0),
-            eff("equal-area-cylindrical", "sun-positions", 99.0, 1.0, 59.0),
-        ];
-        study[1]
-            .metrics
-            .insert("family".into(), "e/sun-and-sky/f64".into());
-        study[0]
-            .metrics
-            .insert("family".into(), "e/sun-and-sky/f64".into());
         let c = c7(&[
             ll.clone(),
             cyl(50.0, 0.6, 55.0),
-            study[0].clone(),
-            study[1].clone(),
+            eff("lat-long-sin", "sun-positions", 100.0, 1.0, 60.0),
+            eff("equal-area-cylindrical", "sun-positions", 99.0, 1.0, 59.0),
         ]);
         assert_eq!(c.verdict, ClaimVerdict::Reproduced, "{}", c.measured);
         assert!(
@@ -336,7 +365,11 @@ mod tests {
             "{}",
             c.measured
         );
-        // A failed gated row refutes; no efficiency rows leave it pending.
+        // An efficiency that is not finite (an estimate exact every time) is passed by.
+        let mut exact = cyl(95.0, 0.9, 55.0);
+        exact.1.as_mut().unwrap().efficiency = None;
+        assert_eq!(c7(&[ll.clone(), exact]).verdict, ClaimVerdict::Pending);
+        // A failed gated row refutes; no efficiency figures leave it pending.
         let mut broken = row(
             "e/x/f64/pdf@equal-area-cylindrical",
             "x",
@@ -345,7 +378,10 @@ mod tests {
             false,
         );
         broken.p_value = None;
-        assert_eq!(c7(&[broken, ll.clone()]).verdict, ClaimVerdict::Refuted);
+        assert_eq!(
+            c7(&[plain(broken), ll.clone()]).verdict,
+            ClaimVerdict::Refuted
+        );
         let mut fine = row(
             "e/x/f64/pdf@equal-area-cylindrical",
             "x",
@@ -354,6 +390,10 @@ mod tests {
             true,
         );
         fine.p_value = None;
-        assert_eq!(c7(&[fine]).verdict, ClaimVerdict::Pending);
+        assert_eq!(c7(&[plain(fine)]).verdict, ClaimVerdict::Pending);
+        // Figures of a row outside the claim's evidence are not read.
+        let (mut other, e) = cyl(95.0, 0.9, 55.0);
+        other.id = "f/sun-and-sky/f64/efficiency-power@equal-area-cylindrical".into();
+        assert_eq!(c7(&[(other, e), ll.clone()]).verdict, ClaimVerdict::Pending);
     }
 }

@@ -1,5 +1,10 @@
 use super::*;
 
+/// The claims decided from `rows` alone, no typed figures (shadows the glob's `decide`).
+pub(super) fn decide(claims: &[ClaimSpec], rows: &[CheckResult]) -> Vec<ClaimResult> {
+    super::decide(claims, rows, &TypedEvidence::default())
+}
+
 pub(super) fn claim(id: &str, evidence: &[&str]) -> ClaimSpec {
     ClaimSpec {
         id: id.into(),

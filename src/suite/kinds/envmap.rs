@@ -29,7 +29,8 @@
 //! - `efficiency`: RMSE against time for the total power and irradiance at four normals
 //!   ([`efficiency`]), every sampler of the unit interleaved, plus the uniform-sphere baseline
 //!   when the unit covers all three parametrizations; `samples` is the budget of each
-//!   (sampler, integral) pair; informational (`gate = false`), the figures claim C7 reads;
+//!   (sampler, integral) pair; informational (`gate = false`); claim C7 reads the same
+//!   figures typed ([`crate::suite::evidence`]), not the rows' metrics;
 //! - `ops`: the warp's operations, uniforms, table bytes, build time, and ns per
 //!   `sample_with_pdf` alone (median of 9 batches of 2^16); informational.
 //!
@@ -218,6 +219,7 @@ impl CheckKind for EnvmapKind {
         };
         let mut rows = Vec::new();
         let mut artifacts = Vec::new();
+        let mut figures = Vec::new();
         for (si, b) in built.iter().enumerate() {
             for t in &unit.tests {
                 let TestSpec::Named(test) = t else { continue };
@@ -232,13 +234,16 @@ impl CheckKind for EnvmapKind {
             }
         }
         if unit.tests.contains(&TestSpec::Named("efficiency")) {
-            let (eff_rows, artifact) = self.efficiency(unit, ctx, scene_name, &kinds, seed)?;
+            let ((eff_rows, typed), artifact) =
+                self.efficiency(unit, ctx, scene_name, &kinds, seed)?;
             rows.extend(eff_rows);
+            figures.extend(typed);
             artifacts.extend(artifact);
         }
         Ok(UnitOutput {
             results: rows,
             artifacts,
+            figures,
         })
     }
 }
@@ -391,7 +396,7 @@ impl EnvmapKind {
         scene_name: &str,
         kinds: &[EnvSamplerKind],
         seed: u64,
-    ) -> Result<(Vec<CheckResult>, Option<crate::suite::Artifact>), HatboxError> {
+    ) -> Result<(efficiency::Measured, Option<crate::suite::Artifact>), HatboxError> {
         let mut kinds = kinds.to_vec();
         if unit.subject.map().is_none() && unit.expect == Expect::Accept {
             kinds.push(EnvSamplerKind::UniformSphere);
@@ -421,26 +426,22 @@ impl EnvmapKind {
             .collect();
         let scene = built[0].scene.clone();
         let new = |test: &str, si: usize| new_row(unit, test, &built[si], scene_name);
-        let (mut rows, artifact) = efficiency::measure(
-            &contestants,
-            &scene,
+        let kinds: Vec<EnvSamplerKind> = built.iter().map(|b| b.kind).collect();
+        let map_sizes: Vec<(usize, usize)> = built
+            .iter()
+            .map(|b| (b.map.width(), b.map.height()))
+            .collect();
+        let out = efficiency::Rows {
+            kinds: &kinds,
+            map_sizes: &map_sizes,
             scene_name,
-            unit.samples,
-            seed,
-            unit.stream,
-            &new,
-        );
+            new_row: &new,
+        };
+        let ((mut rows, mut typed), figures, artifact) =
+            efficiency::measure(&contestants, &scene, unit.samples, seed, unit.stream, &out);
         if matches!(scene, Scene::SunAndSky { .. }) {
             let ns: Vec<f64> = (0..built.len())
-                .map(|si| {
-                    let mut v: Vec<f64> = rows
-                        .iter()
-                        .filter(|r| r.metrics.get("sampler") == Some(&json!(built[si].kind.name())))
-                        .filter_map(|r| r.metrics.get("ns_per_sample").and_then(|x| x.as_f64()))
-                        .collect();
-                    v.sort_by(f64::total_cmp);
-                    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-                })
+                .map(|si| efficiency::median_ns_per_sample(&figures, si))
                 .collect();
             let rebuild =
                 |si: usize, s: &Scene| -> Result<Option<Box<dyn EnvSampler>>, HatboxError> {
@@ -455,12 +456,12 @@ impl EnvmapKind {
                         unit.envmap.method,
                     )?))
                 };
-            rows.extend(efficiency::sun_position_rows(
-                scene_name, &ns, &rebuild, &new,
-            )?);
+            let (study_rows, study_typed) = efficiency::sun_position_rows(&ns, &rebuild, &out)?;
+            rows.extend(study_rows);
+            typed.extend(study_typed);
         }
         ctx.advance(unit.samples / 2);
-        Ok((rows, artifact))
+        Ok(((rows, typed), artifact))
     }
 }
 

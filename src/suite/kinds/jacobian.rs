@@ -159,6 +159,7 @@ impl CheckKind for JacobianKind {
         Ok(UnitOutput {
             results: rows,
             artifacts: pictures(map.as_ref()),
+            ..UnitOutput::default()
         })
     }
 }

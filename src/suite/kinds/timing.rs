@@ -173,6 +173,7 @@ impl CheckKind for TimingKind {
         Ok(UnitOutput {
             results: rows,
             artifacts,
+            ..UnitOutput::default()
         })
     }
 }

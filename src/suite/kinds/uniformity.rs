@@ -255,6 +255,7 @@ impl CheckKind for UniformityKind {
         Ok(UnitOutput {
             results: rows,
             artifacts,
+            ..UnitOutput::default()
         })
     }
 }

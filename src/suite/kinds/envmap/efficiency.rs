@@ -1,5 +1,7 @@
 //! The `efficiency` test of the envmap kind: RMSE against wall time of importance-sampled
 //! estimates of integrals with known values, every sampler of the unit timed side by side.
+//! The figures are measured in [`crate::envmap::efficiency`]; this file picks the budget and
+//! writes them as rows, and hands claim C7 the same figures typed ([`EfficiencyEvidence`]).
 //!
 //! For each integral `I = int L w dOmega` (w = 1 for the total power, `max(0, n . omega)`
 //! for the irradiance at a normal n) and each sampler, R estimates of N samples each,
@@ -12,7 +14,7 @@
 //! before repeat r + 1), so a change of the machine's load hits every sampler alike.
 //!
 //! Beside the repeat-based figures, the variance of one sample by quadrature
-//! ([`variance_by_quadrature`]: exact-ish, free of the heavy tails of a sun disk that falls
+//! ([`crate::envmap::efficiency::variance_by_quadrature`]: exact-ish, free of the heavy tails of a sun disk that falls
 //! across texels) gives `rel_variance_quadrature` and `efficiency_quadrature`
 //! `= 1 / (variance_per_sample seconds_per_sample)`.
 //!
@@ -24,16 +26,20 @@
 //! the geometric means over positions and integrals (power, irradiance at +z) of the inverse
 //! quadrature variance and of the efficiency at the sampler's measured ns per sample.
 
-use crate::envmap::efficiency::variance_by_quadrature;
+use crate::envmap::efficiency::{
+    power_curves, side_by_side, sun_position_study, variance_by_quadrature, EfficiencyEvidence,
+    ErrorVsTime, Integrand, Known, Repeats, SunPositionStudy,
+};
 use crate::envmap::figures::sun_positions;
-use crate::envmap::{EnvSampler, Integral, Scene};
+use crate::envmap::{EnvSampler, EnvSamplerKind, Integral, Scene};
 use crate::error::HatboxError;
 use crate::figures::{Artifact, LinePlot, Plot, Series};
 use crate::geometry::normalize;
 use crate::results::CheckResult;
-use crate::rng::{chunk_rng, stream_id, HatRng};
+use crate::suite::evidence::Figures;
 use serde_json::json;
-use std::time::Instant;
+
+pub use crate::envmap::efficiency::Contestant;
 
 /// Samples of one estimate.
 pub const SAMPLES_PER_ESTIMATE: u64 = 1 << 14;
@@ -77,137 +83,115 @@ pub fn integrals() -> Vec<(&'static str, Integral)> {
     ]
 }
 
-/// One sampler in the comparison: its short name (for row names) and the sampler.
-pub struct Contestant<'a> {
-    pub short: &'static str,
-    pub sampler: &'a dyn EnvSampler,
+/// What the kind knows of contestant s that the figures do not: its kind and its map's
+/// size (for C7's evidence), and a new row of its (made by `new_row(test name, s)`).
+pub struct Rows<'a> {
+    pub kinds: &'a [EnvSamplerKind],
+    pub map_sizes: &'a [(usize, usize)],
+    pub scene_name: &'a str,
+    pub new_row: &'a dyn Fn(&str, usize) -> CheckResult,
 }
 
-/// `(1/N) sum L w / pdf` over `n` samples (samples of pdf 0 add nothing: they cannot occur
-/// where L w > 0 for a correct sampler).
-#[inline(never)]
-fn estimate(
-    s: &dyn EnvSampler,
-    scene: &Scene,
-    integral: &Integral,
-    n: u64,
-    rng: &mut HatRng,
-) -> f64 {
-    let mut acc = 0.0;
-    for _ in 0..n {
-        let (d, p) = s.sample_with_pdf(rng);
-        if p > 0.0 {
-            acc += scene.radiance(d) * integral.weight(d) / p;
-        }
-    }
-    acc / n as f64
-}
+/// Rows with the typed figures claim C7 reads of some of them, by row id.
+pub type Measured = (Vec<CheckResult>, Vec<(String, Figures)>);
 
-/// Estimates of every (integral, sampler) pair, interleaved by repeat: `out[i][s]` holds
-/// `(estimate, seconds)` of each repeat.
-fn interleaved(
-    contestants: &[Contestant<'_>],
-    scene: &Scene,
-    integrals: &[(&str, Integral, f64)],
-    n: u64,
-    repeats: u64,
-    seed: u64,
-    stream: u64,
-) -> Vec<Vec<Vec<(f64, f64)>>> {
-    let mut out =
-        vec![vec![Vec::with_capacity(repeats as usize); contestants.len()]; integrals.len()];
-    for r in 0..repeats {
-        for (ii, (label, integral, _)) in integrals.iter().enumerate() {
-            for (si, c) in contestants.iter().enumerate() {
-                let s = stream ^ stream_id(&format!("{}/{label}/{n}", c.short));
-                let mut rng = chunk_rng(seed, s, r);
-                let t0 = Instant::now();
-                let e = estimate(c.sampler, scene, integral, n, &mut rng);
-                out[ii][si].push((e, t0.elapsed().as_secs_f64()));
-            }
-        }
-    }
-    out
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
-/// The efficiency rows of a unit (one per sampler and integral with a known value, made by
-/// `new_row(test name)`), and the RMSE-against-time picture of the total power.
-#[allow(clippy::too_many_arguments)]
+/// The efficiency rows of a unit (one per sampler and integral with a known value), each
+/// row's figures for C7, the figures per sampler (integrals outer), and the
+/// RMSE-against-time picture of the total power.
 pub fn measure(
     contestants: &[Contestant<'_>],
     scene: &Scene,
-    scene_name: &str,
     budget: u64,
     seed: u64,
     stream: u64,
-    new_row: &dyn Fn(&str, usize) -> CheckResult,
-) -> (Vec<CheckResult>, Option<Artifact>) {
-    let known: Vec<(&str, Integral, f64)> = integrals()
-        .into_iter()
-        .filter_map(|(l, i)| scene.integral(i).map(|x| (l, i, x)))
+    out: &Rows<'_>,
+) -> (Measured, Vec<Vec<ErrorVsTime>>, Option<Artifact>) {
+    let labelled = integrals();
+    let known: Vec<Known<'_>> = labelled
+        .iter()
+        .filter_map(|&(label, integral)| {
+            scene.integral(integral).map(|exact| Known {
+                label,
+                integral,
+                exact,
+            })
+        })
         .collect();
     let n = SAMPLES_PER_ESTIMATE;
-    let repeats = (budget / n).max(MIN_REPEATS);
-    let runs = interleaved(contestants, scene, &known, n, repeats, seed, stream);
-    let mut rows = Vec::new();
-    for (ii, (label, integral, exact)) in known.iter().enumerate() {
-        for (si, c) in contestants.iter().enumerate() {
-            let est = &runs[ii][si];
-            let rf = est.len() as f64;
-            let mean = est.iter().map(|e| e.0).sum::<f64>() / rf;
-            let mse = est.iter().map(|e| (e.0 - exact).powi(2)).sum::<f64>() / rf;
-            let seconds = median(est.iter().map(|e| e.1).collect());
-            let mut row = new_row(&format!("efficiency-{label}"), si);
-            row.samples = n * repeats;
-            row.seconds = est.iter().map(|e| e.1).sum();
-            let m = &mut row.metrics;
-            m.insert("gate".into(), json!(false));
-            m.insert("scene".into(), json!(scene_name));
-            m.insert("integral".into(), json!(label));
-            if let Integral::Irradiance { normal } = integral {
-                m.insert("normal".into(), json!(normal));
-            }
-            m.insert("exact".into(), json!(exact));
-            m.insert("mean".into(), json!(mean));
-            m.insert("bias".into(), json!(mean - exact));
-            m.insert("rmse".into(), json!(mse.sqrt()));
-            m.insert("rel_rmse".into(), json!(mse.sqrt() / exact.abs()));
-            m.insert("samples_per_estimate".into(), json!(n));
-            m.insert("repeats".into(), json!(repeats));
-            m.insert("seconds".into(), json!(seconds));
-            m.insert("efficiency".into(), json!(1.0 / (mse * seconds)));
-            m.insert("ns_per_sample".into(), json!(seconds * 1e9 / n as f64));
-            m.insert(
-                "inverse_variance_per_sample".into(),
-                json!(1.0 / (mse * n as f64)),
+    let plan = Repeats {
+        samples: n,
+        repeats: (budget / n).max(MIN_REPEATS),
+        seed,
+    };
+    let figures = side_by_side(contestants, Integrand::Scene(scene), &known, plan, stream);
+    let (mut rows, mut typed) = (Vec::new(), Vec::new());
+    for (kn, of_k) in known.iter().zip(&figures) {
+        for (si, (c, r)) in contestants.iter().zip(of_k).enumerate() {
+            let q = variance_by_quadrature(c.sampler, scene, kn.integral);
+            let row = row_of(kn, r, q.as_ref(), out, si);
+            let ev = EfficiencyEvidence::of_integral(
+                out.kinds[si],
+                out.scene_name,
+                out.map_sizes[si],
+                r,
             );
-            // MSE from R repeats has relative standard error about sqrt(2 / R) (normal
-            // estimates); the efficiency inherits it.
-            m.insert(
-                "efficiency_rel_se".into(),
-                json!((2.0 / repeats as f64).sqrt()),
-            );
-            if let Some(q) = variance_by_quadrature(c.sampler, scene, *integral) {
-                let per_sample = seconds / n as f64;
-                m.insert("rel_variance_quadrature".into(), json!(q.rel_variance));
-                m.insert(
-                    "efficiency_quadrature".into(),
-                    json!(1.0 / (q.variance_per_sample * per_sample)),
-                );
-                m.insert(
-                    "inverse_variance_per_sample_quadrature".into(),
-                    json!(1.0 / q.variance_per_sample),
-                );
-            }
+            typed.push((row.id.clone(), Figures::EnvmapEfficiency(ev)));
             rows.push(row);
         }
     }
-    (rows, curve(contestants, scene, scene_name, seed, stream))
+    let artifact = curve(contestants, scene, out.scene_name, seed, stream);
+    ((rows, typed), figures, artifact)
+}
+
+/// The row of contestant `si`'s figures `r` on `kn`, with `q` its variance by quadrature.
+fn row_of(
+    kn: &Known<'_>,
+    r: &ErrorVsTime,
+    q: Option<&crate::envmap::efficiency::QuadratureVariance>,
+    out: &Rows<'_>,
+    si: usize,
+) -> CheckResult {
+    let mut row = (out.new_row)(&format!("efficiency-{}", kn.label), si);
+    row.samples = r.samples * r.repeats;
+    row.seconds = r.total_seconds;
+    let m = &mut row.metrics;
+    m.insert("gate".into(), json!(false));
+    m.insert("scene".into(), json!(out.scene_name));
+    m.insert("integral".into(), json!(kn.label));
+    if let Integral::Irradiance { normal } = kn.integral {
+        m.insert("normal".into(), json!(normal));
+    }
+    let figures = [
+        ("exact", r.exact),
+        ("mean", r.mean),
+        ("bias", r.bias),
+        ("rmse", r.rmse),
+        ("rel_rmse", r.rel_rmse),
+        ("seconds", r.seconds),
+        ("efficiency", r.efficiency),
+        ("ns_per_sample", r.ns_per_sample),
+        ("inverse_variance_per_sample", r.inverse_variance_per_sample),
+        ("efficiency_rel_se", r.efficiency_rel_se()),
+    ];
+    for (key, x) in figures {
+        m.insert(key.into(), json!(x));
+    }
+    m.insert("samples_per_estimate".into(), json!(r.samples));
+    m.insert("repeats".into(), json!(r.repeats));
+    if let Some(q) = q {
+        let quadrature = [
+            ("rel_variance_quadrature", q.rel_variance),
+            ("efficiency_quadrature", r.efficiency_with(q)),
+            (
+                "inverse_variance_per_sample_quadrature",
+                1.0 / q.variance_per_sample,
+            ),
+        ];
+        for (key, x) in quadrature {
+            m.insert(key.into(), json!(x));
+        }
+    }
+    row
 }
 
 /// Relative RMSE of the total power against log10 of the seconds per estimate, one line per
@@ -219,36 +203,21 @@ fn curve(
     seed: u64,
     stream: u64,
 ) -> Option<Artifact> {
-    let exact = scene.integral(Integral::TotalPower)?;
-    let power = [("power", Integral::TotalPower, exact)];
-    let mut series: Vec<Series> = contestants
+    let curves = power_curves(
+        contestants,
+        scene,
+        &CURVE_SAMPLES,
+        (CURVE_REPEATS, seed),
+        stream ^ 0xc0,
+    )?;
+    let series: Vec<Series> = contestants
         .iter()
-        .map(|c| Series {
+        .zip(curves)
+        .map(|(c, points)| Series {
             label: c.short.into(),
-            points: Vec::new(),
+            points,
         })
         .collect();
-    for n in CURVE_SAMPLES {
-        let runs = interleaved(
-            contestants,
-            scene,
-            &power,
-            n,
-            CURVE_REPEATS,
-            seed,
-            stream ^ 0xc0,
-        );
-        for (si, est) in runs[0].iter().enumerate() {
-            let rf = est.len() as f64;
-            let mse = est.iter().map(|e| (e.0 - exact).powi(2)).sum::<f64>() / rf;
-            let seconds = median(est.iter().map(|e| e.1).collect());
-            if seconds > 0.0 && mse > 0.0 {
-                series[si]
-                    .points
-                    .push((seconds.log10(), mse.sqrt() / exact.abs()));
-            }
-        }
-    }
     Some(Artifact {
         name: "rmse-vs-time".into(),
         caption: format!(
@@ -270,62 +239,81 @@ fn curve(
 pub type Rebuild<'a> =
     dyn Fn(usize, &Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
 
+/// Contestant s's ns per sample at the scene's own sun position: the median over its
+/// integrals' figures (`figures[k][s]`) of the finite ones.
+pub fn median_ns_per_sample(figures: &[Vec<ErrorVsTime>], s: usize) -> f64 {
+    let mut v: Vec<f64> = figures
+        .iter()
+        .map(|of_k| of_k[s].ns_per_sample)
+        .filter(|x| x.is_finite())
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
 /// The `efficiency-sun-positions` rows (see the module doc), one per contestant with a
-/// table: `ns_per_sample[s]` is contestant s's measured ns per sample at the scene's own sun
-/// position.
+/// table, and their figures for C7: `ns_per_sample[s]` is contestant s's measured ns per
+/// sample at the scene's own sun position.
 pub fn sun_position_rows(
-    scene_name: &str,
     ns_per_sample: &[f64],
     rebuild: &Rebuild<'_>,
-    new_row: &dyn Fn(&str, usize) -> CheckResult,
-) -> Result<Vec<CheckResult>, HatboxError> {
+    out: &Rows<'_>,
+) -> Result<Measured, HatboxError> {
     let scenes = sun_positions(SUN_POSITIONS);
     let studied = [
-        ("power", Integral::TotalPower),
-        (
-            "irradiance+z",
-            Integral::Irradiance {
-                normal: [0.0, 0.0, 1.0],
-            },
-        ),
+        Integral::TotalPower,
+        Integral::Irradiance {
+            normal: [0.0, 0.0, 1.0],
+        },
     ];
-    let mut rows = Vec::new();
+    let (mut rows, mut typed) = (Vec::new(), Vec::new());
     for (si, &ns) in ns_per_sample.iter().enumerate() {
-        let t0 = Instant::now();
-        let mut log_inv_var = Vec::new();
-        let mut rel_var = Vec::new();
-        for scene in &scenes {
-            let Some(s) = rebuild(si, scene)? else { break };
-            for (_, integral) in studied {
-                if let Some(q) = variance_by_quadrature(s.as_ref(), scene, integral) {
-                    log_inv_var.push(-q.variance_per_sample.ln());
-                    rel_var.push(q.rel_variance);
-                }
-            }
-        }
-        if log_inv_var.is_empty() {
+        let rebuild_one = |scene: &Scene| rebuild(si, scene);
+        let Some(study) = sun_position_study(&scenes, &studied, ns, &rebuild_one)? else {
             continue;
-        }
-        let gm_inv_var = (log_inv_var.iter().sum::<f64>() / log_inv_var.len() as f64).exp();
-        let mut row = new_row("efficiency-sun-positions", si);
-        row.seconds = t0.elapsed().as_secs_f64();
-        row.samples = 0;
-        let m = &mut row.metrics;
-        m.insert("gate".into(), json!(false));
-        m.insert("scene".into(), json!(scene_name));
-        m.insert("integral".into(), json!("sun-positions"));
-        m.insert(
-            "study".into(),
-            json!(format!(
-                "{SUN_POSITIONS} sun positions (elevations 5-85 degrees, golden-angle azimuths) x power and irradiance at +z; variance by quadrature"
-            )),
+        };
+        let row = study_row(&study, out, si);
+        let ev = EfficiencyEvidence::of_sun_positions(
+            out.kinds[si],
+            out.scene_name,
+            out.map_sizes[si],
+            &study,
         );
-        m.insert("rel_variance_quadrature_each".into(), json!(rel_var));
-        m.insert("inverse_variance_per_sample".into(), json!(gm_inv_var));
-        m.insert("ns_per_sample".into(), json!(ns));
-        m.insert("efficiency".into(), json!(gm_inv_var / (ns * 1e-9)));
-        m.insert("positions".into(), json!(SUN_POSITIONS));
+        typed.push((row.id.clone(), Figures::EnvmapEfficiency(ev)));
         rows.push(row);
     }
-    Ok(rows)
+    Ok((rows, typed))
+}
+
+fn study_row(study: &SunPositionStudy, out: &Rows<'_>, si: usize) -> CheckResult {
+    let mut row = (out.new_row)("efficiency-sun-positions", si);
+    row.seconds = study.seconds;
+    row.samples = 0;
+    let m = &mut row.metrics;
+    m.insert("gate".into(), json!(false));
+    m.insert("scene".into(), json!(out.scene_name));
+    m.insert("integral".into(), json!("sun-positions"));
+    m.insert(
+        "study".into(),
+        json!(format!(
+            "{SUN_POSITIONS} sun positions (elevations 5-85 degrees, golden-angle azimuths) x power and irradiance at +z; variance by quadrature"
+        )),
+    );
+    m.insert(
+        "rel_variance_quadrature_each".into(),
+        json!(study.rel_variance_each),
+    );
+    let figures = [
+        (
+            "inverse_variance_per_sample",
+            study.inverse_variance_per_sample,
+        ),
+        ("ns_per_sample", study.ns_per_sample),
+        ("efficiency", study.efficiency),
+    ];
+    for (key, x) in figures {
+        m.insert(key.into(), json!(x));
+    }
+    m.insert("positions".into(), json!(study.positions));
+    row
 }
