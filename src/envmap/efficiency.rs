@@ -363,6 +363,9 @@ pub struct SunPositionStudy {
     pub seconds: f64,
 }
 
+/// Builds the sampler of a scene: `None` for a sampler without a table.
+pub type Rebuild<'a> = dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
+
 /// [`variance_by_quadrature`] of the sampler `rebuild` makes for each of `scenes` (`None`:
 /// a sampler without a table, and the study stops there), on each of `integrals`; the
 /// efficiency at `ns_per_sample`. `None` when no pair had a variance.
@@ -370,7 +373,7 @@ pub fn sun_position_study(
     scenes: &[Scene],
     integrals: &[Integral],
     ns_per_sample: f64,
-    rebuild: &dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError>,
+    rebuild: &Rebuild<'_>,
 ) -> Result<Option<SunPositionStudy>, HatboxError> {
     let t0 = Instant::now();
     let mut log_inv_var = Vec::new();

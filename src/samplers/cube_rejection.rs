@@ -16,15 +16,21 @@
 //! (spacing 2^-23 in f32) resolves the direction of a point only to about `2^-23 / r`
 //! radians; the cut keeps that below 2^-13 rad, costs probability `2^-30`, and keeps the
 //! accepted region (a shell) rotation invariant, so the direction stays exactly uniform.
+//!
+//! The trial and its acceptance are this file's; the rejection loop, the counting of trials
+//! and the `Sampler` around them are the shape every rejection sampler shares
+//! ([`super::rejection_blocks::RejectionMethod`]).
 
-use super::dispatch::{dispatched, int53_to_f64};
-use super::rejection_blocks::{fill_in_blocks, Block};
-use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
+use super::dispatch::{dispatched_fills, uniform53};
+use super::rejection_blocks::{
+    fill_in_blocks, rejection_sampler, uniform_sphere_info, until_kept, words_u64, Block,
+    RejectionMethod,
+};
+use super::{SamplerInfo, SamplerParams};
 use crate::error::HatboxError;
 use crate::geometry::{scale, Vec3};
-use crate::real::{Precision, Real};
+use crate::real::Real;
 use crate::rng::{f32_from_bits, uniform_f32, uniform_f64, uniform_pair_f32, HatRng};
-use crate::targets::Target;
 use rand::RngCore;
 use std::f64::consts::PI;
 
@@ -76,55 +82,23 @@ pub(crate) fn cube_point<F: Real>(u: [F; 3]) -> Option<Vec3<F>> {
     Some(scale(p, F::one() / r2.sqrt()))
 }
 
-/// The rejection loop in f64: a sample and the trials it took.
-#[inline(always)]
-fn rejection_loop_f64(rng: &mut HatRng) -> (Vec3<f64>, u32) {
-    let mut trials = 0u32;
-    loop {
-        trials = trials.saturating_add(1);
-        let u = [uniform_f64(rng), uniform_f64(rng), uniform_f64(rng)];
-        if let Some(w) = cube_trial(u) {
-            return (w, trials);
-        }
-    }
-}
-
-/// The rejection loop in f32: u0 and u1 from one output's halves, u2 from the next output's
-/// high half.
-#[inline(always)]
-fn rejection_loop_f32(rng: &mut HatRng) -> (Vec3<f32>, u32) {
-    let mut trials = 0u32;
-    loop {
-        trials = trials.saturating_add(1);
-        let (a, b) = uniform_pair_f32(rng);
-        if let Some(w) = cube_trial([a, b, uniform_f32(rng)]) {
-            return (w, trials);
-        }
-    }
-}
-
-/// The next `BLOCK_F64` f64 trials: the words as [`rejection_loop_f64`] draws them, then the
-/// uniforms `(w >> 11) 2^-53` (converted exactly without the packed 64-bit conversion when
-/// `NATIVE` is false) and the trial, branch-free.
+/// The next `BLOCK_F64` f64 trials: the words as [`CubeRejection::trial_f64`] draws them,
+/// then the uniforms `(w >> 11) 2^-53` (converted exactly without the packed 64-bit
+/// conversion when `NATIVE` is false) and the trial, branch-free.
 // Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn trials_f64<const NATIVE: bool>(rng: &mut HatRng, b: &mut Block<f64, BLOCK_F64>) {
-    const TWO_M53: f64 = 1.0 / (1u64 << 53) as f64;
-    let mut w = [[0u64; BLOCK_F64]; 3];
+    let w = words_u64::<3, BLOCK_F64>(rng);
     for k in 0..BLOCK_F64 {
-        for wc in w.iter_mut() {
-            wc[k] = rng.next_u64();
-        }
-    }
-    for k in 0..BLOCK_F64 {
-        let u = [0, 1, 2].map(|c| int53_to_f64::<NATIVE>(w[c][k] >> 11) * TWO_M53);
-        let (p, keep) = cube_trial_parts(u);
-        (b.x[k], b.y[k], b.z[k], b.keep[k]) = (p[0], p[1], p[2], keep);
+        b.set_parts(
+            k,
+            cube_trial_parts([0, 1, 2].map(|c| uniform53::<NATIVE>(w[c][k]))),
+        );
     }
 }
 
-/// The next `BLOCK_F32` f32 trials, as [`rejection_loop_f32`] draws them.
+/// The next `BLOCK_F32` f32 trials, as [`CubeRejection::trial_f32`] draws them.
 // Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
@@ -136,100 +110,70 @@ fn trials_f32(rng: &mut HatRng, b: &mut Block<f32, BLOCK_F32>) {
         w[2][k] = rng.next_u32();
     }
     for k in 0..BLOCK_F32 {
-        let (p, keep) = cube_trial_parts([0, 1, 2].map(|c| f32_from_bits(w[c][k])));
-        (b.x[k], b.y[k], b.z[k], b.keep[k]) = (p[0], p[1], p[2], keep);
+        b.set_parts(
+            k,
+            cube_trial_parts([0, 1, 2].map(|c| f32_from_bits(w[c][k]))),
+        );
     }
 }
 
 #[inline(always)]
 fn fill_f64_body<const NATIVE: bool>(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| rejection_loop_f64(r).0)
+    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| {
+        until_kept(r, CubeRejection::trial_f64).0
+    })
 }
 
 #[inline(always)]
 fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-    fill_in_blocks(rng, out, trials_f32, |r| rejection_loop_f32(r).0)
+    fill_in_blocks(rng, out, trials_f32, |r| {
+        until_kept(r, CubeRejection::trial_f32).0
+    })
 }
 
-dispatched!(
-    fill_f64_dispatched,
-    Vec3<f64>,
-    fill_f64_body::<true>,
-    fill_f64_body::<false>,
-    fill_f64_body::<false>
-);
-dispatched!(
-    fill_f32_dispatched,
-    Vec3<f32>,
-    fill_f32_body,
-    fill_f32_body,
-    fill_f32_body
-);
+dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl CubeRejection {
     /// The exact probability that one trial is accepted: the ball's share of the cube, (4/3 pi) / 8.
     pub const ACCEPTANCE: f64 = PI / 6.0;
 
     pub fn new(params: &SamplerParams) -> Result<CubeRejection, HatboxError> {
-        axis::no_params("cube-rejection", params)?;
         // 3 uniforms a trial, trials geometric with success pi/6 (the near-origin cut changes
         // that by a factor 1 - 2^-30, below any figure reported).
         Ok(CubeRejection {
-            info: SamplerInfo {
-                name: "cube-rejection".into(),
-                claims: Target::UniformSphere,
-                true_density: None,
-                defect: None,
-                uniforms: Uniforms::Expected(18.0 / PI),
-                map: None,
-            },
+            info: uniform_sphere_info("cube-rejection", params, 18.0 / PI)?,
         })
-    }
-
-    /// A sample and the number of trials it took (>= 1).
-    pub fn sample_f64_counting(&self, rng: &mut HatRng) -> (Vec3<f64>, u32) {
-        rejection_loop_f64(rng)
-    }
-
-    /// The f32 twin of [`CubeRejection::sample_f64_counting`].
-    pub fn sample_f32_counting(&self, rng: &mut HatRng) -> (Vec3<f32>, u32) {
-        rejection_loop_f32(rng)
     }
 }
 
-impl Sampler for CubeRejection {
+rejection_sampler!(CubeRejection);
+
+impl RejectionMethod for CubeRejection {
+    const UNIFORMS_PER_TRIAL: usize = 3;
+    const FILL_F64: fn(&mut HatRng, &mut [Vec3<f64>]) = fill_f64_dispatched;
+    const FILL_F32: fn(&mut HatRng, &mut [Vec3<f32>]) = fill_f32_dispatched;
     fn info(&self) -> &SamplerInfo {
         &self.info
     }
-    fn sample_trials(&self, precision: Precision, rng: &mut HatRng) -> Option<u32> {
-        Some(match precision {
-            Precision::F64 => self.sample_f64_counting(rng).1,
-            Precision::F32 => self.sample_f32_counting(rng).1,
-        })
+    /// Three uniforms `uniform_f64` in order.
+    #[inline(always)]
+    fn trial_f64(rng: &mut HatRng) -> Option<Vec3<f64>> {
+        cube_trial([uniform_f64(rng), uniform_f64(rng), uniform_f64(rng)])
     }
-    fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
-        self.sample_f64_counting(rng).0
+    /// u0 and u1 from one output's halves, u2 from the next output's high half.
+    #[inline(always)]
+    fn trial_f32(rng: &mut HatRng) -> Option<Vec3<f32>> {
+        let (a, b) = uniform_pair_f32(rng);
+        cube_trial([a, b, uniform_f32(rng)])
     }
-    fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
-        self.sample_f32_counting(rng).0
-    }
-    fn fill_f64(&self, rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-        fill_f64_dispatched(rng, out)
-    }
-    fn fill_f32(&self, rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-        fill_f32_dispatched(rng, out)
-    }
-    fn pdf(&self, _omega: Vec3<f64>) -> Option<f64> {
-        Some(0.25 / PI)
-    }
-    fn warp_arity(&self) -> usize {
-        3
-    }
-    fn warp_f64(&self, u: &[f64]) -> Option<Vec3<f64>> {
+    fn warp_f64(u: &[f64]) -> Option<Vec3<f64>> {
         cube_trial(<[f64; 3]>::try_from(u).ok()?)
     }
-    fn warp_f32(&self, u: &[f32]) -> Option<Vec3<f32>> {
+    fn warp_f32(u: &[f32]) -> Option<Vec3<f32>> {
         cube_trial(<[f32; 3]>::try_from(u).ok()?)
+    }
+    fn pdf(_omega: Vec3<f64>) -> Option<f64> {
+        Some(0.25 / PI)
     }
 }
 

@@ -4,6 +4,19 @@
 //! compiles it three times (AVX-512, AVX2, baseline) behind one function; the results are
 //! bit-identical across the three (tested in each sampler), so a machine's vector features
 //! change its speed, never its output.
+//!
+//! How the dispatch works. The crate is built for the baseline x86-64 (SSE2), so an ordinary
+//! function may use no wider instructions. `dispatched!` wraps the body, marked
+//! `#[inline(always)]`, in `unsafe fn`s carrying `#[target_feature(enable = "avx2")]` (or the
+//! AVX-512 set): the body is inlined into each and LLVM vectorizes that copy for those
+//! features. At each call `is_x86_feature_detected!` asks whether the running CPU has them
+//! (CPUID once, then a cached atomic load, a few ns against a batch of thousands of
+//! samples), and the widest variant it has runs; calling a `target_feature` function is
+//! `unsafe` exactly because it must not run on a CPU without its features, which that check
+//! rules out. Elsewhere than x86-64 only the baseline is compiled. The variants cannot
+//! differ in their results: Rust never contracts `a * b + c` into a fused multiply-add by
+//! itself, the bodies use no estimates (`rsqrt`, `rcp`) and the same operations in the same
+//! order in every lane, and the one conversion a width changes ([`int53_to_f64`]) is exact.
 
 /// `n as f64` for `n < 2^53`, exact either way. `NATIVE = false` avoids the integer-to-float
 /// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on: `n` is
@@ -21,6 +34,14 @@ pub(crate) fn int53_to_f64<const NATIVE: bool>(n: u64) -> f64 {
         let lo = f64::from_bits(0x4330_0000_0000_0000 | (n & 0xffff_ffff)) - TWO_52;
         hi + lo
     }
+}
+
+/// The uniform `(w >> 11) 2^-53` of a word, as `rng::uniform_f64` makes it, by
+/// [`int53_to_f64`].
+#[inline(always)]
+pub(crate) fn uniform53<const NATIVE: bool>(w: u64) -> f64 {
+    const TWO_M53: f64 = 1.0 / (1u64 << 53) as f64;
+    int53_to_f64::<NATIVE>(w >> 11) * TWO_M53
 }
 
 /// `$name(rng, out)`: the batch body compiled for AVX-512 (packed 64-bit integer conversion,
@@ -69,3 +90,27 @@ macro_rules! dispatched {
 }
 
 pub(crate) use dispatched;
+
+/// A batch sampler's two dispatched fills, `fill_f64_dispatched` and `fill_f32_dispatched`,
+/// from its f64 body (generic over `NATIVE`: the packed 64-bit conversion in the AVX-512
+/// variant only, [`int53_to_f64`]) and its f32 body.
+macro_rules! dispatched_fills {
+    ($f64_body:ident, $f32_body:ident) => {
+        $crate::samplers::dispatch::dispatched!(
+            fill_f64_dispatched,
+            Vec3<f64>,
+            $f64_body::<true>,
+            $f64_body::<false>,
+            $f64_body::<false>
+        );
+        $crate::samplers::dispatch::dispatched!(
+            fill_f32_dispatched,
+            Vec3<f32>,
+            $f32_body,
+            $f32_body,
+            $f32_body
+        );
+    };
+}
+
+pub(crate) use dispatched_fills;

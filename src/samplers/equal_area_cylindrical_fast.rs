@@ -19,11 +19,11 @@
 //! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
 //! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
 //! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 and the
-//! baseline and chosen at run time (`is_x86_feature_detected!`); without FMA contraction
-//! (Rust never contracts `a * b + c`) every variant computes the same IEEE operations with
-//! the same roundings, so the results do not depend on the CPU.
+//! baseline and chosen at run time ([`super::dispatch`]); without FMA contraction (Rust
+//! never contracts `a * b + c`) every variant computes the same IEEE operations with the
+//! same roundings, so the results do not depend on the CPU.
 
-use super::dispatch::{dispatched, int53_to_f64};
+use super::dispatch::{dispatched_fills, int53_to_f64};
 use crate::fastmath::{sincos_quarter_turns_f32, sincos_quarter_turns_f64};
 use crate::geometry::Vec3;
 use crate::rng::HatRng;
@@ -153,20 +153,7 @@ fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
     }
 }
 
-dispatched!(
-    fill_f64_dispatched,
-    Vec3<f64>,
-    fill_f64_body::<true>,
-    fill_f64_body::<false>,
-    fill_f64_body::<false>
-);
-dispatched!(
-    fill_f32_dispatched,
-    Vec3<f32>,
-    fill_f32_body,
-    fill_f32_body,
-    fill_f32_body
-);
+dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl Sampler for EqualAreaCylindricalFast {
     fn info(&self) -> &SamplerInfo {

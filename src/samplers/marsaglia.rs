@@ -10,15 +10,21 @@
 //! The batch forms (`fill_f64`, `fill_f32`) run the same trials a block at a time without
 //! branches ([`super::rejection_blocks`]), dispatched to AVX-512, AVX2 or the baseline at run
 //! time like the fast equal-area sampler's; they equal repeated single samples bit for bit.
+//!
+//! The trial and its acceptance are this file's; the rejection loop, the counting of trials
+//! and the `Sampler` around them are the shape every rejection sampler shares
+//! ([`super::rejection_blocks::RejectionMethod`]).
 
-use super::dispatch::{dispatched, int53_to_f64};
-use super::rejection_blocks::{fill_in_blocks, Block};
-use super::{axis, Sampler, SamplerInfo, SamplerParams, Uniforms};
+use super::dispatch::{dispatched_fills, uniform53};
+use super::rejection_blocks::{
+    fill_in_blocks, rejection_sampler, uniform_sphere_info, until_kept, words_u64, Block,
+    RejectionMethod,
+};
+use super::{SamplerInfo, SamplerParams};
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
-use crate::real::{Precision, Real};
+use crate::real::Real;
 use crate::rng::{f32_from_bits, uniform_f64, uniform_pair_f32, HatRng};
-use crate::targets::Target;
 use rand::RngCore;
 use std::f64::consts::PI;
 
@@ -59,46 +65,15 @@ fn marsaglia_trial_parts<F: Real>(u0: F, u1: F) -> (Vec3<F>, bool) {
     ([x1 * f, x2 * f, F::one() - two * s], s < F::one())
 }
 
-/// The rejection loop in f64: a sample and the trials it took.
-#[inline(always)]
-fn rejection_loop_f64(rng: &mut HatRng) -> (Vec3<f64>, u32) {
-    let mut trials = 0u32;
-    loop {
-        trials = trials.saturating_add(1);
-        let u0 = uniform_f64(rng);
-        if let Some(w) = marsaglia_trial(u0, uniform_f64(rng)) {
-            return (w, trials);
-        }
-    }
-}
-
-/// The rejection loop in f32: both uniforms from one output (high half, low half).
-#[inline(always)]
-fn rejection_loop_f32(rng: &mut HatRng) -> (Vec3<f32>, u32) {
-    let mut trials = 0u32;
-    loop {
-        trials = trials.saturating_add(1);
-        let (u0, u1) = uniform_pair_f32(rng);
-        if let Some(w) = marsaglia_trial(u0, u1) {
-            return (w, trials);
-        }
-    }
-}
-
-/// The next `BLOCK_F64` f64 trials, from the words [`rejection_loop_f64`] draws.
+/// The next `BLOCK_F64` f64 trials, from the words [`Marsaglia::trial_f64`] draws.
 // Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn trials_f64<const NATIVE: bool>(rng: &mut HatRng, b: &mut Block<f64, BLOCK_F64>) {
-    const TWO_M53: f64 = 1.0 / (1u64 << 53) as f64;
-    let mut w = [[0u64; BLOCK_F64]; 2];
+    let w = words_u64::<2, BLOCK_F64>(rng);
     for k in 0..BLOCK_F64 {
-        (w[0][k], w[1][k]) = (rng.next_u64(), rng.next_u64());
-    }
-    for k in 0..BLOCK_F64 {
-        let [u0, u1] = [0, 1].map(|c| int53_to_f64::<NATIVE>(w[c][k] >> 11) * TWO_M53);
-        let (p, keep) = marsaglia_trial_parts(u0, u1);
-        (b.x[k], b.y[k], b.z[k], b.keep[k]) = (p[0], p[1], p[2], keep);
+        let [u0, u1] = [0, 1].map(|c| uniform53::<NATIVE>(w[c][k]));
+        b.set_parts(k, marsaglia_trial_parts(u0, u1));
     }
 }
 
@@ -113,104 +88,73 @@ fn trials_f32(rng: &mut HatRng, b: &mut Block<f32, BLOCK_F32>) {
         (w[0][k], w[1][k]) = ((x >> 32) as u32, x as u32);
     }
     for k in 0..BLOCK_F32 {
-        let (p, keep) = marsaglia_trial_parts(f32_from_bits(w[0][k]), f32_from_bits(w[1][k]));
-        (b.x[k], b.y[k], b.z[k], b.keep[k]) = (p[0], p[1], p[2], keep);
+        let (u0, u1) = (f32_from_bits(w[0][k]), f32_from_bits(w[1][k]));
+        b.set_parts(k, marsaglia_trial_parts(u0, u1));
     }
 }
 
 #[inline(always)]
 fn fill_f64_body<const NATIVE: bool>(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| rejection_loop_f64(r).0)
+    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| {
+        until_kept(r, Marsaglia::trial_f64).0
+    })
 }
 
 #[inline(always)]
 fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-    fill_in_blocks(rng, out, trials_f32, |r| rejection_loop_f32(r).0)
+    fill_in_blocks(rng, out, trials_f32, |r| {
+        until_kept(r, Marsaglia::trial_f32).0
+    })
 }
 
-dispatched!(
-    fill_f64_dispatched,
-    Vec3<f64>,
-    fill_f64_body::<true>,
-    fill_f64_body::<false>,
-    fill_f64_body::<false>
-);
-dispatched!(
-    fill_f32_dispatched,
-    Vec3<f32>,
-    fill_f32_body,
-    fill_f32_body,
-    fill_f32_body
-);
+dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl Marsaglia {
     /// The exact probability that one trial is accepted: the disk's share of the square, pi / 4.
     pub const ACCEPTANCE: f64 = std::f64::consts::FRAC_PI_4;
 
     pub fn new(params: &SamplerParams) -> Result<Marsaglia, HatboxError> {
-        axis::no_params("marsaglia", params)?;
         Ok(Marsaglia {
-            info: SamplerInfo {
-                name: "marsaglia".into(),
-                claims: Target::UniformSphere,
-                true_density: None,
-                defect: None,
-                uniforms: Uniforms::Expected(8.0 / PI),
-                map: None,
-            },
+            info: uniform_sphere_info("marsaglia", params, 8.0 / PI)?,
         })
-    }
-
-    /// A sample and the number of trials it took (>= 1).
-    pub fn sample_f64_counting(&self, rng: &mut HatRng) -> (Vec3<f64>, u32) {
-        rejection_loop_f64(rng)
-    }
-
-    /// The f32 twin of [`Marsaglia::sample_f64_counting`]: both uniforms from one output.
-    pub fn sample_f32_counting(&self, rng: &mut HatRng) -> (Vec3<f32>, u32) {
-        rejection_loop_f32(rng)
     }
 }
 
-impl Sampler for Marsaglia {
+rejection_sampler!(Marsaglia);
+
+impl RejectionMethod for Marsaglia {
+    const UNIFORMS_PER_TRIAL: usize = 2;
+    const FILL_F64: fn(&mut HatRng, &mut [Vec3<f64>]) = fill_f64_dispatched;
+    const FILL_F32: fn(&mut HatRng, &mut [Vec3<f32>]) = fill_f32_dispatched;
     fn info(&self) -> &SamplerInfo {
         &self.info
     }
-    fn sample_trials(&self, precision: Precision, rng: &mut HatRng) -> Option<u32> {
-        Some(match precision {
-            Precision::F64 => self.sample_f64_counting(rng).1,
-            Precision::F32 => self.sample_f32_counting(rng).1,
-        })
+    /// Two uniforms `uniform_f64` in order.
+    #[inline(always)]
+    fn trial_f64(rng: &mut HatRng) -> Option<Vec3<f64>> {
+        let u0 = uniform_f64(rng);
+        marsaglia_trial(u0, uniform_f64(rng))
     }
-    fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
-        self.sample_f64_counting(rng).0
+    /// Both uniforms from one output (high half, low half).
+    #[inline(always)]
+    fn trial_f32(rng: &mut HatRng) -> Option<Vec3<f32>> {
+        let (u0, u1) = uniform_pair_f32(rng);
+        marsaglia_trial(u0, u1)
     }
-    fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
-        self.sample_f32_counting(rng).0
+    fn warp_f64(u: &[f64]) -> Option<Vec3<f64>> {
+        match *u {
+            [a, b] => marsaglia_trial(a, b),
+            _ => None,
+        }
     }
-    fn fill_f64(&self, rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-        fill_f64_dispatched(rng, out)
+    fn warp_f32(u: &[f32]) -> Option<Vec3<f32>> {
+        match *u {
+            [a, b] => marsaglia_trial(a, b),
+            _ => None,
+        }
     }
-    fn fill_f32(&self, rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-        fill_f32_dispatched(rng, out)
-    }
-    fn pdf(&self, _omega: Vec3<f64>) -> Option<f64> {
+    fn pdf(_omega: Vec3<f64>) -> Option<f64> {
         Some(0.25 / PI)
-    }
-    fn warp_arity(&self) -> usize {
-        2
-    }
-    fn warp_f64(&self, u: &[f64]) -> Option<Vec3<f64>> {
-        match *u {
-            [a, b] => marsaglia_trial(a, b),
-            _ => None,
-        }
-    }
-    fn warp_f32(&self, u: &[f32]) -> Option<Vec3<f32>> {
-        match *u {
-            [a, b] => marsaglia_trial(a, b),
-            _ => None,
-        }
     }
 }
 
