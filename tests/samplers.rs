@@ -31,6 +31,7 @@ fn valid_value(p: Param) -> f64 {
         Param::G => 0.5,
         Param::Alpha => 0.5,
         Param::Exponent => 2.0,
+        Param::ThetaI => 0.5,
     }
 }
 
@@ -116,7 +117,13 @@ fn catalog_is_complete_and_ordered() {
                 .to_string();
             assert!(err.contains(needed.name()), "{}: {err}", e.name);
         }
-        for other in Param::ALL.into_iter().filter(|&o| Some(o) != e.takes()) {
+        for needed in e.needs_all() {
+            let mut partial = p;
+            partial.set(needed, None);
+            let err = (e.build)(&partial).err().unwrap().to_string();
+            assert!(err.contains(needed.name()), "{}: {err}", e.name);
+        }
+        for other in Param::ALL.into_iter().filter(|&o| !e.takes_param(o)) {
             let err = (e.build)(&p.with(other, valid_value(other)))
                 .err()
                 .unwrap_or_else(|| panic!("{} took {}", e.name, other.name()))
@@ -386,6 +393,15 @@ fn every_pdf_integrates_to_one() {
                     cases.push((e.name.to_string(), params(Some(t), axis)));
                 }
             }
+        } else if e.takes_param(Param::ThetaI) {
+            // GGX visible normals (no axis): their pdf is the target's, or for the mutant the
+            // ggx lobe's, at a few incidences.
+            for (alpha, theta_i) in [(0.3, 0.0), (0.3, 1.2), (0.05, 0.7), (1.0, 1.5)] {
+                let p = SamplerParams::default()
+                    .with(Param::Alpha, alpha)
+                    .with(Param::ThetaI, theta_i);
+                cases.push((e.name.to_string(), p));
+            }
         } else if let Some((param, value)) = e.listing_value() {
             // A lobe sampler: its listing lobe about z and a tilted axis, and for g the
             // backward lobe too.
@@ -413,7 +429,49 @@ fn every_pdf_integrates_to_one() {
         let t = p.theta_max.unwrap_or(PI);
         let full = [0.0, PI];
         let turn = [0.0, TAU];
-        let total = if let Some(lobe) = s.info().claims.lobe() {
+        let total = if let Some(theta_i) = p.theta_i {
+            // The kink of the visible normals, wi . h = 0, runs from theta = pi/2 - theta_i to
+            // the horizon at the azimuths cos phi = -cot theta_i cot theta: integrate over phi
+            // split there, and over theta split at the kink's start and on a geometric grid
+            // toward the pole (where the narrow lobes put their mass).
+            let alpha = p.alpha.unwrap();
+            let mut th = vec![0.0, FRAC_PI_2, FRAC_PI_2 - theta_i];
+            for k in -8..=0 {
+                th.push(alpha * 10f64.powf(k as f64 / 2.0));
+            }
+            th.retain(|&t| (0.0..=FRAC_PI_2).contains(&t));
+            th.sort_by(f64::total_cmp);
+            th.dedup();
+            let f = hatbox::geometry::frame_from_axis(Z_AXIS);
+            let mut total = 0.0;
+            for tw in th.windows(2) {
+                total += tanh_sinh(tw[0], tw[1], &mut |theta| {
+                    let (st, ct) = theta.sin_cos();
+                    let x = if theta_i > 0.0 && st > 0.0 {
+                        -ct / (theta_i.tan() * st)
+                    } else {
+                        2.0
+                    };
+                    let mut phis = vec![0.0, TAU];
+                    if x.abs() < 1.0 {
+                        phis.extend([x.acos(), TAU - x.acos()]);
+                        phis.sort_by(f64::total_cmp);
+                    }
+                    phis.windows(2)
+                        .map(|pw| {
+                            tanh_sinh(pw[0], pw[1], &mut |phi| {
+                                let w = hatbox::geometry::from_frame(
+                                    &f,
+                                    [st * phi.cos(), st * phi.sin(), ct],
+                                );
+                                s.pdf(w).unwrap() * st
+                            })
+                        })
+                        .sum::<f64>()
+                });
+            }
+            total
+        } else if let Some(lobe) = s.info().claims.lobe() {
             // Breaks at the claimed lobe's quantiles and on a geometric grid of angles from
             // both poles, so that the narrow (and, for a mutant, other) lobe is resolved.
             let mut th = vec![0.0, FRAC_PI_2, PI];

@@ -98,6 +98,9 @@ struct SamplerRow {
     theta_max: Option<f64>,
     /// The scalar parameter it takes (`theta_max`, `kappa`, `g`, `alpha`, `exponent`), if any.
     param: Option<ParamRow>,
+    /// A second scalar parameter it takes beside `param` (`theta_i` of the GGX visible
+    /// normals), if any.
+    second_param: Option<ParamRow>,
     /// What it claims to sample, as `hatbox check --expect` spells it.
     target: Option<String>,
     /// The density it really has, where that differs from `target`.
@@ -147,6 +150,14 @@ fn listing() -> Listing {
                     required: p.needs,
                     value: p.default,
                     range: p.param.range(),
+                }),
+                second_param: e.param.and_then(|p| {
+                    p.second.map(|(q, value)| ParamRow {
+                        name: q.name(),
+                        required: p.needs,
+                        value,
+                        range: q.range(),
+                    })
                 }),
                 target: None,
                 true_density: None,

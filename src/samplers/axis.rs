@@ -68,21 +68,35 @@ pub(crate) fn only_param(
     params: &SamplerParams,
     takes: Option<Param>,
 ) -> Result<(), HatboxError> {
-    match params.given().find(|&(p, _)| Some(p) != takes) {
+    only_params(name, params, takes.as_slice())
+}
+
+/// [`only_param`] for a sampler that takes several parameters (`takes`).
+pub(crate) fn only_params(
+    name: &str,
+    params: &SamplerParams,
+    takes: &[Param],
+) -> Result<(), HatboxError> {
+    match params.given().find(|(p, _)| !takes.contains(p)) {
         None => Ok(()),
         Some((p, v)) => Err(HatboxError::Invalid(match takes {
-            None => format!("sampler '{name}' takes no {} (got {v:e})", p.name()),
-            Some(t) => format!(
+            [] => format!("sampler '{name}' takes no {} (got {v:e})", p.name()),
+            [t] => format!(
                 "sampler '{name}' takes no {} (got {v:e}); its parameter is {}",
                 p.name(),
                 t.name()
+            ),
+            ts => format!(
+                "sampler '{name}' takes no {} (got {v:e}); its parameters are {}",
+                p.name(),
+                ts.iter().map(|t| t.name()).collect::<Vec<_>>().join(" and ")
             ),
         })),
     }
 }
 
 /// An error when a sampler that takes no scalar parameter (`theta_max`, `kappa`, `g`,
-/// `alpha`, `exponent`) is given one.
+/// `alpha`, `exponent`, `theta_i`) is given one.
 pub(crate) fn no_scalar_params(name: &str, params: &SamplerParams) -> Result<(), HatboxError> {
     only_param(name, params, None)
 }

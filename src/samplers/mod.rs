@@ -33,7 +33,7 @@ pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
 pub use lobes::{
-    GgxNaive, GgxStable, HgNaive, HgStable, PhongNaive, PhongStable, VmfNaive, VmfStable,
+    GgxNaive, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive, PhongStable, VmfNaive, VmfStable,
     NAIVE_F32_COLLAPSE_BELOW,
 };
 pub use marsaglia::Marsaglia;
@@ -118,7 +118,8 @@ pub trait Sampler: Send + Sync {
 }
 
 /// Parameters a sampler may take: the cone samplers need `theta_max` (radians), the lobe
-/// samplers their lobe's parameter (`kappa`, `g`, `alpha` or `exponent`), and every
+/// samplers their lobe's parameter (`kappa`, `g`, `alpha` or `exponent`), the samplers of
+/// GGX visible normals `alpha` and the incident angle `theta_i`, and every
 /// axis-symmetric sampler an `axis` (unit, default z). A sampler refuses a parameter it does
 /// not take.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,6 +133,8 @@ pub struct SamplerParams {
     pub alpha: Option<f64>,
     /// Phong exponent, in [0, 1e8].
     pub exponent: Option<f64>,
+    /// Polar angle of the incident direction of GGX visible normals, radians, in [0, pi/2).
+    pub theta_i: Option<f64>,
     pub axis: Vec3<f64>,
 }
 
@@ -143,6 +146,7 @@ impl Default for SamplerParams {
             g: None,
             alpha: None,
             exponent: None,
+            theta_i: None,
             axis: crate::targets::Z_AXIS,
         }
     }
@@ -157,6 +161,7 @@ impl SamplerParams {
             Param::G => self.g,
             Param::Alpha => self.alpha,
             Param::Exponent => self.exponent,
+            Param::ThetaI => self.theta_i,
         }
     }
 
@@ -168,6 +173,7 @@ impl SamplerParams {
             Param::G => &mut self.g,
             Param::Alpha => &mut self.alpha,
             Param::Exponent => &mut self.exponent,
+            Param::ThetaI => &mut self.theta_i,
         };
         *slot = value;
     }
@@ -187,7 +193,8 @@ impl SamplerParams {
 }
 
 /// The scalar parameters a sampler may take (besides its axis); each sampler takes at most
-/// one.
+/// one, except the samplers of GGX visible normals, which take `alpha` and `theta_i`
+/// ([`EntryParam::second`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Param {
@@ -201,15 +208,18 @@ pub enum Param {
     Alpha,
     /// Phong exponent.
     Exponent,
+    /// Incident polar angle of GGX visible normals, radians, in [0, pi/2).
+    ThetaI,
 }
 
 impl Param {
-    pub const ALL: [Param; 5] = [
+    pub const ALL: [Param; 6] = [
         Param::ThetaMax,
         Param::Kappa,
         Param::G,
         Param::Alpha,
         Param::Exponent,
+        Param::ThetaI,
     ];
 
     /// The key, as `SamplerParams` and a suite's `params` table spell it.
@@ -220,6 +230,7 @@ impl Param {
             Param::G => "g",
             Param::Alpha => "alpha",
             Param::Exponent => "exponent",
+            Param::ThetaI => "theta_i",
         }
     }
 
@@ -231,13 +242,14 @@ impl Param {
             Param::G => "the HG mean cosine, in (-1, 1)",
             Param::Alpha => "the GGX roughness, in [1e-6, 100]",
             Param::Exponent => "the Phong exponent, in [0, 1e8]",
+            Param::ThetaI => "the incident polar angle of GGX visible normals, radians, in [0, pi/2)",
         }
     }
 
-    /// The lobe family the parameter belongs to (`None` for `theta_max`).
+    /// The lobe family the parameter belongs to (`None` for `theta_max` and `theta_i`).
     pub fn lobe_family(self) -> Option<&'static str> {
         match self {
-            Param::ThetaMax => None,
+            Param::ThetaMax | Param::ThetaI => None,
             Param::Kappa => Some("vmf"),
             Param::G => Some("hg"),
             Param::Alpha => Some("ggx"),
@@ -248,8 +260,18 @@ impl Param {
     /// Checks a value of the parameter against its range (the one its sampler's constructor
     /// applies; a mutant may narrow it): an error naming the parameter and the range.
     pub fn validate(self, value: f64) -> Result<f64, HatboxError> {
-        match self.lobe_family() {
-            None => {
+        match (self, self.lobe_family()) {
+            (Param::ThetaI, _) => {
+                if (0.0..std::f64::consts::FRAC_PI_2).contains(&value) {
+                    Ok(value)
+                } else {
+                    Err(HatboxError::Invalid(format!(
+                        "theta_i is in radians and must lie in [0, pi/2), got {value:e}"
+                    )))
+                }
+            }
+            (_, Some(family)) => crate::targets::Lobe::new(family, value).map(|_| value),
+            (_, None) => {
                 if (THETA_MAX_MIN..=std::f64::consts::PI).contains(&value) {
                     Ok(value)
                 } else {
@@ -258,7 +280,6 @@ impl Param {
                     )))
                 }
             }
-            Some(family) => crate::targets::Lobe::new(family, value).map(|_| value),
         }
     }
 }
@@ -273,6 +294,17 @@ pub struct EntryParam {
     /// The value the catalog lists, sweeps, times and pins the entry at: for a needed
     /// parameter a listing default, for an optional one the sampler's own default.
     pub default: f64,
+    /// A second parameter it takes beside `param`, needed or defaulted as `param` is, with
+    /// its value as `default` is (the samplers of GGX visible normals: `theta_i` beside
+    /// `alpha`); `None` for every other entry.
+    pub second: Option<(Param, f64)>,
+}
+
+impl EntryParam {
+    /// `param` and the second parameter if any, each with its listing value.
+    pub fn all(&self) -> impl Iterator<Item = (Param, f64)> {
+        std::iter::once((self.param, self.default)).chain(self.second)
+    }
 }
 
 /// A registry entry: a name, one line of description, and a constructor.
@@ -292,14 +324,35 @@ impl SamplerEntry {
         self
     }
 
-    /// The parameter it needs (an error to leave out), if any.
+    /// The entry taking, beside its parameter, `second` at `value` (needed or defaulted as
+    /// its first parameter is).
+    fn and(mut self, second: Param, value: f64) -> SamplerEntry {
+        if let Some(p) = self.param.as_mut() {
+            p.second = Some((second, value));
+        }
+        self
+    }
+
+    /// The (first) parameter it needs (an error to leave out), if any.
     pub fn needs(&self) -> Option<Param> {
         self.param.filter(|p| p.needs).map(|p| p.param)
     }
 
-    /// The parameter it takes, needed or with a default, if any.
+    /// Every parameter it needs: none, one, or for GGX visible normals two.
+    pub fn needs_all(&self) -> Vec<Param> {
+        self.param
+            .filter(|p| p.needs)
+            .map_or_else(Vec::new, |p| p.all().map(|(q, _)| q).collect())
+    }
+
+    /// The (first) parameter it takes, needed or with a default, if any.
     pub fn takes(&self) -> Option<Param> {
         self.param.map(|p| p.param)
+    }
+
+    /// Whether it takes `param` (first or second).
+    pub fn takes_param(&self, param: Param) -> bool {
+        self.param.is_some_and(|p| p.all().any(|(q, _)| q == param))
     }
 
     /// The parameters the catalog builds it with to list, sweep, time and pin it: a needed
@@ -308,12 +361,15 @@ impl SamplerEntry {
     pub fn listing_params(&self) -> SamplerParams {
         let mut p = SamplerParams::default();
         if let Some(e) = self.param.filter(|e| e.needs) {
-            p.set(e.param, Some(e.default));
+            for (q, v) in e.all() {
+                p.set(q, Some(v));
+            }
         }
         p
     }
 
-    /// The value of its parameter it is listed at (needed or default), with the parameter.
+    /// The value of its (first) parameter it is listed at (needed or default), with the
+    /// parameter.
     pub fn listing_value(&self) -> Option<(Param, f64)> {
         self.param.map(|e| (e.param, e.default))
     }
@@ -351,6 +407,7 @@ fn needing(
             param,
             needs: true,
             default,
+            second: None,
         }),
         ..plain(name, summary, build)
     }
@@ -369,6 +426,7 @@ fn defaulting(
             param,
             needs: false,
             default,
+            second: None,
         }),
         ..plain(name, summary, build)
     }
@@ -386,6 +444,9 @@ pub const LISTING_KAPPA: f64 = 30.0;
 pub const LISTING_G: f64 = 0.9;
 pub const LISTING_ALPHA: f64 = 0.3;
 pub const LISTING_EXPONENT: f64 = 20.0;
+/// The incident angle the catalog lists, sweeps, times and pins the samplers of GGX visible
+/// normals at (with [`LISTING_ALPHA`]), radians.
+pub const LISTING_THETA_I: f64 = 1.0;
 
 /// The precision role of a naive lobe form: measured and shown, not gated (its f32 form
 /// collapses below [`NAIVE_F32_COLLAPSE_BELOW`] rad of median polar angle).
@@ -549,6 +610,20 @@ pub fn catalog() -> Vec<SamplerEntry> {
             |p| boxed(GgxNaive::new(p)),
         ).with(NAIVE_LOBE),
         needing(
+            GgxVisible::NAME,
+            "GGX normals visible from wi at theta_i: c uniform on the cap z > -wi_s.z, h = unstretch(c + wi_s) (Dupuy and Benyoub 2023)",
+            Param::Alpha,
+            LISTING_ALPHA,
+            |p| boxed(GgxVisible::new(p)),
+        ).and(Param::ThetaI, LISTING_THETA_I),
+        needing(
+            GgxVisibleHeitz::NAME,
+            "GGX normals visible from wi at theta_i: disk warp in a basis about the stretched wi, unstretched (Heitz 2018)",
+            Param::Alpha,
+            LISTING_ALPHA,
+            |p| boxed(GgxVisibleHeitz::new(p)),
+        ).and(Param::ThetaI, LISTING_THETA_I),
+        needing(
             PhongStable::NAME,
             "Phong lobe (n+1)/(2 pi) cos^n, h = -expm1(log1p(-xi)/(n+1)) (stable)",
             Param::Exponent,
@@ -632,6 +707,13 @@ pub fn catalog() -> Vec<SamplerEntry> {
             GgxAlphaSquared::DEFAULT_ALPHA,
             |p| boxed(GgxAlphaSquared::new(p)),
         ),
+        defaulting(
+            GgxVisibleNoG1::NAME,
+            "defect: claims GGX visible normals, samples D cos (the visibility weight forgotten; default alpha 0.3, theta_i 1)",
+            Param::Alpha,
+            GgxVisibleNoG1::DEFAULT_ALPHA,
+            |p| boxed(GgxVisibleNoG1::new(p)),
+        ).and(Param::ThetaI, GgxVisibleNoG1::DEFAULT_THETA_I),
         plain(
             "mutant:non-unit",
             "defect: r = 1 - z^2 with the sqrt forgotten; non-unit outputs",

@@ -127,8 +127,8 @@ pub struct CheckSpec {
     pub tests: Vec<TestSpec>,
     /// The budget before `--scale`; default [`Kind::default_samples`].
     pub samples: u64,
-    /// `theta_max`, the lobe parameters (`kappa`, `g`, `alpha`, `exponent`) and the unit `axis`
-    /// (default z), each validated against its range.
+    /// `theta_max`, the lobe parameters (`kappa`, `g`, `alpha`, `exponent`), the visible
+    /// normals' `theta_i` and the unit `axis` (default z), each validated against its range.
     pub params: SamplerParams,
     pub expect: Expect,
     /// The `size` and `method` keys of an envmap check.

@@ -297,7 +297,7 @@ impl Source<'_> {
             return Err(self.err(
                 &span.unwrap_or_else(|| raw.kind.span()),
                 format!(
-                    "a {} check takes no params (theta_max, kappa, g, alpha, exponent and axis are sampler parameters of uniformity, timing and precision checks)",
+                    "a {} check takes no params (theta_max, kappa, g, alpha, exponent, theta_i and axis are sampler parameters of uniformity, timing and precision checks)",
                     kind.name()
                 ),
             ));
@@ -474,7 +474,8 @@ impl Source<'_> {
     }
 
     /// Every sampler of the check that needs a parameter (`theta_max` of a cone, a lobe's
-    /// `kappa`, `g`, `alpha` or `exponent`) is given it.
+    /// `kappa`, `g`, `alpha` or `exponent`, the visible normals' `alpha` and `theta_i`) is
+    /// given it.
     fn needed_params_present(
         &self,
         raw: &RawCheck,
@@ -485,8 +486,9 @@ impl Source<'_> {
             let needs = catalog
                 .iter()
                 .find(|e| e.name == s.get_ref())
-                .and_then(|e| e.needs());
-            if let Some(param) = needs.filter(|&p| params.get(p).is_none()) {
+                .map(|e| e.needs_all())
+                .unwrap_or_default();
+            if let Some(param) = needs.into_iter().find(|&p| params.get(p).is_none()) {
                 return Err(self.err(
                     &s.span(),
                     format!(

@@ -76,6 +76,9 @@ pub struct RawParams {
     /// Phong exponent of the `phong` samplers, in [0, 1e8].
     #[serde(default)]
     pub exponent: Option<Spanned<f64>>,
+    /// Incident polar angle of the `ggx-visible` samplers, radians, in [0, pi/2).
+    #[serde(default)]
+    pub theta_i: Option<Spanned<f64>>,
     /// Axis of axis-symmetric samplers and targets, `[x, y, z]`, normalized on reading.
     #[serde(default)]
     pub axis: Option<Spanned<Vec<f64>>>,
@@ -91,6 +94,7 @@ impl RawParams {
             (Param::G, &self.g),
             (Param::Alpha, &self.alpha),
             (Param::Exponent, &self.exponent),
+            (Param::ThetaI, &self.theta_i),
         ]
         .into_iter()
         .filter_map(|(p, v)| v.as_ref().map(|v| (p, v)))

@@ -23,7 +23,7 @@ pub fn sweep_values(param: Param) -> &'static [f64] {
         Param::G => &[0.9, 0.999999, 1e-6, -0.999999],
         Param::Alpha => &[0.3, 1e-2, 1e-4, 1e-6],
         Param::Exponent => &[20.0, 1e3, 1e6, 1e8],
-        Param::ThetaMax => &[],
+        Param::ThetaMax | Param::ThetaI => &[],
     }
 }
 
@@ -44,14 +44,16 @@ pub struct LobeRow {
     pub gated: bool,
 }
 
-/// The catalog's lobe samplers that the sweep runs: those that take a lobe parameter and
+/// The catalog's lobe samplers that the sweep runs: those that take a lobe parameter alone
+/// (not the samplers of GGX visible normals, whose target has no own coordinate `w`) and
 /// model no defect.
 pub fn lobe_entries() -> Vec<SamplerEntry> {
     samplers::catalog()
         .into_iter()
         .filter(|e| {
-            e.param
-                .is_some_and(|p| p.param.lobe_family().is_some() && p.needs)
+            e.param.is_some_and(|p| {
+                p.param.lobe_family().is_some() && p.needs && p.second.is_none()
+            })
         })
         .collect()
 }
@@ -71,6 +73,7 @@ pub(super) fn lobe_row(
         Param::Alpha => params.alpha = Some(value),
         Param::Exponent => params.exponent = Some(value),
         Param::ThetaMax => params.theta_max = Some(value),
+        Param::ThetaI => params.theta_i = Some(value),
     }
     let s = (entry.build)(&params)?;
     let target: Target = s.info().claims.clone();

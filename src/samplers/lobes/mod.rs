@@ -16,13 +16,21 @@
 //! any nonzero axis; a backward Henyey-Greenstein lobe (`g < 0`) is claimed as given, and the
 //! stable sampler draws it as the forward lobe of `-g` about the antipodal axis
 //! ([`Lobe::canonical`]).
+//!
+//! Beside them, `ggx-visible` (Dupuy and Benyoub 2023) and `ggx-visible-heitz` (Heitz 2018)
+//! sample the GGX normals visible from an incident direction, a density that is not symmetric
+//! about the normal ([`crate::targets::ggx_visible_normals`]); they take `alpha` and
+//! `theta_i` and no axis.
 
 mod ggx;
+mod ggx_visible;
 mod hg;
 mod phong;
 mod vmf;
 
 pub use ggx::{GgxNaive, GgxStable};
+pub(crate) use ggx_visible::Visible;
+pub use ggx_visible::{GgxVisible, GgxVisibleHeitz};
 pub use hg::{HgNaive, HgStable};
 pub use phong::{PhongNaive, PhongStable};
 pub use vmf::{VmfNaive, VmfStable};
