@@ -6,9 +6,10 @@
 //! of `h.x` and `h.z` match the pdf's moments by nested tanh-sinh quadrature.
 
 use hatbox::api::UniformityCheck;
+use hatbox::checks::uniformity::{FamilySpec, UniformityFamily};
 use hatbox::geometry::Vec3;
 use hatbox::real::Precision;
-use hatbox::rng::chunk_rng;
+use hatbox::rng::{chunk_rng, stream_id};
 use hatbox::samplers::{self, Param, Sampler, SamplerParams};
 use hatbox::targets::{ggx_visible_normals, Target};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -25,38 +26,53 @@ fn build(name: &str, alpha: f64, theta_i: f64) -> Box<dyn Sampler> {
 
 #[test]
 fn both_samplers_pass_in_f32_and_f64_and_the_mutant_is_rejected() {
+    // One family (its 2-D cubature, ~1 s) per target and float type, shared by both samplers:
+    // the family `UniformityCheck::run_sampler` builds, run as it runs it (seed 1, the
+    // sampler's name as stream, alpha 1e-3). `UniformityCheck` itself rebuilds its family on
+    // every run, so only the mutant goes through it.
+    let n = 1 << 20;
     let mut failures = Vec::new();
     for (alpha, theta_i) in CASES {
-        let check = UniformityCheck::new(ggx_visible_normals(alpha, theta_i).unwrap());
-        for name in CORRECT {
-            let s = build(name, alpha, theta_i);
-            assert_eq!(s.info().claims.name(), check.target.name());
-            for precision in Precision::BOTH {
-                let r = check.run_sampler(s.as_ref(), precision).unwrap();
-                let names: Vec<&str> = r.verdict.rows.iter().map(|r| r.name.as_str()).collect();
+        let target = ggx_visible_normals(alpha, theta_i).unwrap();
+        for precision in Precision::BOTH {
+            let family =
+                UniformityFamily::new(FamilySpec::default_for(target.clone(), n, precision))
+                    .unwrap();
+            for name in CORRECT {
+                let s = build(name, alpha, theta_i);
+                assert_eq!(s.info().claims.name(), target.name());
+                let data =
+                    family.run_sampler(s.as_ref(), precision, n, 1, stream_id(name), &|_| {});
+                let result = family.evaluate(&data);
+                let v = result.verdict(1e-3);
+                let names: Vec<&str> = v.rows.iter().map(|r| r.name.as_str()).collect();
                 assert!(
                     names.iter().any(|n| n.starts_with("fitted-"))
                         && names.iter().any(|n| n.starts_with("lat-long-")),
                     "{names:?}"
                 );
-                let i = r.result.pdf_integral.unwrap();
+                let i = result.pdf_integral.unwrap();
                 assert!((i.value - 1.0).abs() < 1e-9, "{i:?}");
-                if !r.passed() {
+                if !v.passed {
                     failures.push(format!(
                         "{name} {precision:?} ({alpha}, {theta_i}): {}",
-                        r.one_line()
+                        v.one_line()
                     ));
                 }
             }
         }
-        if (alpha, theta_i) == (0.3, 1.2) {
-            let m = build("mutant:ggx-visible-no-g1", alpha, theta_i);
-            assert_eq!(m.info().claims.name(), check.target.name());
-            let r = check.run_sampler(m.as_ref(), Precision::F64).unwrap();
-            assert!(!r.passed(), "the mutant passed: {}", r.one_line());
-        }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+
+    let m = build("mutant:ggx-visible-no-g1", 0.3, 1.2);
+    let check = UniformityCheck::new(ggx_visible_normals(0.3, 1.2).unwrap());
+    assert_eq!(m.info().claims.name(), check.target.name());
+    let r = check.run_sampler(m.as_ref(), Precision::F64).unwrap();
+    assert!(!r.passed(), "the mutant passed: {}", r.one_line());
+    let r = check
+        .run_sampler(build("ggx-visible", 0.3, 1.2).as_ref(), Precision::F32)
+        .unwrap();
+    assert!(r.passed(), "{}", r.one_line());
 }
 
 /// Tanh-sinh quadrature of `f` over [a, b] (Takahasi and Mori 1974), step 1/32.
@@ -128,7 +144,10 @@ fn sample_means_match_the_moments_of_the_pdf() {
     for (alpha, theta_i) in CASES {
         let t = ggx_visible_normals(alpha, theta_i).unwrap();
         let [mass, ex, ez] = moments(&t, alpha, theta_i);
-        assert!((mass - 1.0).abs() < 1e-8, "({alpha}, {theta_i}): mass {mass}");
+        assert!(
+            (mass - 1.0).abs() < 1e-8,
+            "({alpha}, {theta_i}): mass {mass}"
+        );
         for name in CORRECT {
             let s = build(name, alpha, theta_i);
             for precision in Precision::BOTH {
@@ -163,7 +182,10 @@ fn sample_means_match_the_moments_of_the_pdf() {
             let m = build("mutant:ggx-visible-no-g1", alpha, theta_i);
             let mut rng = chunk_rng(11, 12, 13);
             let mean = (0..n).map(|_| m.sample_f64(&mut rng)[0]).sum::<f64>() / n as f64;
-            assert!((mean - ex).abs() > 0.01, "({alpha}, {theta_i}): {mean} vs {ex}");
+            assert!(
+                (mean - ex).abs() > 0.01,
+                "({alpha}, {theta_i}): {mean} vs {ex}"
+            );
         }
     }
 }

@@ -89,7 +89,10 @@ pub(crate) fn only_params(
             ts => format!(
                 "sampler '{name}' takes no {} (got {v:e}); its parameters are {}",
                 p.name(),
-                ts.iter().map(|t| t.name()).collect::<Vec<_>>().join(" and ")
+                ts.iter()
+                    .map(|t| t.name())
+                    .collect::<Vec<_>>()
+                    .join(" and ")
             ),
         })),
     }

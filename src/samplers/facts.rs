@@ -17,7 +17,8 @@ pub enum SweepRole {
     /// which the sweep must reproduce to be trusted (for an entry in the cone table); for a
     /// naive lobe sampler, the lobe's median polar angle below which its f32 `cos theta`
     /// rounds to 1 for most samples (stated, not swept: the lobe is swept at its listing
-    /// parameter only).
+    /// parameter only); 0 for a sampler that loses digits in f32 without collapsing onto the
+    /// axis (`ggx-visible-heitz`, at the rim of its disk).
     Shown { f32_collapse_below: f64 },
 }
 

@@ -33,8 +33,8 @@ pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
 pub use lobes::{
-    GgxNaive, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive, PhongStable, VmfNaive, VmfStable,
-    NAIVE_F32_COLLAPSE_BELOW,
+    GgxNaive, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive, PhongStable,
+    VmfNaive, VmfStable, NAIVE_F32_COLLAPSE_BELOW,
 };
 pub use marsaglia::Marsaglia;
 pub use rand_distr_unit_sphere::RandDistrUnitSphere;
@@ -242,7 +242,9 @@ impl Param {
             Param::G => "the HG mean cosine, in (-1, 1)",
             Param::Alpha => "the GGX roughness, in [1e-6, 100]",
             Param::Exponent => "the Phong exponent, in [0, 1e8]",
-            Param::ThetaI => "the incident polar angle of GGX visible normals, radians, in [0, pi/2)",
+            Param::ThetaI => {
+                "the incident polar angle of GGX visible normals, radians, in [0, pi/2)"
+            }
         }
     }
 
@@ -622,7 +624,16 @@ pub fn catalog() -> Vec<SamplerEntry> {
             Param::Alpha,
             LISTING_ALPHA,
             |p| boxed(GgxVisibleHeitz::new(p)),
-        ).and(Param::ThetaI, LISTING_THETA_I),
+        ).and(Param::ThetaI, LISTING_THETA_I)
+        // Shown, not gated: its f32 lift sqrt(1 - t1^2 - t2^2) cancels at the disk's rim
+        // (u0 -> 1), where `hatbox precision` finds angle errors over the bound (1.9e-5 rad
+        // at u0 = 0.99987); it never collapses onto the axis, hence no collapse angle.
+        .with(SamplerFacts {
+            sweep: SweepRole::Shown {
+                f32_collapse_below: 0.0,
+            },
+            ..SamplerFacts::default()
+        }),
         needing(
             PhongStable::NAME,
             "Phong lobe (n+1)/(2 pi) cos^n, h = -expm1(log1p(-xi)/(n+1)) (stable)",

@@ -51,9 +51,8 @@ pub fn lobe_entries() -> Vec<SamplerEntry> {
     samplers::catalog()
         .into_iter()
         .filter(|e| {
-            e.param.is_some_and(|p| {
-                p.param.lobe_family().is_some() && p.needs && p.second.is_none()
-            })
+            e.param
+                .is_some_and(|p| p.param.lobe_family().is_some() && p.needs && p.second.is_none())
         })
         .collect()
 }

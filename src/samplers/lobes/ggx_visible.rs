@@ -139,7 +139,12 @@ impl TwoUniformWarp for GgxVisible {
         let sin = (k * (F::lit(2.0) - k)).max(F::zero()).sqrt();
         let (sp, cp) = (F::TAU() * u1).sin_cos();
         let z = (F::one() - u0) * cap;
-        unstretch(F::lit(self.v.alpha), sin * cp + F::lit(self.wx), sin * sp, z)
+        unstretch(
+            F::lit(self.v.alpha),
+            sin * cp + F::lit(self.wx),
+            sin * sp,
+            z,
+        )
     }
     fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
         Some(self.v.target.pdf(omega))
@@ -247,14 +252,26 @@ mod tests {
             })
             .unwrap_err()
             .to_string();
-            assert!(e.contains("needs theta_i") && e.contains("[0, pi/2)"), "{e}");
-            for (a, t) in [(0.0, 0.5), (101.0, 0.5), (0.3, -0.1), (0.3, 1.6), (0.3, f64::NAN)] {
+            assert!(
+                e.contains("needs theta_i") && e.contains("[0, pi/2)"),
+                "{e}"
+            );
+            for (a, t) in [
+                (0.0, 0.5),
+                (101.0, 0.5),
+                (0.3, -0.1),
+                (0.3, 1.6),
+                (0.3, f64::NAN),
+            ] {
                 assert!(new(&p(a, t)).is_err(), "{a} {t}");
             }
             let e = new(&p(0.3, 0.5).with(Param::Kappa, 1.0))
                 .unwrap_err()
                 .to_string();
-            assert!(e.contains("takes no kappa") && e.contains("alpha and theta_i"), "{e}");
+            assert!(
+                e.contains("takes no kappa") && e.contains("alpha and theta_i"),
+                "{e}"
+            );
             let mut tilted = p(0.3, 0.5);
             tilted.axis = [1.0, 0.0, 0.0];
             assert!(new(&tilted).unwrap_err().to_string().contains("no axis"));
@@ -291,7 +308,11 @@ mod tests {
                 // lift sqrt(1 - t1^2 - t2^2) cancels at the disk's rim (u0 -> 1), where the
                 // stretched normal's z of order sqrt(1 - u0) is lost to rounding: measured up
                 // to 1.9e-3 rad (alpha = 1e-6, theta_i = 1).
-                let bound = if s.info().name == GgxVisible::NAME { 1e-5 } else { 5e-3 };
+                let bound = if s.info().name == GgxVisible::NAME {
+                    1e-5
+                } else {
+                    5e-3
+                };
                 assert!(worst < bound, "{} ({a}, {t}): {worst:e} rad", s.info().name);
             }
         }
