@@ -55,10 +55,11 @@ fn ci_suite_at_reduced_scale_writes_a_valid_report() {
         }
     }
     // At 5% of its budgets the gate still catches every defect but the subtlest (the pole bias
-    // needs ~2^19 samples; here it gets 2e5), and never rejects a correct sampler.
+    // needs ~2^19 samples; here it gets 2e5), and never rejects a correct sampler. A skipped
+    // row (the not-applicable `no-pit` row of a pdf-only target) neither passes nor fails.
     let failed: Vec<&str> = checks
         .iter()
-        .filter(|c| c["passed"] == false)
+        .filter(|c| c["passed"] == false && c["outcome"] != "skipped")
         .map(|c| c["id"].as_str().unwrap())
         .collect();
     assert!(
