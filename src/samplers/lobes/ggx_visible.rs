@@ -15,15 +15,20 @@
 //!   `n = normalize(c + wi_s)` with `c` uniform on the spherical cap `z > -wi_s.z` of the unit
 //!   sphere. Written here in the cap's versine: with `s = 1 + wi_s.z`, `k = u0 s` (uniform in
 //!   `[0, s)`), `c = (sqrt(k (2 - k)) cos 2 pi u1, sqrt(k (2 - k)) sin 2 pi u1, 1 - k)`, and
-//!   the z component of `c + wi_s` taken as `(1 - u0) s`, which is exact for `u0` in
-//!   `[1/2, 1)`, positive for every `u0 < 1`, and never `1 - k + wi_s.z` with its cancellation.
+//!   the z component of `c + wi_s` taken as `(1 - u0) s` (`1 - u0` is exact for `u0` in
+//!   `[1/2, 1)`, then one rounding), positive for every `u0 < 1`, rather than as
+//!   `1 - k + wi_s.z` with its cancellation.
 //!   No normalization of `c + wi_s` is needed before the unstretch, which normalizes anyway.
 //! - `ggx-visible-heitz`: Heitz, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4),
 //!   2018 (listing 1): an orthonormal basis `(T1, T2, wi_s)` with `T1` perpendicular to `wi_s`
 //!   in the tangent plane, a point `(t1, t2)` of the unit disk by polar coordinates
 //!   `r = sqrt(u0)`, `phi = 2 pi u1`, warped to the projected visible hemisphere by
 //!   `t2 <- (1 - s) sqrt(1 - t1^2) + s t2` with `s = (1 + wi_s.z) / 2`, lifted to the
-//!   hemisphere about `wi_s`, and unstretched (its z clamped at 0).
+//!   hemisphere about `wi_s`, and unstretched (its z clamped at 0). Its lift
+//!   `sqrt(1 - t1^2 - t2^2)` cancels at the disk's rim (`u0 -> 1`): there the f32 form loses
+//!   digits the cap form keeps (f32 against f64 up to 1.9e-3 rad at `alpha = 1e-6` in the unit
+//!   tests; at the listing parameters `hatbox precision` finds errors over its bound of a few
+//!   ulps plus two grid steps of the inputs), so the sweep shows it rather than gating it.
 //!
 //! The two agree in exact arithmetic. Each takes `alpha` in [1e-6, 100] and `theta_i` in
 //! [0, pi/2) (both required) and no axis (the target is about +z, `wi` in the xz-plane).
