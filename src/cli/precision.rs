@@ -135,13 +135,18 @@ fn sampler_line(out: &mut String, r: &SamplerRow) {
     );
 }
 
-fn cone_line(out: &mut String, r: &ConeRow) {
-    let bound = match (r.gated, r.meets_bound) {
+/// How a cone or lobe row stands against its bound: held to it, or shown.
+fn bound_word(gated: bool, meets_bound: bool) -> &'static str {
+    match (gated, meets_bound) {
         (true, true) => "holds",
         (true, false) => "FAIL",
         (false, true) => "holds (shown)",
         (false, false) => "collapsed (shown)",
-    };
+    }
+}
+
+fn cone_line(out: &mut String, r: &ConeRow) {
+    let bound = bound_word(r.gated, r.meets_bound);
     let _ = writeln!(
         out,
         "{:<13} {:<4} {:>9} {:>8} {:>9} {:>11} {:>10} {:>5}  {}",
@@ -244,12 +249,7 @@ fn render(r: &PrecisionReport) -> String {
         "sampler", "type", "target", "distinct", "KS D", "KS p", "nonf"
     );
     for l in &r.lobes {
-        let bound = match (l.gated, l.meets_bound) {
-            (true, true) => "holds",
-            (true, false) => "FAIL",
-            (false, true) => "holds (shown)",
-            (false, false) => "collapsed (shown)",
-        };
+        let bound = bound_word(l.gated, l.meets_bound);
         let _ = writeln!(
             out,
             "{:<13} {:<4} {:>16} {:>8} {:>9} {:>11} {:>5}  {}",
