@@ -6,6 +6,7 @@ pub mod distortion;
 pub mod jacobian;
 pub mod power;
 pub mod precision;
+pub mod reported_density;
 pub mod reported_pdf;
 pub mod timing;
 pub mod uniformity;

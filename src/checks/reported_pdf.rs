@@ -62,10 +62,7 @@ impl ReportedPdfStats {
 
     /// Records one direction (any finite nonzero vector) and the pdf reported with it.
     pub fn record(&mut self, index: u64, target: &Target, omega: Vec3<f64>, reported: f64) {
-        self.records += 1;
-        if !(reported.is_finite() && reported > 0.0) {
-            self.not_positive += 1;
-            self.first_not_positive.get_or_insert(index);
+        if !self.record_positivity(index, reported) {
             return;
         }
         if !omega.iter().all(|c| c.is_finite()) || omega.iter().all(|&c| c == 0.0) {
@@ -88,6 +85,18 @@ impl ReportedPdfStats {
             self.over_tolerance += 1;
             self.first_over_tolerance.get_or_insert(index);
         }
+    }
+
+    /// Counts one record whose reported pdf is `reported`; false when it is not finite and
+    /// positive (counted as such).
+    pub fn record_positivity(&mut self, index: u64, reported: f64) -> bool {
+        self.records += 1;
+        if reported.is_finite() && reported > 0.0 {
+            return true;
+        }
+        self.not_positive += 1;
+        self.first_not_positive.get_or_insert(index);
+        false
     }
 
     /// What failed, in words that name the record: empty when every reported pdf was

@@ -3,9 +3,12 @@
 use super::stdout::say;
 use super::Outcome;
 use hatbox::checks::reported_pdf::ReportedPdfTap;
-use hatbox::checks::uniformity::{with_threads, FamilySpec, UniformityFamily};
+use hatbox::checks::uniformity::{
+    with_threads, DirectionReader, FamilyResult, FamilySpec, FamilyVerdict, UniformityFamily,
+};
 use hatbox::real::Precision;
 use hatbox::sample_files::{open_samples, SampleFormat, StoredPrecision};
+use hatbox::stats::vectors::VectorStats;
 use hatbox::targets::Target;
 use hatbox::HatboxError;
 use std::path::PathBuf;
@@ -37,9 +40,16 @@ pub struct CheckArgs {
     /// uniform | hemisphere | cosine | cap:THETA_MAX (radians) | vmf:KAPPA (0..=1e8) |
     /// hg:G (-1 < G < 1, G > 0 puts the mass around the axis) | ggx:ALPHA (1e-6..=100: GGX
     /// normals, density D(h) cos theta_h in the hemisphere about the axis) |
-    /// phong:EXPONENT (0..=1e8: (n + 1) / (2 pi) cos^n theta).
+    /// phong:EXPONENT (0..=1e8: (n + 1) / (2 pi) cos^n theta) | reported (an N x 4 file
+    /// against the pdf reported beside each direction, on --support).
     #[arg(long, value_name = "TARGET")]
     pub expect: String,
+    /// With --expect reported: where the sampler's pdf is positive (it cannot be found from
+    /// the samples): sphere (default) | hemisphere | cap:THETA_MAX, each about --axis or
+    /// @X,Y,Z; repeat to intersect (GGX visible normals: --support hemisphere --support
+    /// hemisphere@WI).
+    #[arg(long, value_name = "SUPPORT")]
+    pub support: Vec<String>,
     /// Axis of hemisphere, cosine, cap and lobe targets.
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1")]
     pub axis: String,
@@ -71,41 +81,79 @@ pub fn parse_axis(s: &str) -> Result<[f64; 3], HatboxError> {
     }
 }
 
+/// The records a file holds, from its length: the family's partition sizes depend on n, which
+/// a stream does not know in advance. 1e7 when the length is unknown (a pipe).
+pub fn records_hint(
+    path: &std::path::Path,
+    format: SampleFormat,
+    precision: Precision,
+    columns: usize,
+) -> u64 {
+    let bytes_per_record = match (format, precision) {
+        (SampleFormat::Text, _) => text_line_length(path).unwrap_or(7 * columns as u64),
+        (_, Precision::F32) => 4 * columns as u64,
+        (_, Precision::F64) => 8 * columns as u64,
+    };
+    std::fs::metadata(path)
+        .ok()
+        .filter(|m| m.is_file())
+        .map(|m| m.len() / bytes_per_record)
+        .unwrap_or(10_000_000)
+        .max(1)
+}
+
+/// The mean length of the first lines of a text file (up to 64 KiB of them).
+fn text_line_length(path: &std::path::Path) -> Option<u64> {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(1 << 16);
+    std::fs::File::open(path)
+        .ok()?
+        .take(1 << 16)
+        .read_to_end(&mut head)
+        .ok()?;
+    let lines = head.iter().filter(|&&b| b == b'\n').count() as u64;
+    (lines > 0).then(|| (head.len() as u64 / lines).max(1))
+}
+
+/// Opens `--samples` in its format: the reader, the format and the data's precision.
+pub fn open(
+    args: &CheckArgs,
+) -> Result<(Box<dyn DirectionReader>, SampleFormat, Precision), HatboxError> {
+    let format = match &args.format {
+        Some(f) => SampleFormat::parse(f)?,
+        None => SampleFormat::from_extension(&args.samples).ok_or_else(|| {
+            HatboxError::Invalid(format!(
+                "{}: cannot tell the format from the name; pass --format npy|f32|f64|f32x4|f64x4|text",
+                args.samples.display()
+            ))
+        })?,
+    };
+    let (reader, stored) = open_samples(&args.samples, format)?;
+    let precision = match stored {
+        StoredPrecision::F32 => Precision::F32,
+        _ => Precision::F64,
+    };
+    Ok((reader, format, precision))
+}
+
 pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     if !(args.alpha > 0.0 && args.alpha < 1.0) {
         return Err(
             HatboxError::Invalid(format!("--alpha {} is outside (0, 1)", args.alpha)).into(),
         );
     }
+    if args.expect == "reported" {
+        return super::check_reported::run(args);
+    }
+    if !args.support.is_empty() {
+        return Err(HatboxError::Invalid(
+            "--support is for --expect reported; a target knows its own support".into(),
+        )
+        .into());
+    }
     let target = Target::parse(&args.expect, parse_axis(&args.axis)?)?;
-    let format = match &args.format {
-        Some(f) => SampleFormat::parse(f)?,
-        None => SampleFormat::from_extension(&args.samples).ok_or_else(|| {
-            HatboxError::Invalid(format!(
-                "{}: cannot tell the format from the name; pass --format npy|f32|f64|text",
-                args.samples.display()
-            ))
-        })?,
-    };
-    let (mut reader, stored) = open_samples(&args.samples, format)?;
-    let precision = match stored {
-        StoredPrecision::F32 => Precision::F32,
-        _ => Precision::F64,
-    };
-    // The family's partition sizes depend on n, which a stream does not know in advance: size
-    // them for the file's length where it is known, else for 1e7 directions.
-    let n_hint = std::fs::metadata(&args.samples)
-        .ok()
-        .filter(|m| m.is_file())
-        .map(|m| match format {
-            SampleFormat::F32 | SampleFormat::Npy if precision == Precision::F32 => m.len() / 12,
-            SampleFormat::F32WithPdf => m.len() / 16,
-            SampleFormat::F64WithPdf => m.len() / 32,
-            SampleFormat::Text => m.len() / 20,
-            _ => m.len() / 24,
-        })
-        .unwrap_or(10_000_000)
-        .max(1);
+    let (mut reader, format, precision) = open(args)?;
+    let n_hint = records_hint(&args.samples, format, precision, reader.columns());
     let mut spec = FamilySpec::default_for(target.clone(), n_hint, precision);
     if args.unordered {
         spec.serial = None;
@@ -120,62 +168,12 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     }
     let result = family.evaluate(&data);
     let verdict = result.verdict(args.alpha);
-    if verdict.rows.is_empty() && verdict.vector_failures.is_empty() {
-        let reasons: Vec<String> = verdict
-            .skipped
-            .iter()
-            .map(|(n, r)| format!("{n}: {r}"))
-            .collect();
-        return Err(HatboxError::input(
-            &args.samples,
-            format!("{} directions", result.n),
-            format!(
-                "too few directions for any test to be trusted ({})",
-                reasons.join("; ")
-            ),
-        )
-        .into());
+    if let Some(e) = nothing_tested(&verdict, result.n, &args.samples) {
+        return Err(e.into());
     }
-    // The reported pdfs are evidence of their own: a file whose directions pass but whose pdfs
-    // are wrong fails, and says so last.
-    let (verdict_name, summary) =
-        if reported_failures.is_empty() || !verdict.passed && !verdict.inconclusive {
-            (verdict.name(), verdict.one_line())
-        } else {
-            (
-                "fail",
-                format!(
-                    "FAIL: the reported pdfs: {} (the directions alone: {})",
-                    reported_failures.join("; "),
-                    verdict.one_line()
-                ),
-            )
-        };
+    let (verdict_name, summary) = with_record_failures(&verdict, &reported_failures);
     if args.json {
-        let tests: Vec<serde_json::Value> = verdict
-            .rows
-            .iter()
-            .map(|r| {
-                let range = result
-                    .tests
-                    .iter()
-                    .find(|t| t.name == r.name)
-                    .and_then(|t| t.cubature_p_range)
-                    .map(|(lo, hi)| [lo.value, hi.value]);
-                serde_json::json!({
-                    "name": r.name, "statistic": r.statistic, "dof": r.dof,
-                    "p_value": r.p_value.value, "p_value_is_bound": r.p_value.is_upper_bound,
-                    "threshold": r.threshold, "passed": !r.rejected,
-                    "cubature_p_range": range,
-                })
-            })
-            .collect();
-        let skipped: Vec<serde_json::Value> = verdict
-            .skipped
-            .iter()
-            .map(|(n, why)| serde_json::json!({"name": n, "reason": why}))
-            .collect();
-        let v = &result.vectors;
+        let (tests, skipped) = tests_json(&verdict, &result);
         let out = serde_json::json!({
             "verdict": verdict_name,
             "summary": summary,
@@ -185,13 +183,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             "correction": "holm",
             "tests": tests,
             "skipped": skipped,
-            "vectors": {
-                "non_finite": v.non_finite, "first_non_finite": v.first_non_finite,
-                "max_norm_error": v.max_norm_error, "non_unit": v.non_unit,
-                "first_non_unit": v.first_non_unit, "out_of_support": v.out_of_support,
-                "first_out_of_support": v.first_out_of_support,
-                "norm_tolerance": hatbox::stats::vectors::norm_tolerance(precision),
-            },
+            "vectors": vectors_json(&result.vectors, precision),
             "max_cell_probability_error": result.max_cell_probability_error,
             "pdf_integral": result.pdf_integral,
             "reported_pdf": reported,
@@ -206,31 +198,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             result.target,
             args.alpha
         );
-        say!(
-            "{:<28} {:>14} {:>8} {:>12} {:>10}  result",
-            "test",
-            "statistic",
-            "dof",
-            "p-value",
-            "threshold"
-        );
-        for r in &verdict.rows {
-            say!(
-                "{:<28} {:>14.4} {:>8} {:>12} {:>10.2e}  {}",
-                r.name,
-                r.statistic,
-                r.dof.map(|d| format!("{d}")).unwrap_or_default(),
-                r.p_value.to_string(),
-                r.threshold,
-                if r.rejected { "REJECT" } else { "ok" }
-            );
-        }
-        for (n, why) in &verdict.skipped {
-            say!("{n:<28} skipped: {why}");
-        }
-        for f in &verdict.vector_failures {
-            say!("vector check failed: {f}");
-        }
+        print_tests(&verdict)?;
         if let Some(r) = &reported {
             say!(
                 "reported pdf: {} records, {} compared with the target's pdf, largest relative error {:.3e} (tolerance {:e})",
@@ -259,4 +227,121 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     } else {
         Outcome::Fail
     })
+}
+
+/// The JSON rows of the tests that ran, with their Holm decisions, and of those skipped.
+pub fn tests_json(
+    verdict: &FamilyVerdict,
+    result: &FamilyResult,
+) -> (Vec<serde_json::Value>, Vec<serde_json::Value>) {
+    let tests = verdict
+        .rows
+        .iter()
+        .map(|r| {
+            let range = result
+                .tests
+                .iter()
+                .find(|t| t.name == r.name)
+                .and_then(|t| t.cubature_p_range)
+                .map(|(lo, hi)| [lo.value, hi.value]);
+            serde_json::json!({
+                "name": r.name, "statistic": r.statistic, "dof": r.dof,
+                "p_value": r.p_value.value, "p_value_is_bound": r.p_value.is_upper_bound,
+                "threshold": r.threshold, "passed": !r.rejected,
+                "cubature_p_range": range,
+            })
+        })
+        .collect();
+    let skipped = verdict
+        .skipped
+        .iter()
+        .map(|(n, why)| serde_json::json!({"name": n, "reason": why}))
+        .collect();
+    (tests, skipped)
+}
+
+/// The vector checks as JSON.
+pub fn vectors_json(v: &VectorStats, precision: Precision) -> serde_json::Value {
+    serde_json::json!({
+        "non_finite": v.non_finite, "first_non_finite": v.first_non_finite,
+        "max_norm_error": v.max_norm_error, "non_unit": v.non_unit,
+        "first_non_unit": v.first_non_unit, "out_of_support": v.out_of_support,
+        "first_out_of_support": v.first_out_of_support,
+        "norm_tolerance": hatbox::stats::vectors::norm_tolerance(precision),
+    })
+}
+
+/// The table of tests, the skipped ones and the failed vector checks.
+pub fn print_tests(verdict: &FamilyVerdict) -> anyhow::Result<()> {
+    say!(
+        "{:<28} {:>14} {:>8} {:>12} {:>10}  result",
+        "test",
+        "statistic",
+        "dof",
+        "p-value",
+        "threshold"
+    );
+    for r in &verdict.rows {
+        say!(
+            "{:<28} {:>14.4} {:>8} {:>12} {:>10.2e}  {}",
+            r.name,
+            r.statistic,
+            r.dof.map(|d| format!("{d}")).unwrap_or_default(),
+            r.p_value.to_string(),
+            r.threshold,
+            if r.rejected { "REJECT" } else { "ok" }
+        );
+    }
+    for (n, why) in &verdict.skipped {
+        say!("{n:<28} skipped: {why}");
+    }
+    for f in &verdict.vector_failures {
+        say!("vector check failed: {f}");
+    }
+    Ok(())
+}
+
+/// An error when no test ran and no vector check failed: a gate never passes on nothing.
+pub fn nothing_tested(
+    verdict: &FamilyVerdict,
+    n: u64,
+    path: &std::path::Path,
+) -> Option<HatboxError> {
+    if !(verdict.rows.is_empty() && verdict.vector_failures.is_empty()) {
+        return None;
+    }
+    let reasons: Vec<String> = verdict
+        .skipped
+        .iter()
+        .map(|(n, r)| format!("{n}: {r}"))
+        .collect();
+    Some(HatboxError::input(
+        path,
+        format!("{n} directions"),
+        format!(
+            "too few directions for any test to be trusted ({})",
+            reasons.join("; ")
+        ),
+    ))
+}
+
+/// The verdict's name and one-line summary, failed when a record failed a check of its
+/// reported pdf: that is evidence of its own, so a file whose directions pass but whose pdfs
+/// are wrong fails, and says so.
+pub fn with_record_failures(
+    verdict: &FamilyVerdict,
+    failures: &[String],
+) -> (&'static str, String) {
+    if failures.is_empty() || !verdict.passed && !verdict.inconclusive {
+        (verdict.name(), verdict.one_line())
+    } else {
+        (
+            "fail",
+            format!(
+                "FAIL: the reported pdfs: {} (the directions alone: {})",
+                failures.join("; "),
+                verdict.one_line()
+            ),
+        )
+    }
 }

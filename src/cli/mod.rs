@@ -4,6 +4,7 @@
 mod stdout;
 
 mod check;
+mod check_reported;
 mod envmap;
 mod jacobian;
 mod list;
