@@ -365,6 +365,24 @@ fn the_cli_gates_on_the_reported_pdf_and_refuses_what_it_cannot_test() {
     ]);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("outside the declared support"), "{out}");
+    // Against the target, the missing Jacobian is a relative error of every record's pdf.
+    let (code, out, _) = hatbox(&[
+        "check",
+        "--samples",
+        wrong.to_str().unwrap(),
+        "--expect",
+        "ggx-reflected:0.3:1.2",
+    ]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("differ from the target's"), "{out}");
+    let (code, _, _) = hatbox(&[
+        "check",
+        "--samples",
+        right.to_str().unwrap(),
+        "--expect",
+        "ggx-reflected:0.3:1.2",
+    ]);
+    assert_eq!(code, 0);
     let (code, _, err) = run(&three);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("three.txt") && err.contains("N x 4"), "{err}");

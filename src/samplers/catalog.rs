@@ -313,6 +313,13 @@ pub fn catalog() -> Vec<SamplerEntry> {
             |p| boxed(GgxVisible::new(p)),
         ).and(Param::ThetaI, LISTING_THETA_I),
         needing(
+            GgxReflected::NAME,
+            "the direction GGX reflects: wi = 2 (wo . h) h - wo for h visible from wo at theta_i; pdf D_wo(h) / (4 |wo . h|)",
+            Param::Alpha,
+            LISTING_ALPHA,
+            |p| boxed(GgxReflected::new(p)),
+        ).and(Param::ThetaI, LISTING_THETA_I),
+        needing(
             GgxVisibleHeitz::NAME,
             "GGX normals visible from wi at theta_i: disk warp in a basis about the stretched wi, unstretched (Heitz 2018)",
             Param::Alpha,

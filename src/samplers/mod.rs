@@ -36,8 +36,8 @@ pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
 pub use gaussian::Gaussian;
 pub use hemisphere::Hemisphere;
 pub use lobes::{
-    GgxNaive, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive, PhongStable,
-    VmfNaive, VmfStable, NAIVE_F32_COLLAPSE_BELOW,
+    GgxNaive, GgxReflected, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive,
+    PhongStable, VmfNaive, VmfStable, NAIVE_F32_COLLAPSE_BELOW,
 };
 pub use marsaglia::Marsaglia;
 pub use params::{EntryParam, Param, SamplerParams};

@@ -11,9 +11,11 @@ use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
 mod density;
 pub mod lobes;
+mod reflected;
 mod visible_normals;
 pub use density::{Density, PdfFn};
 pub use lobes::Lobe;
+pub use reflected::ggx_reflected;
 pub use visible_normals::ggx_visible_normals;
 
 /// A distribution of directions with a known density.
@@ -107,7 +109,7 @@ impl Target {
     }
 
     /// The names `parse` accepts, for error messages.
-    pub const NAMES: [&'static str; 9] = [
+    pub const NAMES: [&'static str; 10] = [
         "uniform",
         "hemisphere",
         "cosine",
@@ -117,6 +119,7 @@ impl Target {
         "ggx:ALPHA",
         "phong:EXPONENT",
         "ggx-visible:ALPHA:THETA_I",
+        "ggx-reflected:ALPHA:THETA_O",
     ];
 
     /// Parses `uniform`, `hemisphere`, `cosine`, `cap:THETA_MAX` (radians, in
@@ -149,10 +152,17 @@ impl Target {
                         )));
                     }
                     Ok(Target::Cap { axis, theta_max })
-                } else if let Some(rest) = s.strip_prefix("ggx-visible:") {
+                } else if let Some((family, rest)) = s
+                    .strip_prefix("ggx-visible:")
+                    .map(|r| ("ggx-visible", r))
+                    .or_else(|| {
+                        s.strip_prefix("ggx-reflected:")
+                            .map(|r| ("ggx-reflected", r))
+                    })
+                {
                     let bad = || {
                         HatboxError::Invalid(format!(
-                            "target '{s}': expected ggx-visible:ALPHA:THETA_I (roughness, and the incident polar angle in radians)"
+                            "target '{s}': expected {family}:ALPHA:THETA (roughness, and the polar angle of the incident direction in radians)"
                         ))
                     };
                     let (a, t) = rest.split_once(':').ok_or_else(bad)?;
@@ -160,10 +170,14 @@ impl Target {
                     let t: f64 = t.parse().map_err(|_| bad())?;
                     if axis != Z_AXIS {
                         return Err(HatboxError::Invalid(format!(
-                            "target '{s}': visible normals are about +z (the incident direction is in the xz-plane); --axis is not used"
+                            "target '{s}': {family} is about the normal +z (the incident direction is in the xz-plane); --axis is not used"
                         )));
                     }
-                    ggx_visible_normals(a, t)
+                    if family == "ggx-visible" {
+                        ggx_visible_normals(a, t)
+                    } else {
+                        ggx_reflected(a, t)
+                    }
                 } else if let Some(lobe) = Lobe::parse(s) {
                     Ok(Target::Lobe { axis, lobe: lobe? })
                 } else {

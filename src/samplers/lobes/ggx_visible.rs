@@ -122,14 +122,18 @@ impl GgxVisible {
     pub const NAME: &'static str = "ggx-visible";
 
     pub fn new(params: &SamplerParams) -> Result<GgxVisible, HatboxError> {
-        let v = Visible::of(Self::NAME, params, None)?;
+        Ok(Self::of(Visible::of(Self::NAME, params, None)?))
+    }
+
+    /// The sampler of `v`'s visible normals.
+    pub(crate) fn of(v: Visible) -> GgxVisible {
         let w = v.stretched_wi();
-        Ok(GgxVisible {
+        GgxVisible {
             wx: w[0],
             cap: 1.0 + w[2],
             info: info(Self::NAME, v.target.clone()),
             v,
-        })
+        }
     }
 }
 

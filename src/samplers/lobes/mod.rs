@@ -23,12 +23,14 @@
 //! `theta_i` and no axis.
 
 mod ggx;
+mod ggx_reflected;
 mod ggx_visible;
 mod hg;
 mod phong;
 mod vmf;
 
 pub use ggx::{GgxNaive, GgxStable};
+pub use ggx_reflected::GgxReflected;
 pub(crate) use ggx_visible::Visible;
 pub use ggx_visible::{GgxVisible, GgxVisibleHeitz};
 pub use hg::{HgNaive, HgStable};
