@@ -231,8 +231,8 @@ fn bug_p_value(draw: Box<Draw>, n: u64, support: &Support) -> f64 {
     p_value(&draw, n, 7, support)
 }
 
-#[test]
-fn pdf_bugs_are_rejected() {
+/// The pdf bugs, each with the sample count at which `pdf_bugs_are_rejected` holds it.
+fn bugs() -> Vec<(&'static str, Box<Draw>, u64, Support)> {
     let hemi = support(&["hemisphere"]);
     let ggx = sampler("ggx", params().with(Param::Alpha, 0.3));
     let t = Target::parse("ggx:0.3", Z_AXIS).unwrap();
@@ -254,7 +254,7 @@ fn pdf_bugs_are_rejected() {
         let w = vmf.sample_f64(rng);
         (w, t.pdf(w))
     });
-    let cases: Vec<(&str, Box<Draw>, u64, Support)> = vec![
+    vec![
         (
             "GGX pdf without cos theta_h",
             without_cos,
@@ -280,10 +280,31 @@ fn pdf_bugs_are_rejected() {
             1_000_000,
             support(&[]),
         ),
-    ];
-    for (name, draw, n, s) in cases {
+    ]
+}
+
+#[test]
+fn pdf_bugs_are_rejected() {
+    for (name, draw, n, s) in bugs() {
         let p = bug_p_value(draw, n, &s);
         assert!(p < 1e-6, "{name}: p = {p:e} at n = {n}");
+    }
+}
+
+/// The README's power table: the smallest power of two from 2^14 (the pilot takes 4096) at
+/// which five of five seeds reject at
+/// 1e-3. `cargo test --release --test reported_density -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement for the README, about a minute"]
+fn power_table() {
+    for (name, draw, _, s) in bugs() {
+        let n = (14..=22)
+            .map(|k| 1u64 << k)
+            .find(|&n| (0..5).all(|seed| p_value(&draw, n, 100 + seed, &s) < 1e-3));
+        println!(
+            "| {name} | {} |",
+            n.map_or("> 2^22".into(), |n| format!("2^{}", n.trailing_zeros()))
+        );
     }
 }
 

@@ -25,7 +25,10 @@ is not the order the directions were drawn in (sorted, or merged from threads in
 low-discrepancy (quasi-Monte Carlo) sequence, which is dependent by design.\n\nAn N x 4 file holds, beside \
 each direction, the pdf its sampler reported for it: every reported value must be finite and positive and \
 agree with the target's pdf at that direction (relative error within 1e-3 for f32 data, 1e-6 for f64), \
-or the check fails naming the first record that does not.\n\nExit codes: 0 every test held, 1 a test or a vector check failed, 2 the file or the \
+or the check fails naming the first record that does not.\n\nWith --expect reported, an N x 4 file is \
+tested against the pdfs it reports alone, for samplers whose pdf hatbox cannot evaluate: in every cell the \
+mean of 1/pdf must be the cell's solid angle inside --support (declare where the pdf is positive). The \
+first eighth of the file fits the cells and is not tested; the serial tests run as well.\n\nExit codes: 0 every test held, 1 a test or a vector check failed, 2 the file or the \
 arguments were wrong."
 )]
 pub struct CheckArgs {
@@ -40,7 +43,9 @@ pub struct CheckArgs {
     /// uniform | hemisphere | cosine | cap:THETA_MAX (radians) | vmf:KAPPA (0..=1e8) |
     /// hg:G (-1 < G < 1, G > 0 puts the mass around the axis) | ggx:ALPHA (1e-6..=100: GGX
     /// normals, density D(h) cos theta_h in the hemisphere about the axis) |
-    /// phong:EXPONENT (0..=1e8: (n + 1) / (2 pi) cos^n theta) | reported (an N x 4 file
+    /// phong:EXPONENT (0..=1e8: (n + 1) / (2 pi) cos^n theta) | ggx-visible:ALPHA:THETA_I
+    /// (visible normals from wi at theta_i in the xz-plane) | ggx-reflected:ALPHA:THETA_O
+    /// (the directions reflected about them) | reported (an N x 4 file
     /// against the pdf reported beside each direction, on --support).
     #[arg(long, value_name = "TARGET")]
     pub expect: String,

@@ -59,6 +59,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             "tested_records": found.tested_records,
             "cells_tested": tested,
             "cells": found.cells,
+            "taper_depth": found.taper_depth,
             "worst_cell": found.worst,
             "worst_cell_in_words": found.worst_in_words(),
             "reported_pdf": found.reported,
@@ -110,6 +111,12 @@ fn print_cells(found: &ReportedDensityResult, tested: usize) -> anyhow::Result<(
             format!("; left out: {}", left.join(", "))
         }
     );
+    if found.taper_depth > 0.0 {
+        say!(
+            "weights psi/pdf, psi = min(1, depth / {:.4e}): tapered to 0 at the support's edge, where 1/pdf is heavy-tailed",
+            found.taper_depth
+        );
+    }
     if let Some(w) = found.worst_in_words() {
         say!("most deviant {w}");
     }

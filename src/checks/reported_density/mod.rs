@@ -98,6 +98,10 @@ pub struct ReportedDensityResult {
     pub tested_records: u64,
     /// The fitted cells, tested or not.
     pub cells: Vec<FittedCell>,
+    /// The taper's width `depth0` (0: none, on the sphere): weights `psi / p` with
+    /// `psi = min(1, depth / depth0)`, `depth` the least `omega . b - cos(theta_max)` over the
+    /// support's caps.
+    pub taper_depth: f64,
     /// The tested cell that deviates most.
     pub worst: Option<CellMass>,
     /// Positivity of the reported pdfs (no target to compare them with).
@@ -127,8 +131,12 @@ impl ReportedDensityResult {
         let w = self.worst?;
         let c = self.cells.iter().find(|c| c.tested_index == Some(w.cell))?;
         Some(format!(
-            "cell 1 - cos theta in [{:.4e}, {:.4e}), phi in [{:.4}, {:.4}): sum of 1/pdf over n = {:.6e} sr against its solid angle {:.6e} sr (z = {:.2}, {} directions)",
-            c.versine.0, c.versine.1, c.azimuth.0, c.azimuth.1, w.estimate, w.solid_angle, w.z, w.directions
+            "cell 1 - cos theta in [{:.4e}, {:.4e}), phi in [{:.4}, {:.4}): sum of {}/pdf over n = {:.6e} sr against its {}solid angle {:.6e} sr (z = {:.2}, {} directions)",
+            c.versine.0, c.versine.1, c.azimuth.0, c.azimuth.1,
+            if self.taper_depth > 0.0 { "psi" } else { "1" },
+            w.estimate,
+            if self.taper_depth > 0.0 { "tapered " } else { "" },
+            w.solid_angle, w.z, w.directions
         ))
     }
 }
@@ -212,6 +220,7 @@ impl<'a> ReportedDensityTap<'a> {
 
     /// The test on what was read.
     pub fn finish(&self) -> ReportedDensityResult {
+        let taper_depth = self.map.as_ref().map_or(0.0, |m| m.depth0);
         let (result, cells, worst) = match &self.map {
             None => (
                 Err(format!(
@@ -248,6 +257,7 @@ impl<'a> ReportedDensityTap<'a> {
             pilot: self.spec.pilot.min(self.reported.records),
             tested_records: self.sums.n,
             cells,
+            taper_depth,
             worst,
             reported: self.reported.clone(),
             outside_support: self.outside_support,
