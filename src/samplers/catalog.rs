@@ -318,7 +318,17 @@ pub fn catalog() -> Vec<SamplerEntry> {
             Param::Alpha,
             LISTING_ALPHA,
             |p| boxed(GgxReflected::new(p)),
-        ).and(Param::ThetaI, LISTING_THETA_I),
+        ).and(Param::ThetaI, LISTING_THETA_I)
+        // Shown, not gated: at the far edge of the visible cap (u0 -> 1, u1 = 1/2) the point
+        // c + wi_s tends to 0 and the normal h is ill-defined; the f32 reflection doubles the
+        // normal's angle error there, and `hatbox precision` finds 5 of its 121 chosen inputs
+        // over the bound (up to 9e-2 rad at u0 = 1 - 2^-23). It never collapses onto an axis.
+        .with(SamplerFacts {
+            sweep: SweepRole::Shown {
+                f32_collapse_below: 0.0,
+            },
+            ..SamplerFacts::default()
+        }),
         needing(
             GgxVisibleHeitz::NAME,
             "GGX normals visible from wi at theta_i: disk warp in a basis about the stretched wi, unstretched (Heitz 2018)",

@@ -48,7 +48,10 @@ impl TwoUniformWarp for GgxReflected {
         let (wx, wz) = (F::lit(self.wo[0]), F::lit(self.wo[2]));
         let c = wx * h[0] + wz * h[2];
         let two_c = c + c;
-        [two_c * h[0] - wx, two_c * h[1], two_c * h[2] - wz]
+        let w = [two_c * h[0] - wx, two_c * h[1], two_c * h[2] - wz];
+        // The reflection of a unit vector is unit in exact arithmetic; its rounding is not.
+        let n = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        [w[0] / n, w[1] / n, w[2] / n]
     }
     fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
         Some(self.target.pdf(omega))
