@@ -5,6 +5,7 @@ mod stdout;
 
 mod check;
 mod check_reported;
+mod diff;
 mod envmap;
 mod jacobian;
 mod list;
@@ -55,6 +56,7 @@ pub enum Command {
     Power(power::PowerArgs),
     /// Environment-map files: convert between parametrizations (power preserved), preview.
     Envmap(envmap::EnvmapArgs),
+    Diff(diff::DiffArgs),
 }
 
 /// clap parser of a family-wise level: a number strictly between 0 and 1.
@@ -96,6 +98,7 @@ fn run(command: Command) -> anyhow::Result<Outcome> {
         Command::Precision(args) => precision::run(&args),
         Command::Power(args) => power::run(&args),
         Command::Envmap(args) => envmap::run(&args),
+        Command::Diff(args) => diff::run(&args),
     }
 }
 

@@ -3,6 +3,7 @@
 //! ([`swap`]): the report directory always holds one run's report, or none.
 
 pub mod atomic;
+pub mod diff;
 pub mod html;
 pub mod json;
 pub mod junit;
