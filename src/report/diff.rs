@@ -4,8 +4,12 @@
 //! skipped row never holds). The diff lists:
 //! - rows whose decision flipped: held before and not now (a regression), or the reverse;
 //! - p-values that crossed their thresholds (`p < threshold` on one side only), with both;
-//! - timings that moved beyond their measured noise: the two runs' intervals
-//!   `[ns_per_sample_lo, ns_per_sample_hi]` do not overlap;
+//! - timings that moved beyond their measured noise: the two runs' intervals of the time per
+//!   sample relative to the generator's own (`ratio_to_rng`, `[lo, hi]` over the timing rounds)
+//!   do not overlap. The ratio, not the nanoseconds: a loaded machine slows sampler and
+//!   baseline alike within a run (two runs of `suites/ci.toml` on one 2-core machine, with
+//!   builds beside them, moved ns per sample by up to 20% with non-overlapping intervals);
+//!   rows without a ratio fall back to `ns_per_sample`;
 //! - claims whose verdict changed, rows only in one run, and the two run verdicts.
 //!
 //! A diff *regresses* when a row that held now does not, a row that held is gone, or the new
@@ -61,7 +65,9 @@ pub struct RowChange {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimingChange {
     pub id: String,
-    /// `(median, lo, hi)` ns per sample.
+    /// `ratio_to_rng` or `ns_per_sample`.
+    pub quantity: &'static str,
+    /// `(median, lo, hi)`.
     pub old: (f64, f64, f64),
     pub new: (f64, f64, f64),
     /// `new / old` medians.
@@ -140,12 +146,13 @@ pub fn load_results(path: &Path) -> Result<Results, HatboxError> {
         .map_err(|e| HatboxError::input(path, "its rows", format!("not {SCHEMA}: {e}")))
 }
 
-fn ns_interval(r: &CheckResult) -> Option<(f64, f64, f64)> {
+/// The timing quantity a row has, `(median, lo, hi)`: the ratio to the generator, else ns.
+fn timing_interval(r: &CheckResult, quantity: &str) -> Option<(f64, f64, f64)> {
     let g = |k: &str| r.metrics.get(k).and_then(|v| v.as_f64());
     Some((
-        g("ns_per_sample")?,
-        g("ns_per_sample_lo")?,
-        g("ns_per_sample_hi")?,
+        g(quantity)?,
+        g(&format!("{quantity}_lo"))?,
+        g(&format!("{quantity}_hi"))?,
     ))
 }
 
@@ -193,10 +200,18 @@ pub fn diff(old: &Results, new: &Results) -> RunDiff {
             }
             _ => {}
         }
-        if let (Some(a), Some(b)) = (ns_interval(o), ns_interval(n)) {
+        let quantity = ["ratio_to_rng", "ns_per_sample"]
+            .into_iter()
+            .find(|q| timing_interval(o, q).is_some() && timing_interval(n, q).is_some());
+        if let Some(q) = quantity {
+            let (a, b) = (
+                timing_interval(o, q).unwrap(),
+                timing_interval(n, q).unwrap(),
+            );
             if b.1 > a.2 || b.2 < a.1 {
                 d.timing.push(TimingChange {
                     id: id.to_string(),
+                    quantity: q,
                     old: a,
                     new: b,
                     ratio: b.0 / a.0,
@@ -294,8 +309,13 @@ pub fn text(d: &RunDiff) -> Vec<String> {
             d.timing.len()
         ));
         for t in &d.timing {
+            let unit = if t.quantity == "ns_per_sample" {
+                " ns/sample"
+            } else {
+                " x the generator's time"
+            };
             out.push(format!(
-                "  {}: {:.3} [{:.3}, {:.3}] -> {:.3} [{:.3}, {:.3}] ns/sample ({:.2}x)",
+                "  {}: {:.3} [{:.3}, {:.3}] -> {:.3} [{:.3}, {:.3}]{unit} ({:.2}x)",
                 t.id, t.old.0, t.old.1, t.old.2, t.new.0, t.new.1, t.new.2, t.ratio
             ));
         }
