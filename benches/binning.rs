@@ -5,9 +5,9 @@
 //!
 //! - `generate`: chunks of `CHUNK` directions drawn by `fill_f32` from their chunk
 //!   generators, as the engine draws them, and dropped;
-//! - `generate+bin`: `hatbox::checks::binning::count_cells` (the same chunks, each direction
-//!   counted in `CubeFacePartition::cell`, a generic call inlined into the loop, counts merged
-//!   exactly);
+//! - `generate+bin`: `hatbox::checks::binning::count_cells`, the counting engine every binned
+//!   test uses (the same chunks, each direction counted in `CubeFacePartition::cell`, a generic
+//!   call inlined into the loop, counts merged exactly);
 //! - `bin`: 2^20 directions made once, binned 96 times over (100,663,296 cell look-ups).
 //!
 //! After the criterion groups (under `cargo bench` only) it prints its own summary: the

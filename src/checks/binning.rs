@@ -1,41 +1,233 @@
-//! Generate and bin into one partition, as fast as the machine allows: the inner loop of a
-//! chi-square test with nothing else in it (no vector checks, no frames, no marginals).
+//! The chunked counting engine: every binned test in hatbox counts its directions through it
+//! (the uniformity family, the envmap kind's `chi2`, the binning benchmark).
 //!
-//! Directions are cut into chunks of [`crate::checks::uniformity::CHUNK`], chunk `k` drawn
-//! from `chunk_rng(seed, stream, k)` by the sampler's batch form, exactly as the uniformity
-//! engine draws them; the chunks run in parallel (rayon) and their integer counts are added,
-//! which is exact in any order, so the counts do not depend on the thread count. The
-//! partition is a type parameter, so its `cell` is inlined into the loop (no virtual call a
-//! direction). f32 directions are widened to f64 before binning, as every partition's `cell`
-//! takes f64.
+//! # The scheme
+//!
+//! A stream of `n` directions is cut into chunks of a fixed length `L` (the caller's: [`CHUNK`]
+//! for [`Sampler`] streams, the envmap kind its own), chunk `k` holding directions
+//! `k L .. min((k + 1) L, n)`. A generated chunk `k` is drawn from its own generator,
+//! `chunk_rng(seed, stream, first_chunk + k)` ([`crate::rng::chunk_rng`]; `first_chunk` lets
+//! several streams share one `(seed, stream)` in disjoint ranges of chunk indices), by a
+//! caller-supplied [`Draw`]. Chunks run in parallel (rayon); each worker adds its chunks into
+//! its own [`Tally`] and the tallies are merged. A tally of integer counts is exact under any
+//! merge order, so counts are bit-identical for any thread count; a tally with floating-point
+//! sums keeps them per chunk and adds them in chunk order afterwards (the uniformity family
+//! does). This is the seeding rule of DESIGN.md ("chunked work, each chunk seeded from (seed,
+//! check, chunk), merged in a fixed order"). Keying a generator by its place in the work
+//! rather than by the thread that runs it is the idea of counter-based generators (Salmon et
+//! al., "Parallel random numbers: as easy as 1, 2, 3", SC 2011); here SplitMix64 mixes the key
+//! into a xoshiro256++ seed.
+//!
+//! Changing `L` or the chunk index of a generator changes which generator makes which
+//! direction, and so every count: both are fixed per caller.
+//!
+//! # Static dispatch
+//!
+//! [`Tally::add_chunk`] and [`Draw::draw`] are generic, and [`CellCounts`] takes its
+//! partition as a type parameter, so for a concrete partition its `cell` is inlined into the
+//! counting loop (no virtual call a direction). f32 chunks are handed over as drawn and
+//! widened to f64 a direction at a time, as every partition's `cell` takes f64.
 
-use crate::checks::uniformity::CHUNK;
 use crate::geometry::{to_f64, Vec3};
 use crate::real::{Precision, Real};
-use crate::rng::chunk_rng;
+use crate::rng::{chunk_rng, HatRng};
 use crate::samplers::Sampler;
 use crate::stats::Partition;
 use rayon::prelude::*;
+use std::ops::Range;
 
-/// Adds the cells of `dirs` to `counts`. (Compiling this loop for AVX2 was tried and was
-/// slower: 13.2 ns a direction against 11.9 with the baseline instruction set.)
-#[inline(always)]
-fn bin<F: Real, P: Partition>(p: &P, dirs: &[Vec3<F>], counts: &mut [u64]) {
-    for &d in dirs {
-        counts[p.cell(to_f64(d))] += 1;
+/// Directions per chunk of a [`Sampler`] stream. Fixed: changing it changes which generator
+/// makes which direction.
+pub const CHUNK: usize = 1 << 16;
+
+/// One worker's accumulator: chunks go in whole, in any order; tallies merge in any order.
+pub trait Tally: Send + Sized {
+    /// Adds chunk `k`, its directions in stream order.
+    fn add_chunk<F: Real>(&mut self, k: u64, dirs: &[Vec3<F>]);
+    /// Adds another worker's tally. Exact for integer counts; a tally with floating-point
+    /// sums keeps them per chunk here and orders them by chunk afterwards.
+    fn merge(self, other: Self) -> Self;
+}
+
+/// Where chunk `k`'s directions come from: a generated stream ([`Generated`]) or directions
+/// read ahead from a file.
+pub trait ChunkSource: Sync {
+    /// Buffers a worker reuses from chunk to chunk.
+    type Scratch: Default + Send;
+    /// Makes chunk `k` and hands it to `tally` with [`Tally::add_chunk`].
+    fn feed<T: Tally>(&self, k: u64, scratch: &mut Self::Scratch, tally: &mut T);
+}
+
+/// How a generated chunk is drawn from its generator.
+pub trait Draw: Sync {
+    /// Buffers a worker reuses from chunk to chunk.
+    type Scratch: Default + Send;
+    /// Draws the `len` directions of chunk `k` from `rng` and hands them to `tally`.
+    fn draw<T: Tally>(
+        &self,
+        k: u64,
+        rng: &mut HatRng,
+        len: usize,
+        scratch: &mut Self::Scratch,
+        tally: &mut T,
+    );
+}
+
+/// `n` directions cut into chunks of `chunk`, chunk `k` drawn by `draw` from
+/// `chunk_rng(seed, stream, first_chunk + k)`.
+pub struct Generated<D> {
+    pub n: u64,
+    pub chunk: u64,
+    pub seed: u64,
+    pub stream: u64,
+    pub first_chunk: u64,
+    pub draw: D,
+}
+
+impl<D> Generated<D> {
+    /// `n` directions of stream `stream` in chunks of `chunk`, from chunk index 0.
+    pub fn new(n: u64, chunk: usize, seed: u64, stream: u64, draw: D) -> Generated<D> {
+        Generated {
+            n,
+            chunk: chunk as u64,
+            seed,
+            stream,
+            first_chunk: 0,
+            draw,
+        }
+    }
+
+    /// The number of chunks, the last one possibly short.
+    pub fn chunks(&self) -> u64 {
+        self.n.div_ceil(self.chunk)
+    }
+
+    /// The length of chunk `k`.
+    pub fn len_of(&self, k: u64) -> usize {
+        (self.n - k * self.chunk).min(self.chunk) as usize
     }
 }
 
-/// Per-thread state: the counts and the chunk buffers.
-struct Tally {
-    counts: Vec<u64>,
-    buf64: Vec<Vec3<f64>>,
-    buf32: Vec<Vec3<f32>>,
+impl<D: Draw> ChunkSource for Generated<D> {
+    type Scratch = D::Scratch;
+    fn feed<T: Tally>(&self, k: u64, scratch: &mut D::Scratch, tally: &mut T) {
+        let mut rng = chunk_rng(self.seed, self.stream, self.first_chunk + k);
+        self.draw.draw(k, &mut rng, self.len_of(k), scratch, tally);
+    }
 }
 
-/// Counts of `n` directions of `sampler` in `precision` over the cells of `partition`
-/// (index = `partition.cell(direction)`). Bit-identical for any number of threads; memory is
-/// one count vector and one chunk a thread.
+/// Runs chunks `range` of `source` in parallel, each worker into a tally made by `fresh`, and
+/// merges the tallies.
+pub fn run<S, T>(source: &S, range: Range<u64>, fresh: impl Fn() -> T + Sync + Send) -> T
+where
+    S: ChunkSource,
+    T: Tally,
+{
+    range
+        .into_par_iter()
+        .fold(
+            || (fresh(), S::Scratch::default()),
+            |(mut tally, mut scratch), k| {
+                source.feed(k, &mut scratch, &mut tally);
+                (tally, scratch)
+            },
+        )
+        .map(|(tally, _)| tally)
+        .reduce(&fresh, T::merge)
+}
+
+/// A [`Sampler`]'s batch form in `precision`: `fill_f64` or `fill_f32` on the whole chunk,
+/// handed over in the precision it was drawn in.
+pub struct SamplerDraw<'a> {
+    pub sampler: &'a dyn Sampler,
+    pub precision: Precision,
+}
+
+/// The chunk buffers of [`SamplerDraw`].
+#[derive(Default)]
+pub struct SamplerBuffers {
+    f64: Vec<Vec3<f64>>,
+    f32: Vec<Vec3<f32>>,
+}
+
+impl Draw for SamplerDraw<'_> {
+    type Scratch = SamplerBuffers;
+    fn draw<T: Tally>(
+        &self,
+        k: u64,
+        rng: &mut HatRng,
+        len: usize,
+        b: &mut SamplerBuffers,
+        tally: &mut T,
+    ) {
+        match self.precision {
+            Precision::F64 => {
+                b.f64.resize(len, [0.0; 3]);
+                self.sampler.fill_f64(rng, &mut b.f64[..len]);
+                tally.add_chunk(k, &b.f64[..len]);
+            }
+            Precision::F32 => {
+                b.f32.resize(len, [0.0; 3]);
+                self.sampler.fill_f32(rng, &mut b.f32[..len]);
+                tally.add_chunk(k, &b.f32[..len]);
+            }
+        }
+    }
+}
+
+/// Adds `from` into `into`, cell by cell.
+pub fn add_counts(into: &mut [u64], from: &[u64]) {
+    for (a, b) in into.iter_mut().zip(from) {
+        *a += b;
+    }
+}
+
+/// Counts on one partition (index = `partition.cell(direction)`).
+pub struct CellCounts<'p, P: ?Sized> {
+    partition: &'p P,
+    pub counts: Vec<u64>,
+}
+
+impl<'p, P: Partition + ?Sized> CellCounts<'p, P> {
+    /// Zero counts on every cell of `partition`.
+    pub fn new(partition: &'p P) -> CellCounts<'p, P> {
+        CellCounts {
+            partition,
+            counts: vec![0u64; partition.len()],
+        }
+    }
+}
+
+impl<P: Partition + ?Sized> Tally for CellCounts<'_, P> {
+    /// (Compiling this loop for AVX2 was tried and was slower: 13.2 ns a direction against
+    /// 11.9 with the baseline instruction set.)
+    #[inline(always)]
+    fn add_chunk<F: Real>(&mut self, _k: u64, dirs: &[Vec3<F>]) {
+        for &d in dirs {
+            self.counts[self.partition.cell(to_f64(d))] += 1;
+        }
+    }
+
+    fn merge(mut self, other: Self) -> Self {
+        add_counts(&mut self.counts, &other.counts);
+        self
+    }
+}
+
+/// Counts of every chunk of `source` over the cells of `partition`. Bit-identical for any
+/// number of threads; memory is one count vector and one chunk's scratch a thread.
+pub fn count_source<P, S>(partition: &P, source: &Generated<S>) -> Vec<u64>
+where
+    P: Partition + ?Sized,
+    S: Draw,
+{
+    run(source, 0..source.chunks(), || CellCounts::new(partition)).counts
+}
+
+/// Counts of `n` directions of `sampler` in `precision` over the cells of `partition`, chunk
+/// `k` of [`CHUNK`] directions drawn from `chunk_rng(seed, stream, k)` by the sampler's batch
+/// form, exactly as the uniformity family draws them: the inner loop of a chi-square test
+/// with nothing else in it (no vector checks, no frames, no marginals).
 pub fn count_cells<P: Partition>(
     sampler: &dyn Sampler,
     precision: Precision,
@@ -44,42 +236,8 @@ pub fn count_cells<P: Partition>(
     seed: u64,
     stream: u64,
 ) -> Vec<u64> {
-    let cells = partition.len();
-    let nchunks = n.div_ceil(CHUNK as u64);
-    let fresh = || Tally {
-        counts: vec![0u64; cells],
-        buf64: Vec::new(),
-        buf32: Vec::new(),
-    };
-    (0..nchunks)
-        .into_par_iter()
-        .fold(fresh, |mut t, k| {
-            let len = (n - k * CHUNK as u64).min(CHUNK as u64) as usize;
-            let mut rng = chunk_rng(seed, stream, k);
-            match precision {
-                Precision::F64 => {
-                    t.buf64.resize(len, [0.0; 3]);
-                    sampler.fill_f64(&mut rng, &mut t.buf64[..len]);
-                    bin(partition, &t.buf64[..len], &mut t.counts);
-                }
-                Precision::F32 => {
-                    t.buf32.resize(len, [0.0; 3]);
-                    sampler.fill_f32(&mut rng, &mut t.buf32[..len]);
-                    bin(partition, &t.buf32[..len], &mut t.counts);
-                }
-            }
-            t
-        })
-        .map(|t| t.counts)
-        .reduce(
-            || vec![0u64; cells],
-            |mut a, b| {
-                for (x, y) in a.iter_mut().zip(&b) {
-                    *x += y;
-                }
-                a
-            },
-        )
+    let draw = SamplerDraw { sampler, precision };
+    count_source(partition, &Generated::new(n, CHUNK, seed, stream, draw))
 }
 
 #[cfg(test)]
@@ -105,7 +263,7 @@ mod tests {
         let two = pool(2).install(|| count_cells(s.as_ref(), Precision::F32, &p, n, 7, 11));
         assert_eq!(one, two);
         assert_eq!(one.iter().sum::<u64>(), n);
-        // The same chunks and partition through the uniformity engine give the same counts.
+        // The same chunks and partition through the uniformity family give the same counts.
         let mut spec = FamilySpec::default_for(Target::UniformSphere, n, Precision::F32);
         spec.partitions = vec!["cube:8".into()];
         spec.sobolev = false;
@@ -114,5 +272,33 @@ mod tests {
         let family = UniformityFamily::new(spec).unwrap();
         let data = family.run_sampler(s.as_ref(), Precision::F32, n, 7, 11, &|_| {});
         assert_eq!(data.counts[0], one);
+    }
+
+    #[test]
+    fn chunks_are_cut_and_seeded_as_stated() {
+        // Chunk k of a generated stream is drawn from chunk_rng(seed, stream, first_chunk + k)
+        // and holds min(L, n - k L) directions: count chunk by chunk by hand and compare.
+        let s = build("gaussian", &SamplerParams::default()).unwrap();
+        let p = CubeFacePartition::new(2).unwrap();
+        let (n, len) = (2 * 1000 + 7, 1000usize);
+        let mut src = Generated::new(
+            n,
+            len,
+            5,
+            9,
+            SamplerDraw {
+                sampler: s.as_ref(),
+                precision: Precision::F64,
+            },
+        );
+        src.first_chunk = 40;
+        assert_eq!((src.chunks(), src.len_of(2)), (3, 7));
+        let mut want = vec![0u64; p.len()];
+        for k in 0..3u64 {
+            let mut dirs = vec![[0.0; 3]; src.len_of(k)];
+            s.fill_f64(&mut chunk_rng(5, 9, 40 + k), &mut dirs);
+            dirs.iter().for_each(|&d| want[p.cell(d)] += 1);
+        }
+        assert_eq!(count_source(&p, &src), want);
     }
 }

@@ -27,15 +27,16 @@
 //!
 //! # Determinism
 //!
-//! Directions are cut into chunks of [`CHUNK`]. A sampler's chunk `k` is drawn from
-//! `chunk_rng(seed, stream, k)`. Integer counts, maxima and first indices are merged in any
-//! order (they are exact); the floating-point Sobolev sums are kept per chunk and added in
-//! chunk order. So results are bit-identical for any number of threads.
+//! Directions are cut into chunks of [`CHUNK`] and run through the counting engine of
+//! [`crate::checks::binning`]: a sampler's chunk `k` is drawn from `chunk_rng(seed, stream,
+//! k)`. Integer counts, maxima and first indices are merged in any order (they are exact); the
+//! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
+//! bit-identical for any number of threads.
 
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
 use crate::error::HatboxError;
-use crate::geometry::{frame_from_axis, to_frame, Vec3};
-use crate::real::Precision;
-use crate::rng::chunk_rng;
+use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
+use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::partitions::{parse_partition_for, CubeFacePartition};
 use crate::stats::serial::SerialMoments;
@@ -44,7 +45,6 @@ use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::stats::{PValue, Partition, TestStat};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
-use rayon::prelude::*;
 
 mod evaluate;
 mod readers;
@@ -54,8 +54,7 @@ pub use readers::{with_threads, DirectionReader, IterReader, MAX_THREADS};
 pub use spec::FamilySpec;
 pub use verdict::{FamilyVerdict, GateRow};
 
-/// Directions per chunk. Fixed: changing it changes which generator makes which direction.
-pub const CHUNK: usize = 1 << 16;
+pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave; bounds memory for file input and for Sobolev partials.
 const WAVE: usize = 64;
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
@@ -322,7 +321,7 @@ impl UniformityFamily {
     /// Processes chunk `k` of directions: counts and vector stats go into `acc`; returns
     /// the chunk's floating-point sums and, for chunks within the marginal cap, its marginal
     /// values.
-    fn process_chunk(&self, k: u64, dirs: &[Vec3<f64>], acc: &mut Partial) -> ChunkSums {
+    fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
         let tol = norm_tolerance(self.spec.precision);
         let target = &self.spec.target;
@@ -340,7 +339,7 @@ impl UniformityFamily {
         let mut mw = Vec::with_capacity(keep);
         let mut mphi = Vec::with_capacity(keep);
         for (i, &d) in dirs.iter().enumerate() {
-            let Some(unit) = acc.vectors.record(first + i as u64, d, tol, target) else {
+            let Some(unit) = acc.vectors.record(first + i as u64, to_f64(d), tol, target) else {
                 continue;
             };
             let local = match &self.frame {
@@ -407,32 +406,13 @@ impl UniformityFamily {
         stream: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> FamilyData {
-        let nchunks = n.div_ceil(CHUNK as u64);
-        let fill = |k: u64, buf: &mut Vec<Vec3<f64>>, buf32: &mut Vec<Vec3<f32>>| {
-            let len = (n - k * CHUNK as u64).min(CHUNK as u64) as usize;
-            let mut rng = chunk_rng(seed, stream, k);
-            buf.clear();
-            match precision {
-                Precision::F64 => {
-                    buf.resize(len, [0.0; 3]);
-                    sampler.fill_f64(&mut rng, buf);
-                }
-                Precision::F32 => {
-                    buf32.clear();
-                    buf32.resize(len, [0.0; 3]);
-                    sampler.fill_f32(&mut rng, buf32);
-                    buf.extend(buf32.iter().map(|v| crate::geometry::to_f64(*v)));
-                }
-            }
-        };
+        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
+        let nchunks = source.chunks();
         let mut data = self.empty_data();
         let mut k0 = 0u64;
         while k0 < nchunks {
             let k1 = (k0 + WAVE as u64).min(nchunks);
-            self.run_wave(&mut data, k0..k1, |k, part| {
-                fill(k, &mut part.buf, &mut part.buf32);
-                std::mem::take(&mut part.buf)
-            });
+            self.run_wave(&mut data, &source, k0..k1);
             k0 = k1;
             progress((k1 * CHUNK as u64).min(n));
         }
@@ -468,11 +448,7 @@ impl UniformityFamily {
             }
             let last = wave.len() < WAVE || wave.last().is_some_and(|b| b.len() < CHUNK);
             let k1 = k0 + wave.len() as u64;
-            let slots: Vec<std::sync::Mutex<Vec<Vec3<f64>>>> =
-                wave.into_iter().map(std::sync::Mutex::new).collect();
-            self.run_wave(&mut data, k0..k1, |k, _| {
-                std::mem::take(&mut *slots[(k - k0) as usize].lock().unwrap())
-            });
+            self.run_wave(&mut data, &ReadAhead { k0, wave }, k0..k1);
             k0 = k1;
             progress(done);
             if last {
@@ -482,25 +458,15 @@ impl UniformityFamily {
         Ok(data)
     }
 
-    /// One wave: chunks `range` are produced by `produce` and processed in parallel; exact
-    /// quantities merge in any order, Sobolev sums in chunk order.
-    fn run_wave<P>(&self, data: &mut FamilyData, range: std::ops::Range<u64>, produce: P)
-    where
-        P: Fn(u64, &mut Partial) -> Vec<Vec3<f64>> + Sync,
-    {
-        let merged = range
-            .into_par_iter()
-            .fold(
-                || Partial::new(self),
-                |mut part, k| {
-                    let dirs = produce(k, &mut part);
-                    let sums = self.process_chunk(k, &dirs, &mut part);
-                    part.buf = dirs;
-                    part.chunks.push(sums);
-                    part
-                },
-            )
-            .reduce(|| Partial::new(self), Partial::merge);
+    /// One wave: chunks `range` of `source` are processed in parallel by the counting engine;
+    /// exact quantities merge in any order, Sobolev sums in chunk order.
+    fn run_wave<S: ChunkSource>(
+        &self,
+        data: &mut FamilyData,
+        source: &S,
+        range: std::ops::Range<u64>,
+    ) {
+        let merged = binning::run(source, range, || Partial::new(self));
         data.vectors.merge(&merged.vectors);
         for (c, m) in data.counts.iter_mut().zip(&merged.counts) {
             add_counts(c, m);
@@ -526,25 +492,32 @@ struct ChunkSums {
     marginal_phi: Vec<f64>,
 }
 
-fn add_counts(into: &mut [u64], from: &[u64]) {
-    for (a, b) in into.iter_mut().zip(from) {
-        *a += b;
+/// A wave of chunks read ahead from a [`DirectionReader`]: chunk `k0 + i` is `wave[i]`.
+struct ReadAhead {
+    k0: u64,
+    wave: Vec<Vec<Vec3<f64>>>,
+}
+
+impl ChunkSource for ReadAhead {
+    type Scratch = ();
+    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
+        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
     }
 }
 
 /// Per-worker accumulator of one wave.
-struct Partial {
+struct Partial<'f> {
+    family: &'f UniformityFamily,
     vectors: VectorStats,
     counts: Vec<Vec<u64>>,
     serial_counts: Vec<u64>,
     chunks: Vec<ChunkSums>,
-    buf: Vec<Vec3<f64>>,
-    buf32: Vec<Vec3<f32>>,
 }
 
-impl Partial {
-    fn new(f: &UniformityFamily) -> Partial {
+impl<'f> Partial<'f> {
+    fn new(f: &'f UniformityFamily) -> Partial<'f> {
         Partial {
+            family: f,
             vectors: VectorStats::default(),
             counts: f
                 .binnings
@@ -553,12 +526,18 @@ impl Partial {
                 .collect(),
             serial_counts: f.serial_cell_counts(),
             chunks: Vec::new(),
-            buf: Vec::new(),
-            buf32: Vec::new(),
         }
     }
+}
 
-    fn merge(mut self, o: Partial) -> Partial {
+impl Tally for Partial<'_> {
+    fn add_chunk<F: Real>(&mut self, k: u64, dirs: &[Vec3<F>]) {
+        let family = self.family;
+        let sums = family.process_chunk(k, dirs, self);
+        self.chunks.push(sums);
+    }
+
+    fn merge(mut self, o: Self) -> Self {
         self.vectors.merge(&o.vectors);
         for (c, m) in self.counts.iter_mut().zip(&o.counts) {
             add_counts(c, m);

@@ -20,26 +20,29 @@
 //! reported as the noncentrality `noncentrality_vs_map_density` (the chi-square's expected
 //! excess over its degrees of freedom at this n), beside the test.
 
+use crate::checks::binning::{count_source, Draw, Generated, Tally};
 use crate::envmap::checks::map_probability_of_zone_sector;
 use crate::envmap::parametrization::{lat_long_row_z, ZoneSector};
 use crate::envmap::{EnvMap, EnvSampler};
 use crate::error::HatboxError;
+use crate::geometry::Vec3;
 use crate::results::CheckResult;
+use crate::rng::HatRng;
 use crate::stats::chi_square::{pearson_chi_square, DEFAULT_MIN_EXPECTED};
 use crate::stats::noncentrality::chi_square_noncentrality;
 use crate::stats::partitions::LatLongCells;
-use crate::stats::{Partition, TestOutcome};
+use crate::stats::TestOutcome;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::RunContext;
-use rayon::prelude::*;
 use serde_json::json;
 use std::f64::consts::TAU;
 
 /// `(n_phi, n_theta)` of the partition.
 pub const CELLS: (usize, usize) = (73, 37);
 
-/// Samples drawn per chunk (each chunk its own generator, merged in chunk order).
-const CHUNK: u64 = 1 << 18;
+/// Samples drawn per chunk (each chunk its own generator). Fixed: changing it changes which
+/// generator draws which sample.
+const CHUNK: usize = 1 << 18;
 
 /// The zone sector of every cell of `LatLongCells::new(CELLS)`, in its index order
 /// `j n_phi + i` (row j from +z).
@@ -73,7 +76,33 @@ pub fn cell_probabilities(sampler: &dyn EnvSampler) -> Result<Vec<f64>, HatboxEr
         .collect()
 }
 
-/// Counts of `n` samples of `sampler` in the cells; chunk k draws from
+/// An importance sampler's samples, one at a time: a chunk is drawn whole, then counted; the
+/// run's progress advances by `share` of its samples.
+struct EnvDraw<'a> {
+    sampler: &'a dyn EnvSampler,
+    ctx: &'a RunContext<'a>,
+    share: f64,
+}
+
+impl Draw for EnvDraw<'_> {
+    type Scratch = Vec<Vec3<f64>>;
+    fn draw<T: Tally>(
+        &self,
+        k: u64,
+        rng: &mut HatRng,
+        len: usize,
+        buf: &mut Vec<Vec3<f64>>,
+        tally: &mut T,
+    ) {
+        buf.clear();
+        buf.extend((0..len).map(|_| self.sampler.sample_with_pdf(rng).0));
+        tally.add_chunk(k, buf);
+        self.ctx.advance((len as f64 * self.share) as u64);
+    }
+}
+
+/// Counts of `n` samples of `sampler` in the cells, by the counting engine of
+/// [`crate::checks::binning`]: chunk k of [`CHUNK`] samples draws from
 /// `ctx.chunk_rng(unit, stream_offset + k)`. Progress advances by `progress_share` of each
 /// chunk's samples (the unit's budget is shared among its samplers).
 pub fn count(
@@ -85,27 +114,14 @@ pub fn count(
     progress_share: f64,
 ) -> Result<Vec<u64>, HatboxError> {
     let cells = LatLongCells::new(CELLS.0, CELLS.1)?;
-    let chunks = n.div_ceil(CHUNK);
-    let counts = (0..chunks)
-        .into_par_iter()
-        .map(|k| {
-            let m = CHUNK.min(n - k * CHUNK);
-            let mut rng = ctx.chunk_rng(unit, stream_offset + k);
-            let mut c = vec![0u64; cells.len()];
-            for _ in 0..m {
-                c[cells.cell(sampler.sample_with_pdf(&mut rng).0)] += 1;
-            }
-            ctx.advance((m as f64 * progress_share) as u64);
-            c
-        })
-        .reduce(
-            || vec![0u64; cells.len()],
-            |mut a, b| {
-                a.iter_mut().zip(&b).for_each(|(x, y)| *x += y);
-                a
-            },
-        );
-    Ok(counts)
+    let draw = EnvDraw {
+        sampler,
+        ctx,
+        share: progress_share,
+    };
+    let mut source = Generated::new(n, CHUNK, ctx.seed(), unit.stream, draw);
+    source.first_chunk = stream_offset;
+    Ok(count_source(&cells, &source))
 }
 
 /// Fills `row` (a p-value row: threshold and outcome are the runner's) with the chi-square
@@ -166,6 +182,7 @@ pub fn fill_row(
 mod tests {
     use super::*;
     use crate::envmap::{build_sampler, EnvSamplerKind, Parametrization, SamplingMethod, Scene};
+    use crate::stats::Partition;
 
     #[test]
     fn cell_sectors_match_the_partition_and_probabilities_sum_to_one() {
@@ -187,5 +204,45 @@ mod tests {
         .unwrap();
         let total: f64 = cell_probabilities(s.as_ref()).unwrap().iter().sum();
         assert!((total - 1.0).abs() < 1e-12, "{total}");
+    }
+
+    #[test]
+    fn counts_keep_the_stream_layout() {
+        // The plain loop this file had before it used the counting engine: chunk k of CHUNK
+        // samples from `ctx.chunk_rng(unit, offset + k)`, one sample at a time. The engine must
+        // give exactly its counts, or every chi2 row of the envmap kind would change.
+        let map = Scene::gradient_sky()
+            .to_map(Parametrization::LatLong, 16, 8)
+            .unwrap();
+        let s = build_sampler(EnvSamplerKind::LatLongSin, &map, SamplingMethod::Alias).unwrap();
+        let id = "envmap/gradient-sky/f64".to_string();
+        let unit = PlannedUnit {
+            stream: crate::rng::stream_id(&id),
+            id,
+            check_id: "envmap".into(),
+            kind: crate::suite::Kind::Envmap,
+            subject: crate::suite::plan::Subject::Sampler("lat-long-sin".into()),
+            precision: crate::real::Precision::F64,
+            samples: 0,
+            tests: Vec::new(),
+            params: Default::default(),
+            expect: crate::results::Expect::Accept,
+            envmap: Default::default(),
+            estimate_seconds: 0.0,
+        };
+        let ctx = RunContext::standalone(3, 1e-3);
+        let (n, offset) = (2 * CHUNK as u64 + 5, 1u64 << 40);
+        let cells = LatLongCells::new(CELLS.0, CELLS.1).unwrap();
+        let mut want = vec![0u64; cells.len()];
+        for k in 0..3 {
+            let mut rng = ctx.chunk_rng(&unit, offset + k);
+            for _ in 0..(CHUNK as u64).min(n - k * CHUNK as u64) {
+                want[cells.cell(s.sample_with_pdf(&mut rng).0)] += 1;
+            }
+        }
+        assert_eq!(
+            count(s.as_ref(), n, &unit, &ctx, offset, 1.0).unwrap(),
+            want
+        );
     }
 }
