@@ -50,7 +50,7 @@ use crate::geometry::{cross, norm};
 use crate::maps::SphereMap;
 use crate::samplers::{Sampler, SamplerEntry};
 use rayon::prelude::*;
-use smoothness::{stencil, Axis, Shape};
+use smoothness::{stencil, Axis, Smoothness};
 use std::f64::consts::PI;
 use texels::{texel_stats, TexelStats};
 
@@ -76,9 +76,9 @@ pub const TEXEL_SUM_BOUND: f64 = 1e-12;
 /// computed in f64 from a direction rounds at ~1e-16 per step; 1e-9 leaves room for the
 /// amplification of that by `1 / sin(theta)` at the grid's points nearest the poles.
 pub const PDF_BOUND: f64 = 1e-9;
-/// The lat-long texel ratios of CLAIMS.md C2 and the relative tolerance they are quoted to.
-pub const LAT_LONG_RATIOS: [f64; 2] = [162.97, 1303.8];
-pub const LAT_LONG_RATIO_TOLERANCE: f64 = 1e-3;
+/// The relative tolerance to which CLAIMS.md quotes a map's texel ratios
+/// (`maps::MapFacts::texel_ratios`, C2 for lat-long).
+pub const TEXEL_RATIO_TOLERANCE: f64 = 1e-3;
 /// Texel grid widths; the height is `width / aspect` (so 512x256 and 4096x2048 for the
 /// cylindrical maps, 512x512 and 4096x4096 for the octahedral one).
 pub const TEXEL_WIDTHS: [usize; 2] = [512, 4096];
@@ -148,6 +148,10 @@ pub struct MapJacobian {
     pub unresolved_max_dev_over_estimate: Option<f64>,
     /// The two texel grids `texel_ratio_*` were computed on, `[width, height]`.
     pub texel_grids: [[usize; 2]; 2],
+    /// The ratios the map registry states on those grids (`maps::MapFacts::texel_ratios`),
+    /// which the check must reproduce; not part of the report.
+    #[serde(skip)]
+    pub stated_texel_ratios: [Option<f64>; 2],
     /// Largest over smallest texel solid angle.
     pub texel_ratio_512x256: f64,
     pub texel_ratio_4096x2048: f64,
@@ -277,7 +281,12 @@ struct PointResult {
 /// `|dF/du x dF/dv|` at (u, v), with an error estimate from the two derivatives' estimates
 /// (`|e_u x F_v| + |F_u x e_v|` to first order) and whether both stencils were central, or
 /// `None` on a kink.
-fn fd_area_element(map: &dyn SphereMap, shape: Shape, u: f64, v: f64) -> Option<(f64, f64, bool)> {
+fn fd_area_element(
+    map: &dyn SphereMap,
+    shape: Smoothness,
+    u: f64,
+    v: f64,
+) -> Option<(f64, f64, bool)> {
     let (su, hu) = stencil(shape, Axis::U, u, v)?;
     let (sv, hv) = stencil(shape, Axis::V, u, v)?;
     let q = smoothness::STEP_QUANTUM;
@@ -294,7 +303,7 @@ fn check_map(
     samplers: &[&dyn Sampler],
     config: &JacobianConfig,
 ) -> MapJacobian {
-    let shape = Shape::of(map.name());
+    let shape = map.facts().smoothness;
     let points = config.grid.points(shape);
     let evaluated: Vec<Option<PointResult>> = points
         .par_iter()
@@ -404,6 +413,10 @@ fn check_map(
         unresolved_max_vertex_distance: unresolved_distance,
         unresolved_max_dev_over_estimate: unresolved_ratio,
         texel_grids,
+        stated_texel_ratios: texel_grids.map(|g| {
+            let stated = map.facts().texel_ratios;
+            stated.iter().find(|t| t.grid == g).map(|t| t.ratio)
+        }),
         texel_ratio_512x256: stats[0].max / stats[0].min,
         texel_ratio_4096x2048: stats[1].max / stats[1].min,
         texel_sums,
@@ -525,11 +538,10 @@ fn bounds(maps: &[MapJacobian], sampler_errors: &[SamplerError]) -> Vec<Bound> {
                 let dev = (ratio - 1.0).abs();
                 let lim = format!("|ratio - 1| <= {EQUAL_TEXEL_BOUND:e}");
                 out.push(bound(id, Some(ratio), lim, dev <= EQUAL_TEXEL_BOUND));
-            } else if name == "lat-long" {
-                let want = LAT_LONG_RATIOS[k];
+            } else if let Some(want) = m.stated_texel_ratios[k] {
                 let dev = (ratio / want - 1.0).abs();
-                let lim = format!("{want} to {LAT_LONG_RATIO_TOLERANCE:e} relative (CLAIMS.md C2)");
-                out.push(bound(id, Some(ratio), lim, dev <= LAT_LONG_RATIO_TOLERANCE));
+                let lim = format!("{want} to {TEXEL_RATIO_TOLERANCE:e} relative (CLAIMS.md C2)");
+                out.push(bound(id, Some(ratio), lim, dev <= TEXEL_RATIO_TOLERANCE));
             }
         }
         for t in &m.texel_sums {

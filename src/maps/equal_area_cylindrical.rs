@@ -60,7 +60,11 @@ impl_sphere_map!(
     "equal-area-cylindrical",
     "u = phi/2pi, v = (z+1)/2; Lambert cylindrical equal-area (Archimedes' hat-box theorem); area element 4 pi",
     equal_area = true,
-    aspect = 2
+    aspect = 2,
+    facts = crate::maps::MapFacts {
+        smoothness: crate::maps::Smoothness::Cylindrical,
+        texel_ratios: &[],
+    }
 );
 
 #[cfg(test)]

@@ -91,7 +91,11 @@ impl_sphere_map!(
     "equal-area-octahedral",
     "Clarberg 2008 equal-area octahedral map (pbrt-v4's environment maps); area element 4 pi, bounded distortion",
     equal_area = true,
-    aspect = 1
+    aspect = 1,
+    facts = crate::maps::MapFacts {
+        smoothness: crate::maps::Smoothness::Octahedral,
+        texel_ratios: &[],
+    }
 );
 
 #[cfg(test)]

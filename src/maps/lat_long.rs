@@ -55,8 +55,29 @@ impl_sphere_map!(
     "lat-long",
     "theta = pi v, phi = 2 pi u (equirectangular); area element 2 pi^2 sin(theta), not equal-area",
     equal_area = false,
-    aspect = 2
+    aspect = 2,
+    facts = crate::maps::MapFacts {
+        smoothness: crate::maps::Smoothness::Entire,
+        texel_ratios: &LatLong::TEXEL_RATIOS,
+    }
 );
+
+impl LatLong {
+    /// CLAIMS.md C2: the largest over the smallest texel solid angle, 163 at 512x256 and 1304
+    /// at 4096x2048, quoted to 1e-3 relative. The exact values are
+    /// `sin(pi (H/2 - 1/2) / H) / sin(pi / (2H))` by the product formula for a row's solid
+    /// angle, `(2 pi / W) (cos theta_j - cos theta_{j+1})`.
+    pub const TEXEL_RATIOS: [crate::maps::TexelRatio; 2] = [
+        crate::maps::TexelRatio {
+            grid: [512, 256],
+            ratio: 162.97,
+        },
+        crate::maps::TexelRatio {
+            grid: [4096, 2048],
+            ratio: 1303.8,
+        },
+    ];
+}
 
 #[cfg(test)]
 mod tests {
@@ -72,10 +93,12 @@ mod tests {
             let min = a.iter().cloned().fold(f64::INFINITY, f64::min);
             max / min
         };
-        // CLAIMS.md, C2: 163 at 512x256, 1304 at 4096x2048; these are sin(pi (H/2 - 1/2)/H) /
-        // sin(pi / (2H)) by the product formula.
+        // CLAIMS.md, C2: 163 at 512x256, 1304 at 4096x2048 (see `TEXEL_RATIOS`).
         assert!((ratio(512, 256) / 162.97 - 1.0).abs() < 1e-3);
         assert!((ratio(4096, 2048) / 1303.8 - 1.0).abs() < 1e-3);
+        for t in LatLong::TEXEL_RATIOS {
+            assert!((ratio(t.grid[0], t.grid[1]) / t.ratio - 1.0).abs() < 1e-3);
+        }
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //!   the texel covering `u in [i/W, (i+1)/W)`, `v in [j/H, (j+1)/H)`.
 //!
 //! The generic functions on each map type are what samplers and checks call (f32 or f64);
-//! [`SphereMap`] wraps them behind one object-safe interface for the registry and the CLI.
+//! [`SphereMap`] wraps them behind one object-safe interface for the registry and the CLI,
+//! with the [`MapFacts`] the checks need, so that no check keys a rule on a map's name.
 
 mod equal_area_cylindrical;
 mod equal_area_octahedral;
@@ -30,6 +31,8 @@ pub trait SphereMap: Send + Sync {
     fn is_equal_area(&self) -> bool;
     /// The natural texel grid aspect (W / H): 2 for the cylindrical maps, 1 for the octahedral.
     fn aspect(&self) -> usize;
+    /// What the checks know of the map beyond its functions.
+    fn facts(&self) -> MapFacts;
     fn forward_f64(&self, u: f64, v: f64) -> Vec3<f64>;
     fn forward_f32(&self, u: f32, v: f32) -> Vec3<f32>;
     fn inverse_f64(&self, omega: Vec3<f64>) -> [f64; 2];
@@ -40,8 +43,55 @@ pub trait SphereMap: Send + Sync {
     fn texel_solid_angle(&self, w: usize, h: usize, i: usize, j: usize) -> f64;
 }
 
+/// Where a map is smooth: what a finite-difference stencil on it must respect. The area-element
+/// check turns it into kinks, Taylor radii and grid features (`checks/jacobian/smoothness.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Smoothness {
+    /// Smooth on the open square; `r = 2 sqrt(v (1 - v))` has branch points at the poles
+    /// v = 0 and v = 1, so along v the Taylor radius is `min(v, 1 - v)`; along u the map is
+    /// entire (the seam u = 0 ~ 1 is only the edge of the square). The equal-area
+    /// cylindrical map.
+    Cylindrical,
+    /// Entire in both coordinates; only the square's edges limit a stencil. Lat-long.
+    Entire,
+    /// Smooth on each of the eight triangles cut by the fold lines a = 0, b = 0 and
+    /// |a| + |b| = 1 (a = 2u - 1, b = 2v - 1); the poles sit at the centre (north) and the
+    /// four corners (south), where `phi = (pi/4)((|b| - |a|)/r + 1)` is singular. Clarberg's
+    /// equal-area octahedral map (2008).
+    Octahedral,
+    /// Not stated: treated as smooth on the open square with no kinks.
+    Unknown,
+}
+
+/// A map's ratio of its largest to its smallest texel solid angle on a W x H grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexelRatio {
+    /// `[W, H]`.
+    pub grid: [usize; 2],
+    pub ratio: f64,
+}
+
+/// What the checks know of a map beyond its functions, kept with the map (as
+/// `samplers::facts::SamplerFacts` keeps a sampler's) so that no check keys a rule on its
+/// name.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapFacts {
+    pub smoothness: Smoothness,
+    /// For a map that is not equal-area, its texel solid-angle spread where CLAIMS.md quotes
+    /// it (C2 for lat-long), which the area-element check reproduces; empty otherwise (an
+    /// equal-area map's ratio is 1 on every grid, and is checked as such).
+    pub texel_ratios: &'static [TexelRatio],
+}
+
 macro_rules! impl_sphere_map {
-    ($ty:ty, $name:expr, $summary:expr, equal_area = $ea:expr, aspect = $aspect:expr) => {
+    (
+        $ty:ty,
+        $name:expr,
+        $summary:expr,
+        equal_area = $ea:expr,
+        aspect = $aspect:expr,
+        facts = $facts:expr
+    ) => {
         impl $crate::maps::SphereMap for $ty {
             fn name(&self) -> &'static str {
                 $name
@@ -54,6 +104,9 @@ macro_rules! impl_sphere_map {
             }
             fn aspect(&self) -> usize {
                 $aspect
+            }
+            fn facts(&self) -> $crate::maps::MapFacts {
+                $facts
             }
             fn forward_f64(&self, u: f64, v: f64) -> $crate::geometry::Vec3<f64> {
                 <$ty>::forward(u, v)

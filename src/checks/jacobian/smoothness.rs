@@ -4,21 +4,15 @@
 //! Taylor radius of the expansion point, and it must not leave [0,1]^2 (the maps are not
 //! defined outside). This file states, per map, the lines where the map has a kink (its
 //! derivatives jump), the points where it is singular (derivatives unbounded), and from them
-//! the step and stencil for a derivative along u or v at a point:
+//! the step and stencil for a derivative along u or v at a point.
 //!
-//! - `equal-area-cylindrical`: smooth on the open square; `r = 2 sqrt(v (1 - v))` has branch
-//!   points at the poles v = 0 and v = 1, so along v the Taylor radius is `min(v, 1 - v)`;
-//!   along u the map is entire (the seam u = 0 ~ 1 is only the edge of the square).
-//! - `lat-long`: entire in both coordinates; only the square's edges limit the stencil.
-//! - `equal-area-octahedral` (Clarberg 2008): smooth on each of the eight triangles cut by
-//!   the fold lines a = 0, b = 0 and |a| + |b| = 1 (a = 2u - 1, b = 2v - 1); the poles sit at
-//!   the centre (north) and the four corners (south), where `phi = (pi/4)((|b| - |a|)/r + 1)`
-//!   is singular; the distance to the nearest pole bounds the Taylor radius from below.
-//! - any other map: treated as smooth on the open square with no kinks. (Bounding its Taylor
-//!   radius by the distance to the edge instead would force steps of 1e-10 next to the edges,
-//!   where rounding inside the map, e.g. of `2 pi u`, makes differences meaningless.) If the
-//!   map is not smooth where this assumes, Richardson's estimates show it as unresolved points
-//!   away from the edges, which fails the check.
+//! Which of these a map has is its [`Smoothness`], a fact the map registry states
+//! (`maps::MapFacts`); each variant's doc gives the math. A map of [`Smoothness::Unknown`] is
+//! treated as smooth on the open square with no kinks. (Bounding its Taylor radius by the
+//! distance to the edge instead would force steps of 1e-10 next to the edges, where rounding
+//! inside the map, e.g. of `2 pi u`, makes differences meaningless.) If the map is not smooth
+//! where this assumes, Richardson's estimates show it as unresolved points away from the
+//! edges, which fails the check.
 
 /// A coordinate of the square.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,29 +21,14 @@ pub enum Axis {
     V,
 }
 
-/// The smoothness structure of a map, known by its registry name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
-    Cylindrical,
-    Entire,
-    Octahedral,
-    Unknown,
-}
+pub use crate::maps::Smoothness;
 
-impl Shape {
-    pub fn of(map_name: &str) -> Shape {
-        match map_name {
-            "equal-area-cylindrical" => Shape::Cylindrical,
-            "lat-long" => Shape::Entire,
-            "equal-area-octahedral" => Shape::Octahedral,
-            _ => Shape::Unknown,
-        }
-    }
-
+/// The stencil geometry of each smoothness structure (the math is on [`Smoothness`]).
+impl Smoothness {
     /// The kinks met along `axis` through `(u, v)`, as values of that coordinate in (0, 1).
     pub fn kinks(self, axis: Axis, u: f64, v: f64) -> Vec<f64> {
         match self {
-            Shape::Octahedral => {
+            Smoothness::Octahedral => {
                 let other = match axis {
                     Axis::U => v,
                     Axis::V => u,
@@ -61,18 +40,18 @@ impl Shape {
                     .filter(|&k| k > 0.0 && k < 1.0)
                     .collect()
             }
-            Shape::Cylindrical | Shape::Entire | Shape::Unknown => Vec::new(),
+            Smoothness::Cylindrical | Smoothness::Entire | Smoothness::Unknown => Vec::new(),
         }
     }
 
     /// A lower bound on the Taylor radius along `axis` at `(u, v)`, in units of the square.
     pub fn taylor_radius(self, axis: Axis, u: f64, v: f64) -> f64 {
         match (self, axis) {
-            (Shape::Cylindrical, Axis::V) => v.min(1.0 - v),
-            (Shape::Cylindrical, Axis::U) | (Shape::Entire, _) | (Shape::Unknown, _) => {
-                f64::INFINITY
-            }
-            (Shape::Octahedral, _) => {
+            (Smoothness::Cylindrical, Axis::V) => v.min(1.0 - v),
+            (Smoothness::Cylindrical, Axis::U)
+            | (Smoothness::Entire, _)
+            | (Smoothness::Unknown, _) => f64::INFINITY,
+            (Smoothness::Octahedral, _) => {
                 let poles = [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
                 poles
                     .iter()
@@ -90,8 +69,8 @@ impl Shape {
     /// know, the square's edge.
     pub fn vertex_distance(self, u: f64, v: f64) -> f64 {
         match self {
-            Shape::Cylindrical | Shape::Entire => v.min(1.0 - v),
-            Shape::Octahedral => {
+            Smoothness::Cylindrical | Smoothness::Entire => v.min(1.0 - v),
+            Smoothness::Octahedral => {
                 let vertices = [
                     (0.5, 0.5),
                     (0.0, 0.0),
@@ -108,7 +87,7 @@ impl Shape {
                     .map(|&(pu, pv)| (u - pu).hypot(v - pv))
                     .fold(f64::INFINITY, f64::min)
             }
-            Shape::Unknown => u.min(1.0 - u).min(v).min(1.0 - v),
+            Smoothness::Unknown => u.min(1.0 - u).min(v).min(1.0 - v),
         }
     }
 
@@ -117,8 +96,8 @@ impl Shape {
     /// fold lines and edges. (Its diagonal folds are added by [`Grid::points`].)
     fn features(self) -> &'static [f64] {
         match self {
-            Shape::Octahedral => &[0.0, 0.5, 1.0],
-            Shape::Cylindrical | Shape::Entire | Shape::Unknown => &[0.0, 1.0],
+            Smoothness::Octahedral => &[0.0, 0.5, 1.0],
+            Smoothness::Cylindrical | Smoothness::Entire | Smoothness::Unknown => &[0.0, 1.0],
         }
     }
 }
@@ -150,7 +129,7 @@ pub const KINK_GUARD: f64 = 1e-12;
 /// which is how points within 1e-7 of the seam, the poles and the folds are handled without
 /// evaluating outside [0,1]^2 or across a fold.
 pub fn stencil(
-    shape: Shape,
+    shape: Smoothness,
     axis: Axis,
     u: f64,
     v: f64,
@@ -209,7 +188,7 @@ impl Default for Grid {
 }
 
 impl Grid {
-    fn coordinates(&self, shape: Shape) -> Vec<f64> {
+    fn coordinates(&self, shape: Smoothness) -> Vec<f64> {
         let n = self.divisions.max(2);
         let mut c: Vec<f64> = (1..n).map(|i| i as f64 / n as f64).collect();
         for &f in shape.features() {
@@ -223,13 +202,13 @@ impl Grid {
     }
 
     /// Every (u, v) the check evaluates for a map of this shape.
-    pub fn points(&self, shape: Shape) -> Vec<[f64; 2]> {
+    pub fn points(&self, shape: Smoothness) -> Vec<[f64; 2]> {
         let c = self.coordinates(shape);
         let mut p: Vec<[f64; 2]> = c
             .iter()
             .flat_map(|&u| c.iter().map(move |&v| [u, v]))
             .collect();
-        if shape == Shape::Octahedral {
+        if shape == Smoothness::Octahedral {
             // The fold |a| + |b| = 1 is the square inscribed in the unit square: its four sides
             // run between the edge midpoints. At height v, it sits at u = 1/2 +- (1/2 - |v - 1/2|).
             let m = self.fold_samples.max(1);
@@ -259,10 +238,10 @@ mod tests {
     #[test]
     fn grid_reaches_poles_seam_and_folds() {
         let g = Grid::default();
-        let cyl = g.points(Shape::Cylindrical);
+        let cyl = g.points(Smoothness::Cylindrical);
         assert!(cyl.iter().any(|p| p[1] <= 1e-7) && cyl.iter().any(|p| 1.0 - p[1] <= 1e-7));
         assert!(cyl.iter().any(|p| p[0] <= 1e-7) && cyl.iter().any(|p| 1.0 - p[0] <= 1e-7));
-        let oct = g.points(Shape::Octahedral);
+        let oct = g.points(Smoothness::Octahedral);
         let near = |q: (f64, f64)| oct.iter().any(|p| (p[0] - q.0).hypot(p[1] - q.1) <= 1e-7);
         assert!(near((0.5, 0.5)) && near((0.0, 0.0)) && near((1.0, 1.0)));
         // A point on the diagonal fold u + v = 3/2, near (0.9, 0.6).
@@ -279,16 +258,16 @@ mod tests {
 
     #[test]
     fn stencils_stay_in_the_square_and_the_piece() {
-        let (s, h) = stencil(Shape::Cylindrical, Axis::U, 1e-7, 0.3).unwrap();
+        let (s, h) = stencil(Smoothness::Cylindrical, Axis::U, 1e-7, 0.3).unwrap();
         assert_eq!(s, Stencil::Forward);
         assert!(h <= H_MAX);
-        let (s, h) = stencil(Shape::Cylindrical, Axis::V, 0.3, 1e-7).unwrap();
+        let (s, h) = stencil(Smoothness::Cylindrical, Axis::V, 0.3, 1e-7).unwrap();
         assert_eq!(s, Stencil::Central);
         assert!(h <= 0.25e-7);
-        let (s, h) = stencil(Shape::Octahedral, Axis::U, 0.5 + 1e-7, 0.3).unwrap();
+        let (s, h) = stencil(Smoothness::Octahedral, Axis::U, 0.5 + 1e-7, 0.3).unwrap();
         assert_eq!(s, Stencil::Forward);
         // The next kink to the right is the fold at u = 1/2 + (1 - |2v - 1|)/2 = 0.8.
         assert!(0.5 + 1e-7 + h <= 0.8);
-        assert!(stencil(Shape::Octahedral, Axis::U, 0.5, 0.3).is_none());
+        assert!(stencil(Smoothness::Octahedral, Axis::U, 0.5, 0.3).is_none());
     }
 }

@@ -152,6 +152,12 @@ fn finite_differences_see_a_wrong_analytic_element() {
         fn aspect(&self) -> usize {
             2
         }
+        fn facts(&self) -> crate::maps::MapFacts {
+            crate::maps::MapFacts {
+                smoothness: crate::maps::Smoothness::Unknown,
+                texel_ratios: &[],
+            }
+        }
         fn forward_f64(&self, u: f64, v: f64) -> Vec3<f64> {
             EqualAreaCylindrical::forward(u, v)
         }
