@@ -198,14 +198,20 @@ impl<'p, P: Partition + ?Sized> CellCounts<'p, P> {
     }
 }
 
+/// Adds the cells of `dirs` to `counts`: the whole inner loop, on a slice and a partition
+/// borrowed apart so nothing is reloaded a direction. (Compiling this loop for AVX2 was tried
+/// and was slower: 13.2 ns a direction against 11.9 with the baseline instruction set.)
+#[inline(always)]
+fn bin<F: Real, P: Partition + ?Sized>(p: &P, dirs: &[Vec3<F>], counts: &mut [u64]) {
+    for &d in dirs {
+        counts[p.cell(to_f64(d))] += 1;
+    }
+}
+
 impl<P: Partition + ?Sized> Tally for CellCounts<'_, P> {
-    /// (Compiling this loop for AVX2 was tried and was slower: 13.2 ns a direction against
-    /// 11.9 with the baseline instruction set.)
     #[inline(always)]
     fn add_chunk<F: Real>(&mut self, _k: u64, dirs: &[Vec3<F>]) {
-        for &d in dirs {
-            self.counts[self.partition.cell(to_f64(d))] += 1;
-        }
+        bin(self.partition, dirs, &mut self.counts);
     }
 
     fn merge(mut self, other: Self) -> Self {
