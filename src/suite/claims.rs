@@ -109,9 +109,10 @@ fn area_element(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     let with_metric = |r: &&&CheckResult| metric(r, "max_rel_dev_4pi").is_some();
     // The claim is about the cylindrical map; other equal-area maps decide it only when the
     // evidence has no row of it.
+    let claimed = crate::maps::SphereMap::name(&crate::maps::EqualAreaCylindrical);
     let mut rows: Vec<&&CheckResult> = ev
         .iter()
-        .filter(|r| r.subject == "equal-area-cylindrical")
+        .filter(|r| r.subject == claimed)
         .filter(with_metric)
         .collect();
     if rows.is_empty() {
