@@ -40,6 +40,7 @@
 //! deviation stays within [`CONSISTENCY`] times the estimate. The all-points maxima are
 //! reported beside them.
 
+mod deviations;
 mod richardson;
 mod smoothness;
 mod texels;
@@ -49,6 +50,7 @@ pub use smoothness::Grid;
 use crate::geometry::{cross, norm};
 use crate::maps::SphereMap;
 use crate::samplers::{Sampler, SamplerEntry};
+use deviations::Deviations;
 use rayon::prelude::*;
 use smoothness::{stencil, Axis, Smoothness};
 use std::f64::consts::PI;
@@ -298,6 +300,47 @@ fn fd_area_element(
     Some((j, err, central))
 }
 
+/// The two texel grids of [`TEXEL_WIDTHS`] (height = width / aspect) with their statistics,
+/// and the texel sums on the grids of `config.texel_sum_widths` (statistics reused where a
+/// grid is one of the two).
+fn texel_results(
+    map: &dyn SphereMap,
+    config: &JacobianConfig,
+) -> ([[usize; 2]; 2], Vec<TexelStats>, Vec<TexelSum>) {
+    let widths = TEXEL_WIDTHS;
+    let grid_of = |w: usize| [w, (w / map.aspect().max(1)).max(1)];
+    let texel_grids = [grid_of(widths[0]), grid_of(widths[1])];
+    let stats: Vec<TexelStats> = texel_grids
+        .iter()
+        .map(|&[w, h]| texel_stats(map, w, h))
+        .collect();
+    let mut sum_grids: Vec<[usize; 2]> = config
+        .texel_sum_widths
+        .iter()
+        .map(|&w| grid_of(w))
+        .collect();
+    sum_grids.sort();
+    sum_grids.dedup();
+    let texel_sums: Vec<TexelSum> = sum_grids
+        .into_iter()
+        .map(|[w, h]| {
+            let sum = match texel_grids.iter().position(|g| *g == [w, h]) {
+                Some(k) => stats[k].sum,
+                None => texel_stats(map, w, h).sum,
+            };
+            TexelSum {
+                width: w,
+                height: h,
+                sum,
+                rel_dev_4pi: (sum / FOUR_PI - 1.0).abs(),
+            }
+        })
+        .collect();
+    (texel_grids, stats, texel_sums)
+}
+
+/// The whole check of one map: the finite-difference element on the grid against the
+/// analytic one (and 4 pi), the texel statistics, and each map-based sampler's pdf.
 fn check_map(
     map: &dyn SphereMap,
     samplers: &[&dyn Sampler],
@@ -317,76 +360,9 @@ fn check_map(
         })
         .collect();
 
-    let mut skipped = 0;
-    let mut non_finite = 0;
-    let mut all = Max::default();
-    let mut resolved = Max::default();
-    let mut central = Max::default();
-    let mut all_4pi = Max::default();
-    let mut resolved_4pi = Max::default();
-    let mut unresolved = 0;
-    let mut unresolved_distance: Option<f64> = None;
-    let mut unresolved_ratio: Option<f64> = None;
-    for r in &evaluated {
-        let Some(r) = r else {
-            skipped += 1;
-            continue;
-        };
-        if !r.j_fd.is_finite() {
-            non_finite += 1;
-            continue;
-        }
-        let j = map.area_element(r.uv[0], r.uv[1]);
-        let scale = j.abs().max(ANALYTIC_FLOOR);
-        let dev = (r.j_fd - j).abs() / scale;
-        let estimate = r.fd_error / scale;
-        let dev4 = (r.j_fd / FOUR_PI - 1.0).abs();
-        all.offer(dev, r.uv, estimate);
-        if r.central {
-            central.offer(dev, r.uv, estimate);
-        }
-        all_4pi.offer(dev4, r.uv, estimate);
-        if estimate <= RESOLUTION {
-            resolved.offer(dev, r.uv, estimate);
-            resolved_4pi.offer(dev4, r.uv, estimate);
-        } else {
-            unresolved += 1;
-            let d = shape.vertex_distance(r.uv[0], r.uv[1]);
-            unresolved_distance = Some(unresolved_distance.map_or(d, |m: f64| m.max(d)));
-            let ratio = dev / estimate;
-            unresolved_ratio = Some(unresolved_ratio.map_or(ratio, |m: f64| m.max(ratio)));
-        }
-    }
+    let d = Deviations::of(map, shape, &evaluated);
 
-    let widths = TEXEL_WIDTHS;
-    let grid_of = |w: usize| [w, (w / map.aspect().max(1)).max(1)];
-    let texel_grids = [grid_of(widths[0]), grid_of(widths[1])];
-    let stats: Vec<TexelStats> = texel_grids
-        .iter()
-        .map(|&[w, h]| texel_stats(map, w, h))
-        .collect();
-    let mut sum_grids: Vec<[usize; 2]> = config
-        .texel_sum_widths
-        .iter()
-        .map(|&w| grid_of(w))
-        .collect();
-    sum_grids.sort();
-    sum_grids.dedup();
-    let texel_sums = sum_grids
-        .into_iter()
-        .map(|[w, h]| {
-            let sum = match texel_grids.iter().position(|g| *g == [w, h]) {
-                Some(k) => stats[k].sum,
-                None => texel_stats(map, w, h).sum,
-            };
-            TexelSum {
-                width: w,
-                height: h,
-                sum,
-                rel_dev_4pi: (sum / FOUR_PI - 1.0).abs(),
-            }
-        })
-        .collect();
+    let (texel_grids, stats, texel_sums) = texel_results(map, config);
 
     let sampler_results = samplers
         .iter()
@@ -398,20 +374,20 @@ fn check_map(
         map: map.name().to_string(),
         equal_area,
         points: points.len(),
-        skipped_points: skipped,
-        non_finite_points: non_finite,
-        max_rel_dev_analytic: all.value,
-        max_rel_dev_analytic_at: all.at,
-        fd_error_estimate_at_max: all.estimate,
-        max_rel_dev_analytic_central: central.value,
-        max_rel_dev_analytic_resolved: resolved.value,
-        max_rel_dev_analytic_resolved_at: resolved.at,
-        max_rel_dev_4pi: equal_area.then_some(all_4pi.value),
-        max_rel_dev_4pi_at: equal_area.then_some(all_4pi.at),
-        max_rel_dev_4pi_resolved: equal_area.then_some(resolved_4pi.value),
-        unresolved_points: unresolved,
-        unresolved_max_vertex_distance: unresolved_distance,
-        unresolved_max_dev_over_estimate: unresolved_ratio,
+        skipped_points: d.skipped,
+        non_finite_points: d.non_finite,
+        max_rel_dev_analytic: d.all.value,
+        max_rel_dev_analytic_at: d.all.at,
+        fd_error_estimate_at_max: d.all.estimate,
+        max_rel_dev_analytic_central: d.central.value,
+        max_rel_dev_analytic_resolved: d.resolved.value,
+        max_rel_dev_analytic_resolved_at: d.resolved.at,
+        max_rel_dev_4pi: equal_area.then_some(d.all_4pi.value),
+        max_rel_dev_4pi_at: equal_area.then_some(d.all_4pi.at),
+        max_rel_dev_4pi_resolved: equal_area.then_some(d.resolved_4pi.value),
+        unresolved_points: d.unresolved,
+        unresolved_max_vertex_distance: d.unresolved_distance,
+        unresolved_max_dev_over_estimate: d.unresolved_ratio,
         texel_grids,
         stated_texel_ratios: texel_grids.map(|g| {
             let stated = map.facts().texel_ratios;
@@ -421,35 +397,6 @@ fn check_map(
         texel_ratio_4096x2048: stats[1].max / stats[1].min,
         texel_sums,
         samplers: sampler_results,
-    }
-}
-
-/// A running maximum with the point where it occurred (the first point on ties).
-struct Max {
-    value: f64,
-    at: [f64; 2],
-    estimate: f64,
-}
-
-impl Default for Max {
-    fn default() -> Self {
-        Max {
-            value: 0.0,
-            at: [f64::NAN; 2],
-            estimate: f64::NAN,
-        }
-    }
-}
-
-impl Max {
-    fn offer(&mut self, value: f64, at: [f64; 2], estimate: f64) {
-        if value > self.value || self.at[0].is_nan() {
-            *self = Max {
-                value,
-                at,
-                estimate,
-            };
-        }
     }
 }
 

@@ -38,14 +38,16 @@ use crate::error::HatboxError;
 use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
-use crate::stats::partitions::{parse_partition_for, CubeFacePartition};
+use crate::stats::partitions::CubeFacePartition;
 use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::stats::{PValue, Partition, TestStat};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
+use binnings::TargetKind;
 
+mod binnings;
 mod evaluate;
 mod readers;
 mod spec;
@@ -188,6 +190,21 @@ impl PdfIntegral {
     pub fn is_one(&self) -> bool {
         (self.value - 1.0).abs() <= Self::TOLERANCE + self.abs_error
     }
+
+    /// For a lobe or a density target (about +z), the integral of its pdf by cubature.
+    fn of(target_z: &Target) -> Result<Option<PdfIntegral>, HatboxError> {
+        let integral = match target_z {
+            Target::Lobe { lobe, .. } => Some(crate::stats::density_cells::pdf_integral(lobe)?),
+            Target::Density { density, .. } => {
+                Some(crate::stats::density_cells::density_integral_and_rings(density, 1)?.0)
+            }
+            _ => None,
+        };
+        Ok(integral.map(|e| PdfIntegral {
+            value: e.value,
+            abs_error: e.abs_error,
+        }))
+    }
 }
 
 impl UniformityFamily {
@@ -195,11 +212,8 @@ impl UniformityFamily {
         let target_z = spec.target.about_z();
         let axis = spec.target.axis();
         let frame = (axis != Z_AXIS).then(|| frame_from_axis(axis));
-        let sphere = matches!(spec.target, Target::UniformSphere);
-        let has_pit = spec.target.has_pit();
-        // Targets whose cells in their own frame come from cubature of the pdf.
-        let lobe = spec.target.lobe().is_some() || !has_pit;
-        if !has_pit && (spec.sobolev || spec.serial.is_some() || spec.marginals) {
+        let kind = TargetKind::of(&spec.target);
+        if !kind.has_pit && (spec.sobolev || spec.serial.is_some() || spec.marginals) {
             return Err(HatboxError::Invalid(format!(
                 "target '{}' is given by its pdf alone and has no probability integral transform: \
                  the Sobolev, serial and marginal tests do not apply to it (turn them off in the FamilySpec)",
@@ -208,73 +222,17 @@ impl UniformityFamily {
         }
         let mut binnings = Vec::new();
         for p in &spec.partitions {
-            let rotated = p.contains("@rot");
-            let fitted = p.starts_with("fitted:");
-            // A lobe has cell probabilities in its own frame on lat-long and fitted cells
-            // (cubature of its pdf on versine bands); cube and HEALPix cells it meets after
-            // the probability integral transform. Fitted cells are the lobe's own, not the
-            // transformed sample's.
-            let local_cells = !lobe || fitted || p.starts_with("lat-long:");
-            let mut spaces = Vec::new();
-            if (sphere || !rotated) && local_cells {
-                spaces.push(Space::Local);
-            }
-            if !sphere && !fitted && has_pit {
-                spaces.push(Space::Pit);
-            }
-            if spaces.is_empty() {
-                return Err(HatboxError::Invalid(format!(
-                    "partition '{p}' has no cell probabilities for target '{}': it is a density \
-                     given by its pdf, tested on fitted and lat-long cells in its own frame",
-                    spec.target.name()
-                )));
-            }
+            let (spaces, local_cells) = kind.spaces(p, &spec.target)?;
             for space in spaces {
-                let partition = parse_partition_for(p, spec.rotation_seed, &target_z)?;
-                let t = if space == Space::Pit {
-                    Target::UniformSphere
-                } else {
-                    target_z.clone()
-                };
-                let (probs, err, cubature) = match partition.cell_probabilities(&t) {
-                    Ok(cp) => {
-                        let cp = cp.clamp_round_off();
-                        let cubature = cp.method == crate::stats::density_cells::METHOD;
-                        (Ok(cp.p), cp.max_abs_error, cubature)
-                    }
-                    // A lobe whose cubature fails is refused, not tested without its cells.
-                    Err(e) if lobe && local_cells && space == Space::Local => return Err(e),
-                    Err(e) => (Err(e.to_string()), 0.0, false),
-                };
-                let name = match space {
-                    Space::Local => partition.name(),
-                    Space::Pit => format!("pit:{}", partition.name()),
-                };
-                binnings.push(Binning {
-                    name,
-                    space,
-                    partition,
-                    probs,
-                    max_abs_error: err,
-                    cubature,
-                });
+                // A lobe whose cubature fails is refused, not tested without its cells.
+                let refuse = kind.lobe && local_cells && space == Space::Local;
+                binnings.push(Binning::new(p, space, &spec, &target_z, refuse)?);
             }
         }
-        let needs_pit = !sphere && has_pit;
+        let needs_pit = !kind.sphere && kind.has_pit;
         let serial_pairs = spec.serial.map(SerialPairs::new).transpose()?;
-        let integral = match &target_z {
-            Target::Lobe { lobe, .. } => Some(crate::stats::density_cells::pdf_integral(lobe)?),
-            Target::Density { density, .. } => {
-                Some(crate::stats::density_cells::density_integral_and_rings(density, 1)?.0)
-            }
-            _ => None,
-        };
-        let pdf_integral = integral.map(|e| PdfIntegral {
-            value: e.value,
-            abs_error: e.abs_error,
-        });
         Ok(UniformityFamily {
-            pdf_integral,
+            pdf_integral: PdfIntegral::of(&target_z)?,
             spec,
             frame,
             target_z,
