@@ -40,6 +40,7 @@
 //! deviation stays within [`CONSISTENCY`] times the estimate. The all-points maxima are
 //! reported beside them.
 
+mod deviations;
 mod richardson;
 mod smoothness;
 mod texels;
@@ -49,8 +50,9 @@ pub use smoothness::Grid;
 use crate::geometry::{cross, norm};
 use crate::maps::SphereMap;
 use crate::samplers::{Sampler, SamplerEntry};
+use deviations::Deviations;
 use rayon::prelude::*;
-use smoothness::{stencil, Axis, Shape};
+use smoothness::{stencil, Axis, Smoothness};
 use std::f64::consts::PI;
 use texels::{texel_stats, TexelStats};
 
@@ -76,9 +78,9 @@ pub const TEXEL_SUM_BOUND: f64 = 1e-12;
 /// computed in f64 from a direction rounds at ~1e-16 per step; 1e-9 leaves room for the
 /// amplification of that by `1 / sin(theta)` at the grid's points nearest the poles.
 pub const PDF_BOUND: f64 = 1e-9;
-/// The lat-long texel ratios of CLAIMS.md C2 and the relative tolerance they are quoted to.
-pub const LAT_LONG_RATIOS: [f64; 2] = [162.97, 1303.8];
-pub const LAT_LONG_RATIO_TOLERANCE: f64 = 1e-3;
+/// The relative tolerance to which CLAIMS.md quotes a map's texel ratios
+/// (`maps::MapFacts::texel_ratios`, C2 for lat-long).
+pub const TEXEL_RATIO_TOLERANCE: f64 = 1e-3;
 /// Texel grid widths; the height is `width / aspect` (so 512x256 and 4096x2048 for the
 /// cylindrical maps, 512x512 and 4096x4096 for the octahedral one).
 pub const TEXEL_WIDTHS: [usize; 2] = [512, 4096];
@@ -148,6 +150,10 @@ pub struct MapJacobian {
     pub unresolved_max_dev_over_estimate: Option<f64>,
     /// The two texel grids `texel_ratio_*` were computed on, `[width, height]`.
     pub texel_grids: [[usize; 2]; 2],
+    /// The ratios the map registry states on those grids (`maps::MapFacts::texel_ratios`),
+    /// which the check must reproduce; not part of the report.
+    #[serde(skip)]
+    pub stated_texel_ratios: [Option<f64>; 2],
     /// Largest over smallest texel solid angle.
     pub texel_ratio_512x256: f64,
     pub texel_ratio_4096x2048: f64,
@@ -277,7 +283,12 @@ struct PointResult {
 /// `|dF/du x dF/dv|` at (u, v), with an error estimate from the two derivatives' estimates
 /// (`|e_u x F_v| + |F_u x e_v|` to first order) and whether both stencils were central, or
 /// `None` on a kink.
-fn fd_area_element(map: &dyn SphereMap, shape: Shape, u: f64, v: f64) -> Option<(f64, f64, bool)> {
+fn fd_area_element(
+    map: &dyn SphereMap,
+    shape: Smoothness,
+    u: f64,
+    v: f64,
+) -> Option<(f64, f64, bool)> {
     let (su, hu) = stencil(shape, Axis::U, u, v)?;
     let (sv, hv) = stencil(shape, Axis::V, u, v)?;
     let q = smoothness::STEP_QUANTUM;
@@ -289,66 +300,13 @@ fn fd_area_element(map: &dyn SphereMap, shape: Shape, u: f64, v: f64) -> Option<
     Some((j, err, central))
 }
 
-fn check_map(
+/// The two texel grids of [`TEXEL_WIDTHS`] (height = width / aspect) with their statistics,
+/// and the texel sums on the grids of `config.texel_sum_widths` (statistics reused where a
+/// grid is one of the two).
+fn texel_results(
     map: &dyn SphereMap,
-    samplers: &[&dyn Sampler],
     config: &JacobianConfig,
-) -> MapJacobian {
-    let shape = Shape::of(map.name());
-    let points = config.grid.points(shape);
-    let evaluated: Vec<Option<PointResult>> = points
-        .par_iter()
-        .map(|&[u, v]| {
-            fd_area_element(map, shape, u, v).map(|(j_fd, fd_error, central)| PointResult {
-                uv: [u, v],
-                j_fd,
-                fd_error,
-                central,
-            })
-        })
-        .collect();
-
-    let mut skipped = 0;
-    let mut non_finite = 0;
-    let mut all = Max::default();
-    let mut resolved = Max::default();
-    let mut central = Max::default();
-    let mut all_4pi = Max::default();
-    let mut resolved_4pi = Max::default();
-    let mut unresolved = 0;
-    let mut unresolved_distance: Option<f64> = None;
-    let mut unresolved_ratio: Option<f64> = None;
-    for r in &evaluated {
-        let Some(r) = r else {
-            skipped += 1;
-            continue;
-        };
-        if !r.j_fd.is_finite() {
-            non_finite += 1;
-            continue;
-        }
-        let j = map.area_element(r.uv[0], r.uv[1]);
-        let scale = j.abs().max(ANALYTIC_FLOOR);
-        let dev = (r.j_fd - j).abs() / scale;
-        let estimate = r.fd_error / scale;
-        let dev4 = (r.j_fd / FOUR_PI - 1.0).abs();
-        all.offer(dev, r.uv, estimate);
-        if r.central {
-            central.offer(dev, r.uv, estimate);
-        }
-        all_4pi.offer(dev4, r.uv, estimate);
-        if estimate <= RESOLUTION {
-            resolved.offer(dev, r.uv, estimate);
-            resolved_4pi.offer(dev4, r.uv, estimate);
-        } else {
-            unresolved += 1;
-            let d = shape.vertex_distance(r.uv[0], r.uv[1]);
-            unresolved_distance = Some(unresolved_distance.map_or(d, |m: f64| m.max(d)));
-            let ratio = dev / estimate;
-            unresolved_ratio = Some(unresolved_ratio.map_or(ratio, |m: f64| m.max(ratio)));
-        }
-    }
-
+) -> ([[usize; 2]; 2], Vec<TexelStats>, Vec<TexelSum>) {
     let widths = TEXEL_WIDTHS;
     let grid_of = |w: usize| [w, (w / map.aspect().max(1)).max(1)];
     let texel_grids = [grid_of(widths[0]), grid_of(widths[1])];
@@ -363,7 +321,7 @@ fn check_map(
         .collect();
     sum_grids.sort();
     sum_grids.dedup();
-    let texel_sums = sum_grids
+    let texel_sums: Vec<TexelSum> = sum_grids
         .into_iter()
         .map(|[w, h]| {
             let sum = match texel_grids.iter().position(|g| *g == [w, h]) {
@@ -378,6 +336,33 @@ fn check_map(
             }
         })
         .collect();
+    (texel_grids, stats, texel_sums)
+}
+
+/// The whole check of one map: the finite-difference element on the grid against the
+/// analytic one (and 4 pi), the texel statistics, and each map-based sampler's pdf.
+fn check_map(
+    map: &dyn SphereMap,
+    samplers: &[&dyn Sampler],
+    config: &JacobianConfig,
+) -> MapJacobian {
+    let shape = map.facts().smoothness;
+    let points = config.grid.points(shape);
+    let evaluated: Vec<Option<PointResult>> = points
+        .par_iter()
+        .map(|&[u, v]| {
+            fd_area_element(map, shape, u, v).map(|(j_fd, fd_error, central)| PointResult {
+                uv: [u, v],
+                j_fd,
+                fd_error,
+                central,
+            })
+        })
+        .collect();
+
+    let d = Deviations::of(map, shape, &evaluated);
+
+    let (texel_grids, stats, texel_sums) = texel_results(map, config);
 
     let sampler_results = samplers
         .iter()
@@ -389,54 +374,29 @@ fn check_map(
         map: map.name().to_string(),
         equal_area,
         points: points.len(),
-        skipped_points: skipped,
-        non_finite_points: non_finite,
-        max_rel_dev_analytic: all.value,
-        max_rel_dev_analytic_at: all.at,
-        fd_error_estimate_at_max: all.estimate,
-        max_rel_dev_analytic_central: central.value,
-        max_rel_dev_analytic_resolved: resolved.value,
-        max_rel_dev_analytic_resolved_at: resolved.at,
-        max_rel_dev_4pi: equal_area.then_some(all_4pi.value),
-        max_rel_dev_4pi_at: equal_area.then_some(all_4pi.at),
-        max_rel_dev_4pi_resolved: equal_area.then_some(resolved_4pi.value),
-        unresolved_points: unresolved,
-        unresolved_max_vertex_distance: unresolved_distance,
-        unresolved_max_dev_over_estimate: unresolved_ratio,
+        skipped_points: d.skipped,
+        non_finite_points: d.non_finite,
+        max_rel_dev_analytic: d.all.value,
+        max_rel_dev_analytic_at: d.all.at,
+        fd_error_estimate_at_max: d.all.estimate,
+        max_rel_dev_analytic_central: d.central.value,
+        max_rel_dev_analytic_resolved: d.resolved.value,
+        max_rel_dev_analytic_resolved_at: d.resolved.at,
+        max_rel_dev_4pi: equal_area.then_some(d.all_4pi.value),
+        max_rel_dev_4pi_at: equal_area.then_some(d.all_4pi.at),
+        max_rel_dev_4pi_resolved: equal_area.then_some(d.resolved_4pi.value),
+        unresolved_points: d.unresolved,
+        unresolved_max_vertex_distance: d.unresolved_distance,
+        unresolved_max_dev_over_estimate: d.unresolved_ratio,
         texel_grids,
+        stated_texel_ratios: texel_grids.map(|g| {
+            let stated = map.facts().texel_ratios;
+            stated.iter().find(|t| t.grid == g).map(|t| t.ratio)
+        }),
         texel_ratio_512x256: stats[0].max / stats[0].min,
         texel_ratio_4096x2048: stats[1].max / stats[1].min,
         texel_sums,
         samplers: sampler_results,
-    }
-}
-
-/// A running maximum with the point where it occurred (the first point on ties).
-struct Max {
-    value: f64,
-    at: [f64; 2],
-    estimate: f64,
-}
-
-impl Default for Max {
-    fn default() -> Self {
-        Max {
-            value: 0.0,
-            at: [f64::NAN; 2],
-            estimate: f64::NAN,
-        }
-    }
-}
-
-impl Max {
-    fn offer(&mut self, value: f64, at: [f64; 2], estimate: f64) {
-        if value > self.value || self.at[0].is_nan() {
-            *self = Max {
-                value,
-                at,
-                estimate,
-            };
-        }
     }
 }
 
@@ -525,11 +485,10 @@ fn bounds(maps: &[MapJacobian], sampler_errors: &[SamplerError]) -> Vec<Bound> {
                 let dev = (ratio - 1.0).abs();
                 let lim = format!("|ratio - 1| <= {EQUAL_TEXEL_BOUND:e}");
                 out.push(bound(id, Some(ratio), lim, dev <= EQUAL_TEXEL_BOUND));
-            } else if name == "lat-long" {
-                let want = LAT_LONG_RATIOS[k];
+            } else if let Some(want) = m.stated_texel_ratios[k] {
                 let dev = (ratio / want - 1.0).abs();
-                let lim = format!("{want} to {LAT_LONG_RATIO_TOLERANCE:e} relative (CLAIMS.md C2)");
-                out.push(bound(id, Some(ratio), lim, dev <= LAT_LONG_RATIO_TOLERANCE));
+                let lim = format!("{want} to {TEXEL_RATIO_TOLERANCE:e} relative (CLAIMS.md C2)");
+                out.push(bound(id, Some(ratio), lim, dev <= TEXEL_RATIO_TOLERANCE));
             }
         }
         for t in &m.texel_sums {

@@ -27,25 +27,27 @@
 //!
 //! # Determinism
 //!
-//! Directions are cut into chunks of [`CHUNK`]. A sampler's chunk `k` is drawn from
-//! `chunk_rng(seed, stream, k)`. Integer counts, maxima and first indices are merged in any
-//! order (they are exact); the floating-point Sobolev sums are kept per chunk and added in
-//! chunk order. So results are bit-identical for any number of threads.
+//! Directions are cut into chunks of [`CHUNK`] and run through the counting engine of
+//! [`crate::checks::binning`]: a sampler's chunk `k` is drawn from `chunk_rng(seed, stream,
+//! k)`. Integer counts, maxima and first indices are merged in any order (they are exact); the
+//! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
+//! bit-identical for any number of threads.
 
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
 use crate::error::HatboxError;
-use crate::geometry::{frame_from_axis, to_frame, Vec3};
-use crate::real::Precision;
-use crate::rng::chunk_rng;
+use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
+use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
-use crate::stats::partitions::{parse_partition_for, CubeFacePartition};
+use crate::stats::partitions::CubeFacePartition;
 use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::stats::{PValue, Partition, TestStat};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
-use rayon::prelude::*;
+use binnings::TargetKind;
 
+mod binnings;
 mod evaluate;
 mod readers;
 mod spec;
@@ -54,8 +56,7 @@ pub use readers::{with_threads, DirectionReader, IterReader, MAX_THREADS};
 pub use spec::FamilySpec;
 pub use verdict::{FamilyVerdict, GateRow};
 
-/// Directions per chunk. Fixed: changing it changes which generator makes which direction.
-pub const CHUNK: usize = 1 << 16;
+pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave; bounds memory for file input and for Sobolev partials.
 const WAVE: usize = 64;
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
@@ -189,6 +190,21 @@ impl PdfIntegral {
     pub fn is_one(&self) -> bool {
         (self.value - 1.0).abs() <= Self::TOLERANCE + self.abs_error
     }
+
+    /// For a lobe or a density target (about +z), the integral of its pdf by cubature.
+    fn of(target_z: &Target) -> Result<Option<PdfIntegral>, HatboxError> {
+        let integral = match target_z {
+            Target::Lobe { lobe, .. } => Some(crate::stats::density_cells::pdf_integral(lobe)?),
+            Target::Density { density, .. } => {
+                Some(crate::stats::density_cells::density_integral_and_rings(density, 1)?.0)
+            }
+            _ => None,
+        };
+        Ok(integral.map(|e| PdfIntegral {
+            value: e.value,
+            abs_error: e.abs_error,
+        }))
+    }
 }
 
 impl UniformityFamily {
@@ -196,11 +212,8 @@ impl UniformityFamily {
         let target_z = spec.target.about_z();
         let axis = spec.target.axis();
         let frame = (axis != Z_AXIS).then(|| frame_from_axis(axis));
-        let sphere = matches!(spec.target, Target::UniformSphere);
-        let has_pit = spec.target.has_pit();
-        // Targets whose cells in their own frame come from cubature of the pdf.
-        let lobe = spec.target.lobe().is_some() || !has_pit;
-        if !has_pit && (spec.sobolev || spec.serial.is_some() || spec.marginals) {
+        let kind = TargetKind::of(&spec.target);
+        if !kind.has_pit && (spec.sobolev || spec.serial.is_some() || spec.marginals) {
             return Err(HatboxError::Invalid(format!(
                 "target '{}' is given by its pdf alone and has no probability integral transform: \
                  the Sobolev, serial and marginal tests do not apply to it (turn them off in the FamilySpec)",
@@ -209,73 +222,17 @@ impl UniformityFamily {
         }
         let mut binnings = Vec::new();
         for p in &spec.partitions {
-            let rotated = p.contains("@rot");
-            let fitted = p.starts_with("fitted:");
-            // A lobe has cell probabilities in its own frame on lat-long and fitted cells
-            // (cubature of its pdf on versine bands); cube and HEALPix cells it meets after
-            // the probability integral transform. Fitted cells are the lobe's own, not the
-            // transformed sample's.
-            let local_cells = !lobe || fitted || p.starts_with("lat-long:");
-            let mut spaces = Vec::new();
-            if (sphere || !rotated) && local_cells {
-                spaces.push(Space::Local);
-            }
-            if !sphere && !fitted && has_pit {
-                spaces.push(Space::Pit);
-            }
-            if spaces.is_empty() {
-                return Err(HatboxError::Invalid(format!(
-                    "partition '{p}' has no cell probabilities for target '{}': it is a density \
-                     given by its pdf, tested on fitted and lat-long cells in its own frame",
-                    spec.target.name()
-                )));
-            }
+            let (spaces, local_cells) = kind.spaces(p, &spec.target)?;
             for space in spaces {
-                let partition = parse_partition_for(p, spec.rotation_seed, &target_z)?;
-                let t = if space == Space::Pit {
-                    Target::UniformSphere
-                } else {
-                    target_z.clone()
-                };
-                let (probs, err, cubature) = match partition.cell_probabilities(&t) {
-                    Ok(cp) => {
-                        let cp = cp.clamp_round_off();
-                        let cubature = cp.method == crate::stats::density_cells::METHOD;
-                        (Ok(cp.p), cp.max_abs_error, cubature)
-                    }
-                    // A lobe whose cubature fails is refused, not tested without its cells.
-                    Err(e) if lobe && local_cells && space == Space::Local => return Err(e),
-                    Err(e) => (Err(e.to_string()), 0.0, false),
-                };
-                let name = match space {
-                    Space::Local => partition.name(),
-                    Space::Pit => format!("pit:{}", partition.name()),
-                };
-                binnings.push(Binning {
-                    name,
-                    space,
-                    partition,
-                    probs,
-                    max_abs_error: err,
-                    cubature,
-                });
+                // A lobe whose cubature fails is refused, not tested without its cells.
+                let refuse = kind.lobe && local_cells && space == Space::Local;
+                binnings.push(Binning::new(p, space, &spec, &target_z, refuse)?);
             }
         }
-        let needs_pit = !sphere && has_pit;
+        let needs_pit = !kind.sphere && kind.has_pit;
         let serial_pairs = spec.serial.map(SerialPairs::new).transpose()?;
-        let integral = match &target_z {
-            Target::Lobe { lobe, .. } => Some(crate::stats::density_cells::pdf_integral(lobe)?),
-            Target::Density { density, .. } => {
-                Some(crate::stats::density_cells::density_integral_and_rings(density, 1)?.0)
-            }
-            _ => None,
-        };
-        let pdf_integral = integral.map(|e| PdfIntegral {
-            value: e.value,
-            abs_error: e.abs_error,
-        });
         Ok(UniformityFamily {
-            pdf_integral,
+            pdf_integral: PdfIntegral::of(&target_z)?,
             spec,
             frame,
             target_z,
@@ -322,7 +279,7 @@ impl UniformityFamily {
     /// Processes chunk `k` of directions: counts and vector stats go into `acc`; returns
     /// the chunk's floating-point sums and, for chunks within the marginal cap, its marginal
     /// values.
-    fn process_chunk(&self, k: u64, dirs: &[Vec3<f64>], acc: &mut Partial) -> ChunkSums {
+    fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
         let tol = norm_tolerance(self.spec.precision);
         let target = &self.spec.target;
@@ -340,7 +297,7 @@ impl UniformityFamily {
         let mut mw = Vec::with_capacity(keep);
         let mut mphi = Vec::with_capacity(keep);
         for (i, &d) in dirs.iter().enumerate() {
-            let Some(unit) = acc.vectors.record(first + i as u64, d, tol, target) else {
+            let Some(unit) = acc.vectors.record(first + i as u64, to_f64(d), tol, target) else {
                 continue;
             };
             let local = match &self.frame {
@@ -407,32 +364,13 @@ impl UniformityFamily {
         stream: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> FamilyData {
-        let nchunks = n.div_ceil(CHUNK as u64);
-        let fill = |k: u64, buf: &mut Vec<Vec3<f64>>, buf32: &mut Vec<Vec3<f32>>| {
-            let len = (n - k * CHUNK as u64).min(CHUNK as u64) as usize;
-            let mut rng = chunk_rng(seed, stream, k);
-            buf.clear();
-            match precision {
-                Precision::F64 => {
-                    buf.resize(len, [0.0; 3]);
-                    sampler.fill_f64(&mut rng, buf);
-                }
-                Precision::F32 => {
-                    buf32.clear();
-                    buf32.resize(len, [0.0; 3]);
-                    sampler.fill_f32(&mut rng, buf32);
-                    buf.extend(buf32.iter().map(|v| crate::geometry::to_f64(*v)));
-                }
-            }
-        };
+        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
+        let nchunks = source.chunks();
         let mut data = self.empty_data();
         let mut k0 = 0u64;
         while k0 < nchunks {
             let k1 = (k0 + WAVE as u64).min(nchunks);
-            self.run_wave(&mut data, k0..k1, |k, part| {
-                fill(k, &mut part.buf, &mut part.buf32);
-                std::mem::take(&mut part.buf)
-            });
+            self.run_wave(&mut data, &source, k0..k1);
             k0 = k1;
             progress((k1 * CHUNK as u64).min(n));
         }
@@ -468,11 +406,7 @@ impl UniformityFamily {
             }
             let last = wave.len() < WAVE || wave.last().is_some_and(|b| b.len() < CHUNK);
             let k1 = k0 + wave.len() as u64;
-            let slots: Vec<std::sync::Mutex<Vec<Vec3<f64>>>> =
-                wave.into_iter().map(std::sync::Mutex::new).collect();
-            self.run_wave(&mut data, k0..k1, |k, _| {
-                std::mem::take(&mut *slots[(k - k0) as usize].lock().unwrap())
-            });
+            self.run_wave(&mut data, &ReadAhead { k0, wave }, k0..k1);
             k0 = k1;
             progress(done);
             if last {
@@ -482,25 +416,15 @@ impl UniformityFamily {
         Ok(data)
     }
 
-    /// One wave: chunks `range` are produced by `produce` and processed in parallel; exact
-    /// quantities merge in any order, Sobolev sums in chunk order.
-    fn run_wave<P>(&self, data: &mut FamilyData, range: std::ops::Range<u64>, produce: P)
-    where
-        P: Fn(u64, &mut Partial) -> Vec<Vec3<f64>> + Sync,
-    {
-        let merged = range
-            .into_par_iter()
-            .fold(
-                || Partial::new(self),
-                |mut part, k| {
-                    let dirs = produce(k, &mut part);
-                    let sums = self.process_chunk(k, &dirs, &mut part);
-                    part.buf = dirs;
-                    part.chunks.push(sums);
-                    part
-                },
-            )
-            .reduce(|| Partial::new(self), Partial::merge);
+    /// One wave: chunks `range` of `source` are processed in parallel by the counting engine;
+    /// exact quantities merge in any order, Sobolev sums in chunk order.
+    fn run_wave<S: ChunkSource>(
+        &self,
+        data: &mut FamilyData,
+        source: &S,
+        range: std::ops::Range<u64>,
+    ) {
+        let merged = binning::run(source, range, || Partial::new(self));
         data.vectors.merge(&merged.vectors);
         for (c, m) in data.counts.iter_mut().zip(&merged.counts) {
             add_counts(c, m);
@@ -526,25 +450,32 @@ struct ChunkSums {
     marginal_phi: Vec<f64>,
 }
 
-fn add_counts(into: &mut [u64], from: &[u64]) {
-    for (a, b) in into.iter_mut().zip(from) {
-        *a += b;
+/// A wave of chunks read ahead from a [`DirectionReader`]: chunk `k0 + i` is `wave[i]`.
+struct ReadAhead {
+    k0: u64,
+    wave: Vec<Vec<Vec3<f64>>>,
+}
+
+impl ChunkSource for ReadAhead {
+    type Scratch = ();
+    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
+        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
     }
 }
 
 /// Per-worker accumulator of one wave.
-struct Partial {
+struct Partial<'f> {
+    family: &'f UniformityFamily,
     vectors: VectorStats,
     counts: Vec<Vec<u64>>,
     serial_counts: Vec<u64>,
     chunks: Vec<ChunkSums>,
-    buf: Vec<Vec3<f64>>,
-    buf32: Vec<Vec3<f32>>,
 }
 
-impl Partial {
-    fn new(f: &UniformityFamily) -> Partial {
+impl<'f> Partial<'f> {
+    fn new(f: &'f UniformityFamily) -> Partial<'f> {
         Partial {
+            family: f,
             vectors: VectorStats::default(),
             counts: f
                 .binnings
@@ -553,12 +484,18 @@ impl Partial {
                 .collect(),
             serial_counts: f.serial_cell_counts(),
             chunks: Vec::new(),
-            buf: Vec::new(),
-            buf32: Vec::new(),
         }
     }
+}
 
-    fn merge(mut self, o: Partial) -> Partial {
+impl Tally for Partial<'_> {
+    fn add_chunk<F: Real>(&mut self, k: u64, dirs: &[Vec3<F>]) {
+        let family = self.family;
+        let sums = family.process_chunk(k, dirs, self);
+        self.chunks.push(sums);
+    }
+
+    fn merge(mut self, o: Self) -> Self {
         self.vectors.merge(&o.vectors);
         for (c, m) in self.counts.iter_mut().zip(&o.counts) {
             add_counts(c, m);
