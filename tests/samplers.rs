@@ -429,7 +429,26 @@ fn every_pdf_integrates_to_one() {
         let t = p.theta_max.unwrap_or(PI);
         let full = [0.0, PI];
         let turn = [0.0, TAU];
-        let total = if let Some(theta_i) = p.theta_i {
+        let total = if name.as_str() == "ggx-reflected" {
+            // Reflected directions fill the cap wi_z > -cos theta_o (a jump at its edge), their
+            // lobe about the mirror direction (theta_o, phi = pi): integrate about +z, split at
+            // the edge and on grids closing in on the mirror direction.
+            let theta_o = p.theta_i.unwrap();
+            let mut th = vec![0.0, PI - theta_o, PI];
+            let mut ph = vec![0.0, PI, TAU];
+            for k in -8..=6 {
+                let d = 0.3 * 10f64.powf(k as f64 / 4.0);
+                th.extend([theta_o - d, theta_o + d]);
+                ph.extend([PI - d, PI + d]);
+            }
+            for v in [&mut th, &mut ph] {
+                let top = if v.contains(&TAU) { TAU } else { PI - theta_o };
+                v.retain(|&t| (0.0..=top).contains(&t));
+                v.sort_by(f64::total_cmp);
+                v.dedup();
+            }
+            integrate_polar(s.as_ref(), Z_AXIS, &th, &ph)
+        } else if let Some(theta_i) = p.theta_i {
             // The kink of the visible normals, wi . h = 0, runs from theta = pi/2 - theta_i to
             // the horizon at the azimuths cos phi = -cot theta_i cot theta: integrate over phi
             // split there, and over theta split at the kink's start and on a geometric grid
