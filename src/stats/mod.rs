@@ -19,6 +19,7 @@ pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
 pub mod spherical_harmonics;
+pub mod two_sample;
 pub mod vectors;
 
 /// A p-value, or an upper bound on one when the true value is below what f64 represents.

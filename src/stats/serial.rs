@@ -278,7 +278,7 @@ impl SerialMoments {
 
 /// The lower Cholesky factor of a symmetric positive definite matrix, or `None` when a pivot
 /// falls below [`SINGULAR`] times `scale` of its row (or is not finite).
-fn cholesky(a: &[Vec<f64>], scale: &[f64]) -> Option<Vec<Vec<f64>>> {
+pub(crate) fn cholesky(a: &[Vec<f64>], scale: &[f64]) -> Option<Vec<Vec<f64>>> {
     let k = a.len();
     let mut l = vec![vec![0.0; k]; k];
     for i in 0..k {
@@ -301,7 +301,7 @@ fn cholesky(a: &[Vec<f64>], scale: &[f64]) -> Option<Vec<Vec<f64>>> {
 }
 
 /// `L^-1 b` for lower-triangular `L`.
-fn forward_substitute(l: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
+pub(crate) fn forward_substitute(l: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
     let mut x = vec![0.0; b.len()];
     for i in 0..b.len() {
         let s: f64 = (0..i).map(|m| l[i][m] * x[m]).sum();
