@@ -17,6 +17,9 @@
 //! assert!(report.passed(), "{}", report.one_line());
 //! ```
 
+mod comparison;
+pub use comparison::{Comparison, ComparisonReport};
+
 use crate::checks::uniformity::{
     with_threads, FamilyResult, FamilySpec, FamilyVerdict, IterReader, UniformityFamily,
 };

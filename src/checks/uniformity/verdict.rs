@@ -15,6 +15,26 @@ pub struct GateRow {
     pub rejected: bool,
 }
 
+impl GateRow {
+    /// Holm's decisions at level `alpha` across the tests that ran, in their order: the rows
+    /// of every gate built from a family of tests (`check`, `compare`).
+    pub fn holm(ran: &[&TestStat], alpha: f64) -> Vec<GateRow> {
+        let p: Vec<PValue> = ran.iter().map(|s| s.p_value).collect();
+        let decisions = holm_thresholds(&p, alpha);
+        ran.iter()
+            .zip(&decisions)
+            .map(|(s, d)| GateRow {
+                name: s.name.clone(),
+                statistic: s.statistic,
+                dof: s.dof,
+                p_value: s.p_value,
+                threshold: d.threshold,
+                rejected: d.reject,
+            })
+            .collect()
+    }
+}
+
 /// The family's verdict at a level, Holm-corrected across its tests.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct FamilyVerdict {
@@ -42,20 +62,7 @@ impl FamilyResult {
             .iter()
             .filter_map(|t| t.result.as_ref().ok())
             .collect();
-        let p: Vec<PValue> = ran.iter().map(|s| s.p_value).collect();
-        let decisions = holm_thresholds(&p, alpha);
-        let rows: Vec<GateRow> = ran
-            .iter()
-            .zip(&decisions)
-            .map(|(s, d)| GateRow {
-                name: s.name.clone(),
-                statistic: s.statistic,
-                dof: s.dof,
-                p_value: s.p_value,
-                threshold: d.threshold,
-                rejected: d.reject,
-            })
-            .collect();
+        let rows = GateRow::holm(&ran, alpha);
         let skipped: Vec<(String, String)> = self
             .tests
             .iter()

@@ -1,0 +1,196 @@
+//! The two-sample API: does sampler B draw the same law of directions as sampler A, how far
+//! apart can they be, and what does each cost?
+//!
+//! ```no_run
+//! use hatbox::api::Comparison;
+//! use hatbox::samplers::{build, SamplerParams};
+//!
+//! let a = build("equal-area-cylindrical", &SamplerParams::default()).unwrap();
+//! let b = build("equal-area-cylindrical-fast", &SamplerParams::default()).unwrap();
+//! let report = Comparison::new().samples(1 << 20).run(a.as_ref(), b.as_ref()).unwrap();
+//! assert!(report.passed(), "{}", report.one_line());
+//! assert!(report.certifies(0.02), "TV bound {}", report.result.equivalence.tv_upper);
+//! ```
+
+use super::ClosureSampler;
+use crate::checks::compare::{
+    cost_side_by_side, ComparisonFamily, ComparisonResult, ComparisonSpec, CostSideBySide,
+};
+use crate::checks::uniformity::{with_threads, FamilyVerdict};
+use crate::error::HatboxError;
+use crate::geometry::Vec3;
+use crate::real::Precision;
+use crate::rng::{stream_id, HatRng};
+use crate::samplers::Sampler;
+use crate::targets::Target;
+
+/// A configured comparison of two samplers.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// Directions drawn from A.
+    pub samples_a: u64,
+    /// Directions drawn from B.
+    pub samples_b: u64,
+    pub seed: u64,
+    pub alpha: f64,
+    pub precision: Precision,
+    /// Axis of the marginal tests.
+    pub axis: Vec3<f64>,
+    /// Time both samplers ([`crate::checks::compare::cost_side_by_side`]) with this many timed
+    /// samples each; `None` (the default) skips timing.
+    pub timing_samples: Option<u64>,
+    /// Worker threads for the timing-free part (results do not depend on it).
+    pub threads: Option<usize>,
+    /// Replaces the default family ([`ComparisonSpec::default_for`]).
+    pub spec: Option<ComparisonSpec>,
+}
+
+/// What a comparison found.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ComparisonReport {
+    pub result: ComparisonResult,
+    pub verdict: FamilyVerdict,
+    pub cost: Option<CostSideBySide>,
+}
+
+impl ComparisonReport {
+    /// Every test held (A and B are not told apart at the family's level).
+    pub fn passed(&self) -> bool {
+        self.verdict.passed
+    }
+    /// The verdict in one line, then the equivalence bound, then the cost when timed.
+    pub fn one_line(&self) -> String {
+        let e = &self.result.equivalence;
+        let mut s = format!(
+            "{}; TV on {} < {:.4} at {} confidence (the counts can certify {:.4} at best)",
+            self.verdict.one_line(),
+            e.partition,
+            e.tv_upper,
+            e.confidence,
+            e.tv_resolution
+        );
+        if let Some(c) = &self.cost {
+            s.push_str("; ");
+            s.push_str(&c.one_line());
+        }
+        s
+    }
+    /// The family held and the total variation bound on the equivalence partition is below
+    /// `epsilon`: the claim "B differs from A by less than epsilon" a refactor needs.
+    pub fn certifies(&self, epsilon: f64) -> bool {
+        self.passed() && self.result.equivalence.certifies(epsilon)
+    }
+}
+
+impl Default for Comparison {
+    fn default() -> Self {
+        Comparison::new()
+    }
+}
+
+impl Comparison {
+    /// 2^20 samples of each, seed 1, alpha 1e-3, f64, axis +z, no timing.
+    pub fn new() -> Comparison {
+        Comparison {
+            samples_a: 1 << 20,
+            samples_b: 1 << 20,
+            seed: 1,
+            alpha: 1e-3,
+            precision: Precision::F64,
+            axis: crate::targets::Z_AXIS,
+            timing_samples: None,
+            threads: None,
+            spec: None,
+        }
+    }
+    /// `n` directions from each sampler.
+    pub fn samples(mut self, n: u64) -> Self {
+        self.samples_a = n;
+        self.samples_b = n;
+        self
+    }
+    /// Different sample counts for A and B.
+    pub fn samples_each(mut self, n_a: u64, n_b: u64) -> Self {
+        self.samples_a = n_a;
+        self.samples_b = n_b;
+        self
+    }
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+    pub fn alpha(mut self, alpha: f64) -> Self {
+        self.alpha = alpha;
+        self
+    }
+    pub fn precision(mut self, precision: Precision) -> Self {
+        self.precision = precision;
+        self
+    }
+    pub fn axis(mut self, axis: Vec3<f64>) -> Self {
+        self.axis = axis;
+        self
+    }
+    /// Also time both samplers, `n` timed samples each.
+    pub fn timed(mut self, n: u64) -> Self {
+        self.timing_samples = Some(n);
+        self
+    }
+    pub fn threads(mut self, threads: usize) -> Self {
+        self.threads = Some(threads);
+        self
+    }
+
+    fn family(&self) -> Result<ComparisonFamily, HatboxError> {
+        let mut spec = self
+            .spec
+            .clone()
+            .unwrap_or_else(|| ComparisonSpec::default_for(self.samples_a.min(self.samples_b)));
+        spec.axis = self.axis;
+        ComparisonFamily::new(spec)
+    }
+
+    /// Compares two samplers: `samples_a` directions of A and `samples_b` of B in
+    /// [`Comparison::precision`], drawn from independent streams (also when A and B are the
+    /// same sampler). An error for an `alpha` outside (0, 1) or a bad axis.
+    pub fn run(&self, a: &dyn Sampler, b: &dyn Sampler) -> Result<ComparisonReport, HatboxError> {
+        if !(self.alpha > 0.0 && self.alpha < 1.0) {
+            return Err(HatboxError::Invalid(format!(
+                "alpha {} is outside (0, 1)",
+                self.alpha
+            )));
+        }
+        let family = self.family()?;
+        let stream_a = stream_id(&format!("compare/a/{}", a.info().name));
+        let stream_b = stream_id(&format!("compare/b/{}", b.info().name));
+        let (sa, sb) = with_threads(self.threads, || {
+            rayon::join(
+                || family.summarize_sampler(a, self.precision, self.samples_a, self.seed, stream_a),
+                || family.summarize_sampler(b, self.precision, self.samples_b, self.seed, stream_b),
+            )
+        })?;
+        let result = family.compare(&sa, &sb, self.alpha)?;
+        let verdict = result.verdict(self.alpha);
+        let cost = match self.timing_samples {
+            Some(n) => Some(cost_side_by_side(a, b, self.precision, n, self.seed)?),
+            None => None,
+        };
+        Ok(ComparisonReport {
+            result,
+            verdict,
+            cost,
+        })
+    }
+
+    /// Compares two f64 sampler closures; each gets a seeded generator per chunk.
+    pub fn run_f64<F, G>(&self, a: F, b: G) -> Result<ComparisonReport, HatboxError>
+    where
+        F: Fn(&mut HatRng) -> Vec3<f64> + Send + Sync,
+        G: Fn(&mut HatRng) -> Vec3<f64> + Send + Sync,
+    {
+        let zero32 = |_: &mut HatRng| [0.0f32; 3];
+        let sa = ClosureSampler::new(Target::UniformSphere, a, zero32);
+        let sb = ClosureSampler::new(Target::UniformSphere, b, zero32);
+        self.clone().precision(Precision::F64).run(&sa, &sb)
+    }
+}

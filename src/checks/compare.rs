@@ -1,0 +1,228 @@
+//! Comparing two samplers from their samples alone: the two-sample family, Holm-corrected as
+//! `hatbox check` corrects its family, equivalence bounds, and cost side by side.
+//!
+//! The null of every test is "A and B draw the same law of directions", whatever that law:
+//! no target and no pdf is needed, so a SIMD rewrite, an f32 port or a sampler whose pdf is
+//! itself an estimate can be compared with its reference. The family
+//! ([`crate::stats::two_sample`]):
+//!
+//! - `<partition>-chi2`: chi-square homogeneity on each partition of
+//!   [`ComparisonSpec::partitions`] (cube-map texels, HEALPix, lat-long cells, a rotated cube:
+//!   the uniformity family's sizing for the smaller sample), cells pooled by the pooled counts;
+//! - `harmonics-1` .. `harmonics-4`, `harmonics-1..4`: Hotelling's `T^2` on the mean real
+//!   spherical harmonics, binning-free;
+//! - `ks-w`, `ad-w`, `ks-phi`, `ad-phi`: two-sample KS and Anderson-Darling on `w = cos theta`
+//!   and `phi / 2 pi` about [`ComparisonSpec::axis`], on the first
+//!   [`ComparisonSpec::marginal_cap`] directions of each sample (as `check` caps its marginals);
+//! - `a:serial-sh-1`, `a:serial-sh-1..2` and the same for `b`: the serial tests of each stream
+//!   ([`crate::stats::serial`]), whose null "independent and identically distributed" needs no
+//!   law.
+//!
+//! Holm's procedure runs over every test that ran ([`GateRow::holm`]); the verdict is that of
+//! `check` ([`FamilyVerdict`]): a skipped test makes it inconclusive, a vector failure (NaN,
+//! non-unit) in either sample fails it. Beside the verdict, [`Equivalence`] bounds the total
+//! variation and the largest cell density ratio between the two laws on
+//! [`ComparisonSpec::equivalence_partition`] at confidence `1 - alpha`.
+
+mod cost;
+mod stream;
+
+pub use cost::{cost_side_by_side, Cost, CostSideBySide};
+pub use stream::StreamSummary;
+
+use crate::checks::uniformity::{FamilySpec, FamilyVerdict, GateRow};
+use crate::error::HatboxError;
+use crate::geometry::{frame_from_axis, normalize, Vec3};
+use crate::real::Precision;
+use crate::stats::partitions::parse_partition;
+use crate::stats::serial::SerialMoments;
+use crate::stats::two_sample::{
+    ad_two_sample, chi_square_homogeneity, hotelling_harmonics, ks_two_sample, Equivalence,
+};
+use crate::stats::{Partition, TestOutcome, TestStat};
+use crate::targets::{Target, Z_AXIS};
+
+/// What the comparison runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComparisonSpec {
+    /// Partition specs for the chi-square homogeneity tests ([`parse_partition`] forms).
+    pub partitions: Vec<String>,
+    /// The partition the equivalence bounds are computed on.
+    pub equivalence_partition: String,
+    /// The axis of the marginals `w = cos theta`, `phi`.
+    pub axis: Vec3<f64>,
+    /// Marginal values kept a sample (the first directions).
+    pub marginal_cap: usize,
+    /// Run the serial tests on each stream.
+    pub serial: bool,
+    pub rotation_seed: u64,
+}
+
+/// The default equivalence partition: the cube map at 4 x 4 texels a face, 96 cells of
+/// solid angle within a factor 2 of each other (see [`crate::stats::two_sample::equivalence`]
+/// for why a coarse partition certifies a smaller epsilon).
+pub const EQUIVALENCE_PARTITION: &str = "cube:4";
+
+impl ComparisonSpec {
+    /// The default family for samples of which the smaller has `n` directions: the uniformity
+    /// family's partitions for `n` ([`FamilySpec::default_for`] on the uniform sphere), the
+    /// harmonics, the marginals about +z and the serial tests.
+    pub fn default_for(n: u64) -> ComparisonSpec {
+        let one_sample = FamilySpec::default_for(Target::UniformSphere, n, Precision::F64);
+        ComparisonSpec {
+            partitions: one_sample.partitions,
+            equivalence_partition: EQUIVALENCE_PARTITION.to_string(),
+            axis: Z_AXIS,
+            marginal_cap: one_sample.marginal_cap,
+            serial: true,
+            rotation_seed: one_sample.rotation_seed,
+        }
+    }
+}
+
+/// The built family: partitions parsed, the marginals' frame made.
+pub struct ComparisonFamily {
+    spec: ComparisonSpec,
+    partitions: Vec<Box<dyn Partition>>,
+    equivalence: Box<dyn Partition>,
+    frame: [Vec3<f64>; 3],
+}
+
+/// Every test of a comparison and the equivalence bounds.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ComparisonResult {
+    pub n_a: u64,
+    pub n_b: u64,
+    pub tests: Vec<TestOutcome>,
+    #[serde(skip)]
+    pub vectors_a: crate::stats::vectors::VectorStats,
+    #[serde(skip)]
+    pub vectors_b: crate::stats::vectors::VectorStats,
+    pub equivalence: Equivalence,
+}
+
+impl ComparisonFamily {
+    /// Builds the family; an error names a partition spec that does not parse or an axis that
+    /// is not a finite nonzero vector.
+    pub fn new(spec: ComparisonSpec) -> Result<ComparisonFamily, HatboxError> {
+        let len2 = crate::geometry::dot(spec.axis, spec.axis);
+        if !(len2.is_finite() && len2 > 0.0) {
+            return Err(HatboxError::Invalid(format!(
+                "axis {:?}: expected a finite nonzero vector",
+                spec.axis
+            )));
+        }
+        let partitions = spec
+            .partitions
+            .iter()
+            .map(|p| parse_partition(p, spec.rotation_seed))
+            .collect::<Result<Vec<_>, _>>()?;
+        let equivalence = parse_partition(&spec.equivalence_partition, spec.rotation_seed)?;
+        let frame = frame_from_axis(normalize(spec.axis));
+        Ok(ComparisonFamily {
+            spec,
+            partitions,
+            equivalence,
+            frame,
+        })
+    }
+
+    pub fn spec(&self) -> &ComparisonSpec {
+        &self.spec
+    }
+
+    /// The chi-square partitions, then the equivalence partition.
+    fn all_partitions(&self) -> impl Iterator<Item = &dyn Partition> {
+        self.partitions
+            .iter()
+            .chain(std::iter::once(&self.equivalence))
+            .map(|p| p.as_ref())
+    }
+
+    /// Runs every test on two summaries and bounds their distance at confidence `1 - alpha`.
+    pub fn compare(
+        &self,
+        a: &StreamSummary,
+        b: &StreamSummary,
+        alpha: f64,
+    ) -> Result<ComparisonResult, HatboxError> {
+        let mut tests = Vec::new();
+        for (i, p) in self.partitions.iter().enumerate() {
+            let t = chi_square_homogeneity(&a.counts[i], &b.counts[i])?;
+            tests.push(t.renamed(format!("{}-chi2", p.name())));
+        }
+        tests.extend(hotelling_harmonics(&a.harmonics, &b.harmonics));
+        let (mut aw, mut bw) = (a.marginal_w.clone(), b.marginal_w.clone());
+        let (mut ap, mut bp) = (a.marginal_phi.clone(), b.marginal_phi.clone());
+        for v in [&mut aw, &mut bw, &mut ap, &mut bp] {
+            v.sort_unstable_by(f64::total_cmp);
+        }
+        tests.push(ks_two_sample("ks-w", &aw, &bw));
+        tests.push(ad_two_sample("ad-w", &aw, &bw));
+        tests.push(ks_two_sample("ks-phi", &ap, &bp));
+        tests.push(ad_two_sample("ad-phi", &ap, &bp));
+        if self.spec.serial {
+            tests.extend(serial_tests("a", &a.serial));
+            tests.extend(serial_tests("b", &b.serial));
+        }
+        let last = self.partitions.len();
+        let equivalence = Equivalence::from_counts(
+            &self.equivalence.name(),
+            &a.counts[last],
+            &b.counts[last],
+            alpha,
+        );
+        Ok(ComparisonResult {
+            n_a: a.n(),
+            n_b: b.n(),
+            tests,
+            vectors_a: a.vectors.clone(),
+            vectors_b: b.vectors.clone(),
+            equivalence,
+        })
+    }
+}
+
+fn serial_tests(label: &str, s: &SerialMoments) -> Vec<TestOutcome> {
+    s.finish()
+        .into_iter()
+        .map(|t| {
+            let name = format!("{label}:{}", t.name());
+            t.renamed(name)
+        })
+        .collect()
+}
+
+impl ComparisonResult {
+    /// Holm's procedure at `alpha` over the tests that ran, decided as `check` decides.
+    pub fn verdict(&self, alpha: f64) -> FamilyVerdict {
+        let ran: Vec<&TestStat> = self.tests.iter().filter_map(|t| t.ran()).collect();
+        let rows = GateRow::holm(&ran, alpha);
+        let skipped: Vec<(String, String)> = self
+            .tests
+            .iter()
+            .filter_map(|t| match t {
+                TestOutcome::Skipped(s) => Some((s.name.clone(), s.reason.clone())),
+                TestOutcome::Ran(_) => None,
+            })
+            .collect();
+        let mut vector_failures: Vec<String> = Vec::new();
+        for (label, v) in [("A", &self.vectors_a), ("B", &self.vectors_b)] {
+            vector_failures.extend(v.failures().into_iter().map(|f| format!("{label}: {f}")));
+        }
+        let failed = !vector_failures.is_empty() || rows.iter().any(|r| r.rejected);
+        let inconclusive = !failed && (rows.is_empty() || !skipped.is_empty());
+        FamilyVerdict {
+            alpha,
+            passed: !failed && !inconclusive,
+            inconclusive,
+            rows,
+            skipped,
+            vector_failures,
+            cubature_undecided: Vec::new(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
