@@ -4,6 +4,7 @@
 mod stdout;
 
 mod check;
+mod compare;
 mod envmap;
 mod jacobian;
 mod list;
@@ -41,6 +42,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Test directions made by any program (a file or standard input) against a target.
     Check(check::CheckArgs),
+    /// Test whether two samplers (files or catalog samplers) draw the same distribution.
+    Compare(compare::CompareArgs),
     /// Area elements by finite differences, exact texel solid angles, and map-based sampler
     /// pdfs against 1 / area element (CLAIMS.md C1, C2).
     Jacobian(jacobian::JacobianArgs),
@@ -92,6 +95,7 @@ fn run(command: Command) -> anyhow::Result<Outcome> {
             run::run(&args, &refs)
         }
         Command::Check(args) => check::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Precision(args) => precision::run(&args),
         Command::Power(args) => power::run(&args),
         Command::Envmap(args) => envmap::run(&args),
