@@ -22,8 +22,10 @@ use hatbox::stats::TestOutcome;
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
-use statrs::distribution::{Binomial, DiscreteCDF};
 use std::f64::consts::PI;
+
+mod calibration_support;
+use calibration_support::binomial_interval;
 
 const REPEATS: u64 = 1000;
 
@@ -35,38 +37,10 @@ fn gaussian_direction(rng: &mut HatRng) -> Vec3<f64> {
     ])
 }
 
-/// The central interval `[lo, hi]` holding Binomial(n, p) with probability >= `level`:
-/// `P(X < lo) <= (1 - level) / 2` and `P(X > hi) <= (1 - level) / 2`.
-fn binomial_interval(n: u64, p: f64, level: f64) -> (u64, u64) {
-    let b = Binomial::new(p, n).unwrap();
-    let tail = 0.5 * (1.0 - level);
-    let lo = (0..=n)
-        .find(|&k| k > 0 && b.cdf(k - 1) > tail)
-        .map_or(0, |k| k - 1);
-    let hi = (0..=n).find(|&k| b.sf(k) <= tail).unwrap_or(n);
-    (lo, hi)
-}
-
 /// Asserts that `p_values` look like an iid U(0, 1) sample (see the module documentation).
 fn assert_calibrated(what: &str, p_values: &[f64]) {
     assert_eq!(p_values.len() as u64, REPEATS, "{what}");
-    let mut v = p_values.to_vec();
-    let ks = match ks_uniform(&mut v) {
-        TestOutcome::Ran(t) => t,
-        TestOutcome::Skipped(s) => panic!("{s}"),
-    };
-    assert!(
-        ks.p_value.value >= 1e-3,
-        "{what}: p-values are not uniform: KS D = {}, p = {}",
-        ks.statistic,
-        ks.p_value
-    );
-    let below = p_values.iter().filter(|&&p| p < 0.01).count() as u64;
-    let (lo, hi) = binomial_interval(REPEATS, 0.01, 0.999);
-    assert!(
-        (lo..=hi).contains(&below),
-        "{what}: {below} of {REPEATS} p-values below 0.01, outside [{lo}, {hi}]"
-    );
+    calibration_support::assert_uniform_p_values(what, p_values, 1e-3);
 }
 
 fn p_of(o: TestOutcome) -> f64 {

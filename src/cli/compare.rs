@@ -35,10 +35,20 @@ argument was wrong."
 )]
 pub struct CompareArgs {
     /// File of directions for sample A (`-` for standard input).
-    #[arg(long, value_name = "FILE", required_unless_present = "a_sampler", conflicts_with = "a_sampler")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        required_unless_present = "a_sampler",
+        conflicts_with = "a_sampler"
+    )]
     pub a: Option<PathBuf>,
     /// File of directions for sample B.
-    #[arg(long, value_name = "FILE", required_unless_present = "b_sampler", conflicts_with = "b_sampler")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        required_unless_present = "b_sampler",
+        conflicts_with = "b_sampler"
+    )]
     pub b: Option<PathBuf>,
     /// Catalog sampler for sample A (`hatbox list`), instead of a file.
     #[arg(long, value_name = "NAME")]
@@ -158,18 +168,33 @@ fn summarize(
         Side::Sampler(name) => {
             let sampler = build(name, &SamplerParams::default())?;
             let stream = stream_id(&format!("compare/{label}/{name}"));
-            Ok(family.summarize_sampler(sampler.as_ref(), precision, args.samples, args.seed, stream))
+            Ok(family.summarize_sampler(
+                sampler.as_ref(),
+                precision,
+                args.samples,
+                args.seed,
+                stream,
+            ))
         }
     }
 }
 
-fn cost_of(args: &CompareArgs, precision: Precision) -> Result<Option<CostSideBySide>, HatboxError> {
+fn cost_of(
+    args: &CompareArgs,
+    precision: Precision,
+) -> Result<Option<CostSideBySide>, HatboxError> {
     match (&args.a_sampler, &args.b_sampler, args.no_timing) {
         (Some(a), Some(b), false) => {
             let sa = build(a, &SamplerParams::default())?;
             let sb = build(b, &SamplerParams::default())?;
             let n = args.samples.clamp(1 << 16, 1 << 21);
-            Ok(Some(cost_side_by_side(sa.as_ref(), sb.as_ref(), precision, n, args.seed)?))
+            Ok(Some(cost_side_by_side(
+                sa.as_ref(),
+                sb.as_ref(),
+                precision,
+                n,
+                args.seed,
+            )?))
         }
         _ => Ok(None),
     }
@@ -185,7 +210,10 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<Outcome> {
                 args.precision
             ))
         })?;
-    let (side_a, side_b) = (Side::of(&args.a, &args.a_sampler), Side::of(&args.b, &args.b_sampler));
+    let (side_a, side_b) = (
+        Side::of(&args.a, &args.a_sampler),
+        Side::of(&args.b, &args.b_sampler),
+    );
     let n_hint = expected_directions(&side_a, args)?.min(expected_directions(&side_b, args)?);
     let mut spec = ComparisonSpec::default_for(n_hint);
     spec.axis = parse_axis(&args.axis)?;

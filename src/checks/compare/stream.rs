@@ -42,10 +42,7 @@ impl ComparisonFamily {
         StreamSummary {
             precision,
             vectors: VectorStats::default(),
-            counts: self
-                .all_partitions()
-                .map(|p| vec![0u64; p.len()])
-                .collect(),
+            counts: self.all_partitions().map(|p| vec![0u64; p.len()]).collect(),
             harmonics: HarmonicMoments::new(),
             serial: SerialMoments::new(),
             marginal_w: Vec::new(),

@@ -52,7 +52,10 @@ fn a_non_unit_vector_fails_and_too_few_directions_are_inconclusive() {
     let b = summary(&family, "mutant:non-unit", 1000, 6);
     let v = family.compare(&a, &b, 1e-3).unwrap().verdict(1e-3);
     assert!(!v.passed && !v.inconclusive);
-    assert!(v.vector_failures.iter().any(|f| f.starts_with("B: ")), "{v:?}");
+    assert!(
+        v.vector_failures.iter().any(|f| f.starts_with("B: ")),
+        "{v:?}"
+    );
     let c = summary(&family, "equal-area-cylindrical", 50, 7);
     let v = family.compare(&a, &c, 1e-3).unwrap().verdict(1e-3);
     assert!(v.inconclusive, "{}", v.one_line());
