@@ -42,6 +42,8 @@ pub const NS_TEXEL: f64 = 100.0;
 pub const NS_PRECISION: f64 = 60.0;
 /// One timed sample plus its share of the two baselines timed beside it, ns.
 pub const NS_TIMING: f64 = 40.0;
+/// One direction of each of a compare unit's two streams through the two-sample family, ns.
+pub const NS_COMPARE_PAIR: f64 = 700.0;
 /// One envmap importance sample and its estimate, ns.
 pub const NS_ENVMAP: f64 = 150.0;
 /// One envmap sample binned for the chi-square test, ns.
@@ -102,6 +104,8 @@ pub fn unit_seconds(unit: &PlannedUnit, threads: usize) -> f64 {
         Kind::Precision => (n * NS_PRECISION * unit.tests.len() as f64, 0.0),
         Kind::Timing => (0.0, n * NS_TIMING * unit.tests.len() as f64),
         Kind::Envmap => envmap_ns(unit),
+        // Two streams summarised side by side (two threads at most), then the marginals sorted.
+        Kind::Compare => (0.0, n * NS_COMPARE_PAIR),
     };
     (parallel_ns / threads + serial_ns) * 1e-9
 }

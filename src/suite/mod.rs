@@ -4,6 +4,7 @@
 //! the claims ([`run`], [`gate`], [`claims`], with the typed figures of [`evidence`]); [`crate::report`] writes what came out.
 
 pub mod claims;
+pub mod compare_pair;
 pub mod cost;
 pub mod evidence;
 pub mod gate;
@@ -43,24 +44,28 @@ pub enum Kind {
     /// Goodness of fit of a sampler of a density (a lobe, or a pdf): the uniformity family
     /// with cells fitted to the target.
     Density,
+    /// Two samplers against each other: the two-sample family ([`crate::checks::compare`]).
+    Compare,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 6] = [
+    pub const ALL: [Kind; 7] = [
         Kind::Uniformity,
         Kind::Jacobian,
         Kind::Precision,
         Kind::Timing,
         Kind::Envmap,
         Kind::Density,
+        Kind::Compare,
     ];
-    pub const NAMES: [&'static str; 6] = [
+    pub const NAMES: [&'static str; 7] = [
         "uniformity",
         "jacobian",
         "precision",
         "timing",
         "envmap",
         "density",
+        "compare",
     ];
 
     /// The name written in suites and returned by [`CheckKind::kind`].
@@ -87,7 +92,7 @@ impl Kind {
 
     pub fn default_samples(self) -> u64 {
         match self {
-            Kind::Uniformity | Kind::Density => 1_000_000,
+            Kind::Uniformity | Kind::Density | Kind::Compare => 1_000_000,
             Kind::Jacobian => 1 << 20,
             Kind::Precision => 1_000_000,
             Kind::Timing => 1 << 22,
@@ -134,6 +139,8 @@ pub struct CheckSpec {
     pub expect: Expect,
     /// The `size` and `method` keys of an envmap check.
     pub envmap: EnvmapOptions,
+    /// A compare check's `a` and `b`: sampler names, each optionally `@f32` or `@f64`.
+    pub pair: Option<(String, String)>,
     /// Line of the check's `kind` key, for messages.
     pub line: usize,
     /// Lines of the keys the planner may refuse (`samples`, `params`, `expect`), so that its

@@ -89,6 +89,7 @@ fn line_starts(src: &str) -> Vec<usize> {
 }
 
 const EXPECTS: [&str; 2] = ["accept", "reject"];
+const COMPARE_EXPECTS: [&str; 4] = ["same", "differ", "accept", "reject"];
 const PRECISIONS: [&str; 2] = ["f32", "f64"];
 
 struct Source<'a> {
@@ -286,12 +287,14 @@ impl Source<'_> {
         }
         let expect = match &raw.expect {
             None => Expect::Accept,
-            Some(e) => match e.get_ref().as_str() {
-                "accept" => Expect::Accept,
-                "reject" => Expect::Reject,
+            Some(e) => match (e.get_ref().as_str(), kind) {
+                ("accept", _) | ("same", Kind::Compare) => Expect::Accept,
+                ("reject", _) | ("differ", Kind::Compare) => Expect::Reject,
+                (_, Kind::Compare) => return Err(self.unknown("expectation", e, &COMPARE_EXPECTS)),
                 _ => return Err(self.unknown("expectation", e, &EXPECTS)),
             },
         };
+        let pair = super::compare_pair::pair(kind, raw, |span, m| self.err(span, m))?;
         if let (Kind::Jacobian | Kind::Envmap, Some(p)) = (kind, &raw.params) {
             let span = p.first_span();
             return Err(self.err(
@@ -320,6 +323,7 @@ impl Source<'_> {
             params,
             expect,
             envmap,
+            pair,
             line: self.line(&raw.kind.span()),
             key_lines: super::KeyLines {
                 samples: raw.samples.as_ref().map(|b| self.line(&b.span())),
@@ -371,6 +375,7 @@ impl Source<'_> {
             Kind::Jacobian => (&["maps"], "maps"),
             Kind::Precision => (&["samplers", "maps"], "samplers or maps"),
             Kind::Envmap => (&["scenes", "maps"], "scenes"),
+            Kind::Compare => (&[], "a and b"),
         };
         for (key, list) in lists {
             if !takes.contains(&key) {
@@ -380,7 +385,11 @@ impl Source<'_> {
                         format!(
                             "a {} check takes {}, not {key}",
                             kind.name(),
-                            takes.join(" and ")
+                            if takes.is_empty() {
+                                needs.to_string()
+                            } else {
+                                takes.join(" and ")
+                            }
                         ),
                     ));
                 }
@@ -391,6 +400,7 @@ impl Source<'_> {
             Kind::Jacobian => !raw.maps.is_empty(),
             Kind::Precision => !raw.samplers.is_empty() || !raw.maps.is_empty(),
             Kind::Envmap => !raw.scenes.is_empty(),
+            Kind::Compare => raw.a.is_some() && raw.b.is_some(),
         };
         if !has {
             return Err(self.err(

@@ -21,6 +21,11 @@ pub enum Subject {
         scene: String,
         map: Option<String>,
     },
+    /// A compare check's two samplers, each `NAME` or `NAME@f32` / `NAME@f64`.
+    Pair {
+        a: String,
+        b: String,
+    },
 }
 
 impl Subject {
@@ -33,6 +38,7 @@ impl Subject {
                 scene,
                 map: Some(m),
             } => format!("{scene}@{m}"),
+            Subject::Pair { a, b } => format!("{a}-vs-{b}"),
         }
     }
     pub fn sampler(&self) -> Option<&str> {
@@ -192,6 +198,14 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
                 .map(Subject::Sampler)
                 .chain(check.maps.iter().cloned().map(Subject::Map))
                 .collect(),
+            Kind::Compare => check
+                .pair
+                .iter()
+                .map(|(a, b)| Subject::Pair {
+                    a: a.clone(),
+                    b: b.clone(),
+                })
+                .collect(),
             Kind::Envmap => {
                 let maps: Vec<Option<String>> = if check.maps.is_empty() {
                     vec![None]
@@ -320,6 +334,10 @@ fn validate_unit(suite: &Suite, check: &CheckSpec, unit: &PlannedUnit) -> Result
             super::kinds::envmap::samplers_of(unit).map(drop),
             check.key_lines.expect,
         ),
+        (Subject::Pair { .. }, Kind::Compare) => (
+            super::kinds::compare::samplers_of(unit).map(drop),
+            check.key_lines.params,
+        ),
         _ => (Ok(()), None),
     };
     result.map_err(|e| at_check(suite, check, line, e.to_string()))
@@ -331,6 +349,12 @@ fn needs_of(units: &[PlannedUnit]) -> Needs {
         n.kinds.insert(u.kind.name());
         if let Some(s) = u.subject.sampler() {
             n.samplers.insert(s.to_string());
+        }
+        if let Subject::Pair { a, b } = &u.subject {
+            for side in [a, b] {
+                let (name, _) = super::compare_pair::split_side(side).unwrap_or((side, None));
+                n.samplers.insert(name.to_string());
+            }
         }
         if let Some(m) = u.subject.map() {
             n.maps.insert(m.to_string());

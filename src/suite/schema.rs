@@ -55,6 +55,12 @@ pub struct RawCheck {
     /// envmap only: how the texel table is sampled, `binary-search` or `alias`.
     #[serde(default)]
     pub method: Option<Spanned<String>>,
+    /// compare only: sampler A, `NAME` or `NAME@f32` / `NAME@f64`.
+    #[serde(default)]
+    pub a: Option<Spanned<String>>,
+    /// compare only: sampler B.
+    #[serde(default)]
+    pub b: Option<Spanned<String>>,
 }
 
 /// The `params` table of a check.

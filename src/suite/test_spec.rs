@@ -27,6 +27,8 @@ pub const MAX_GRID_POINTS: u64 = 1 << 26;
 pub const PRECISION_TESTS: &[&str] = &["round-trip", "unit-norm", "poles", "seam", "cone"];
 /// Named timing tests: `batch` (the `fill_*` form), `single` (one call a sample).
 pub const TIMING_TESTS: &[&str] = &["batch", "single"];
+/// The compare kind's one test: the whole two-sample family ([`crate::checks::compare`]).
+pub const COMPARE_TESTS: &[&str] = &["family"];
 /// Named envmap tests (suites/README.md): `pdf` (the pdf returned with a sample against the
 /// pdf evaluated at its direction), `pdf-integral` (the pdf integrated by quadrature),
 /// `zero-variance` (L / pdf for the map's own texel lookup), `chi2` (samples against the
@@ -157,6 +159,7 @@ impl TestSpec {
             Kind::Precision => parse_named(s, "precision", PRECISION_TESTS),
             Kind::Timing => parse_named(s, "timing", TIMING_TESTS),
             Kind::Envmap => parse_named(s, "envmap", ENVMAP_TESTS),
+            Kind::Compare => parse_named(s, "compare", COMPARE_TESTS),
         }
     }
 
@@ -186,6 +189,7 @@ impl TestSpec {
             Kind::Precision => PRECISION_TESTS,
             Kind::Timing => &["batch"],
             Kind::Envmap => &["pdf", "pdf-integral", "zero-variance", "chi2"],
+            Kind::Compare => COMPARE_TESTS,
         };
         specs
             .iter()

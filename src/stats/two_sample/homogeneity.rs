@@ -168,7 +168,7 @@ mod tests {
         let s = t.ran().unwrap();
         let groups = s.metrics["groups"].as_u64().unwrap();
         assert_eq!(s.metrics["cells_with_data"], json!(39));
-        assert!(groups < 39 && groups >= 2, "{groups}");
+        assert!((2..39).contains(&groups), "{groups}");
         assert_eq!(s.dof, Some(groups as f64 - 1.0));
         assert!(s.metrics["smallest_group_expected"].as_f64().unwrap() >= 5.0);
     }

@@ -1,5 +1,6 @@
 //! The check kinds a suite runs: adapters from the checks (which return data) to result rows.
 
+pub(crate) mod compare;
 mod density;
 pub(crate) mod envmap;
 mod jacobian;
@@ -7,6 +8,7 @@ mod precision;
 mod timing;
 mod uniformity;
 
+pub use compare::CompareKind;
 pub use density::{density_target_of, DensityKind};
 pub use envmap::EnvmapKind;
 pub use jacobian::JacobianKind;
@@ -23,5 +25,6 @@ pub fn all() -> Vec<Box<dyn crate::suite::CheckKind>> {
         Box::new(TimingKind),
         Box::new(EnvmapKind),
         Box::new(DensityKind),
+        Box::new(CompareKind),
     ]
 }

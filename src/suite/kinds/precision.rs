@@ -135,7 +135,7 @@ impl CheckKind for PrecisionKind {
                     rows.push(row);
                 }
             }
-            Subject::Scene { .. } => {
+            Subject::Scene { .. } | Subject::Pair { .. } => {
                 return Err(HatboxError::Invalid(format!(
                     "unit {}: the precision kind takes maps and samplers, not scenes",
                     unit.id

@@ -1,0 +1,150 @@
+//! The `compare` check kind: two catalog samplers (`a`, `b`, each optionally `@f32` / `@f64`)
+//! through the two-sample family ([`crate::checks::compare`]), `samples` directions of each,
+//! from two streams of the unit. `expect = "same"` is the uniformity kinds' `accept` (every
+//! row must hold), `"differ"` their `reject` (some row of the unit must reject).
+//!
+//! Rows: every test of the family (`<partition>-chi2`, `harmonics-*`, `ks-*`, `ad-*`,
+//! `a:serial-*`, `b:serial-*`), each a p-value row in the run's Holm family; `vectors`
+//! (finite and unit in both samples, a bound); and `equivalence`, informational
+//! (`metrics.gate = false`): the total variation bound on `cube:4` at confidence
+//! `1 - alpha` (`tv_upper`, `tv_observed`, `tv_resolution`), the density ratio bound
+//! (`ratio_upper`, `ratio_observed`) and the cells (`cells`, `empty_cells`).
+
+use crate::checks::compare::{ComparisonFamily, ComparisonResult, ComparisonSpec};
+use crate::error::HatboxError;
+use crate::real::Precision;
+use crate::results::{CheckResult, Outcome};
+use crate::samplers::{build, Sampler};
+use crate::stats::vectors::norm_tolerance;
+use crate::stats::TestOutcome;
+use crate::suite::compare_pair::split_side;
+use crate::suite::gate::GATE;
+use crate::suite::plan::{PlannedUnit, Subject};
+use crate::suite::run::{CheckKind, RunContext, UnitOutput};
+use serde_json::json;
+use std::time::Instant;
+
+/// The compare kind.
+pub struct CompareKind;
+
+/// One side of a pair: the sampler built with the unit's parameters, and its precision.
+type Side = (Box<dyn Sampler>, Precision);
+
+/// The unit's two samplers, built (what `--dry-run` checks too).
+pub fn samplers_of(unit: &PlannedUnit) -> Result<[Side; 2], HatboxError> {
+    let Subject::Pair { a, b } = &unit.subject else {
+        return Err(HatboxError::Invalid(format!(
+            "unit {}: a compare unit needs a pair of samplers",
+            unit.id
+        )));
+    };
+    let side = |s: &String| -> Result<Side, HatboxError> {
+        let (name, precision) = split_side(s).ok_or_else(|| {
+            HatboxError::Invalid(format!(
+                "unit {}: '{s}': expected NAME, NAME@f32 or NAME@f64",
+                unit.id
+            ))
+        })?;
+        Ok((
+            build(name, &unit.params)?,
+            precision.unwrap_or(unit.precision),
+        ))
+    };
+    Ok([side(a)?, side(b)?])
+}
+
+fn test_row(unit: &PlannedUnit, t: &TestOutcome, seconds: f64, samples: u64) -> CheckResult {
+    let mut row = unit.result(t.name());
+    row.seconds = seconds;
+    row.samples = samples;
+    match t {
+        TestOutcome::Ran(s) => {
+            row.statistic = Some(s.statistic);
+            row.dof = s.dof;
+            row.p_value = Some(s.p_value.value);
+            row.p_value_is_bound = s.p_value.is_upper_bound;
+            row.metrics.extend(s.metrics.clone());
+        }
+        TestOutcome::Skipped(s) => row.skip(s.reason.clone()),
+    }
+    row
+}
+
+fn vectors_row(
+    unit: &PlannedUnit,
+    r: &ComparisonResult,
+    precisions: [Precision; 2],
+) -> CheckResult {
+    let mut row = unit.result("vectors");
+    let passed = r.vectors_a.passed() && r.vectors_b.passed();
+    row.outcome = if passed {
+        Outcome::Accept
+    } else {
+        Outcome::Reject
+    };
+    row.threshold = Some(norm_tolerance(precisions[0]).max(norm_tolerance(precisions[1])));
+    let m = &mut row.metrics;
+    m.insert(
+        "vectors_a".into(),
+        serde_json::to_value(&r.vectors_a).unwrap_or_default(),
+    );
+    m.insert(
+        "vectors_b".into(),
+        serde_json::to_value(&r.vectors_b).unwrap_or_default(),
+    );
+    let mut failures: Vec<String> = r
+        .vectors_a
+        .failures()
+        .into_iter()
+        .map(|f| format!("A: {f}"))
+        .collect();
+    failures.extend(
+        r.vectors_b
+            .failures()
+            .into_iter()
+            .map(|f| format!("B: {f}")),
+    );
+    if !failures.is_empty() {
+        m.insert("failures".into(), json!(failures));
+    }
+    row
+}
+
+impl CheckKind for CompareKind {
+    fn kind(&self) -> &'static str {
+        "compare"
+    }
+
+    fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError> {
+        let start = Instant::now();
+        let [(a, pa), (b, pb)] = samplers_of(unit)?;
+        let spec = ComparisonSpec::default_for(unit.samples);
+        let key = format!("compare-family:{spec:?}");
+        let family: std::sync::Arc<ComparisonFamily> =
+            ctx.cached(&key, || ComparisonFamily::new(spec.clone()))?;
+        let n = unit.samples;
+        let (sa, sb) = rayon::join(
+            || family.summarize_sampler(a.as_ref(), pa, n, ctx.seed(), unit.stream),
+            || family.summarize_sampler(b.as_ref(), pb, n, ctx.seed(), unit.stream ^ 0x5eed_b),
+        );
+        ctx.advance(n);
+        let result = family.compare(&sa, &sb, ctx.alpha())?;
+        let seconds = start.elapsed().as_secs_f64();
+        let mut rows: Vec<CheckResult> = result
+            .tests
+            .iter()
+            .map(|t| test_row(unit, t, seconds, 2 * n))
+            .collect();
+        rows.push(vectors_row(unit, &result, [pa, pb]));
+        let mut eq = unit.result("equivalence");
+        eq.outcome = Outcome::Accept;
+        eq.samples = 2 * n;
+        eq.metrics.insert(GATE.into(), json!(false));
+        eq.metrics.extend(result.equivalence.metrics());
+        rows.push(eq);
+        Ok(UnitOutput {
+            results: rows,
+            ..UnitOutput::default()
+        })
+    }
+}
