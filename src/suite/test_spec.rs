@@ -27,8 +27,9 @@ pub const MAX_GRID_POINTS: u64 = 1 << 26;
 pub const PRECISION_TESTS: &[&str] = &["round-trip", "unit-norm", "poles", "seam", "cone"];
 /// Named timing tests: `batch` (the `fill_*` form), `single` (one call a sample).
 pub const TIMING_TESTS: &[&str] = &["batch", "single"];
-/// The compare kind's one test: the whole two-sample family ([`crate::checks::compare`]).
-pub const COMPARE_TESTS: &[&str] = &["family"];
+/// The compare kind's tests: `family`, the two-sample family ([`crate::checks::compare`])
+/// without the serial tests; `serial`, the serial tests of each stream.
+pub const COMPARE_TESTS: &[&str] = &["family", "serial"];
 /// Named envmap tests (suites/README.md): `pdf` (the pdf returned with a sample against the
 /// pdf evaluated at its direction), `pdf-integral` (the pdf integrated by quadrature),
 /// `zero-variance` (L / pdf for the map's own texel lookup), `chi2` (samples against the
@@ -189,7 +190,7 @@ impl TestSpec {
             Kind::Precision => PRECISION_TESTS,
             Kind::Timing => &["batch"],
             Kind::Envmap => &["pdf", "pdf-integral", "zero-variance", "chi2"],
-            Kind::Compare => COMPARE_TESTS,
+            Kind::Compare => &["family"],
         };
         specs
             .iter()

@@ -3,7 +3,10 @@
 //! from two streams of the unit. `expect = "same"` is the uniformity kinds' `accept` (every
 //! row must hold), `"differ"` their `reject` (some row of the unit must reject).
 //!
-//! Rows: every test of the family (`<partition>-chi2`, `harmonics-*`, `ks-*`, `ad-*`,
+//! Tests: `family` (the default: chi-square homogeneity, harmonics, marginals) and `serial`
+//! (the serial tests of each stream, which a uniformity check of the sampler already runs).
+//!
+//! Rows: every test run (`<partition>-chi2`, `harmonics-*`, `ks-*`, `ad-*`, and with `serial`
 //! `a:serial-*`, `b:serial-*`), each a p-value row in the run's Holm family; `vectors`
 //! (finite and unit in both samples, a bound); and `equivalence`, informational
 //! (`metrics.gate = false`): the total variation bound on `cube:4` at confidence
@@ -21,6 +24,7 @@ use crate::suite::compare_pair::split_side;
 use crate::suite::gate::GATE;
 use crate::suite::plan::{PlannedUnit, Subject};
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
+use crate::suite::test_spec::TestSpec;
 use serde_json::json;
 use std::time::Instant;
 
@@ -118,14 +122,17 @@ impl CheckKind for CompareKind {
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError> {
         let start = Instant::now();
         let [(a, pa), (b, pb)] = samplers_of(unit)?;
-        let spec = ComparisonSpec::default_for(unit.samples);
+        let mut spec = ComparisonSpec::default_for(unit.samples);
+        // The serial tests are each stream's own property, which a uniformity check of the
+        // sampler already tests: only on request.
+        spec.serial = unit.tests.contains(&TestSpec::Named("serial"));
         let key = format!("compare-family:{spec:?}");
         let family: std::sync::Arc<ComparisonFamily> =
             ctx.cached(&key, || ComparisonFamily::new(spec.clone()))?;
         let n = unit.samples;
         let (sa, sb) = rayon::join(
             || family.summarize_sampler(a.as_ref(), pa, n, ctx.seed(), unit.stream),
-            || family.summarize_sampler(b.as_ref(), pb, n, ctx.seed(), unit.stream ^ 0x5eed_b),
+            || family.summarize_sampler(b.as_ref(), pb, n, ctx.seed(), unit.stream ^ 0x0005_eedb),
         );
         ctx.advance(n);
         let result = family.compare(&sa, &sb, ctx.alpha())?;
