@@ -64,3 +64,67 @@ pub fn pair(
     };
     Ok(Some((side(&raw.a)?, side(&raw.b)?)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::suite::parse_str;
+    use std::path::Path;
+
+    fn parse(body: &str) -> Result<crate::suite::Suite, HatboxError> {
+        parse_str(
+            &format!("name = \"t\"\n[[check]]\n{body}"),
+            Path::new("t.toml"),
+        )
+    }
+
+    #[test]
+    fn sides_split_their_precision() {
+        assert_eq!(split_side("marsaglia"), Some(("marsaglia", None)));
+        assert_eq!(
+            split_side("mutant:pole-bias@f32"),
+            Some(("mutant:pole-bias", Some(Precision::F32)))
+        );
+        assert_eq!(split_side("marsaglia@f16"), None);
+    }
+
+    #[test]
+    fn a_compare_check_parses_and_bad_ones_name_their_line() {
+        let s = parse(
+            "kind = \"compare\"\na = \"marsaglia@f32\"\nb = \"gaussian\"\nexpect = \"differ\"",
+        )
+        .unwrap();
+        let c = &s.checks[0];
+        assert_eq!(c.pair, Some(("marsaglia@f32".into(), "gaussian".into())));
+        assert_eq!(c.expect, crate::results::Expect::Reject);
+        let e = parse("kind = \"compare\"\na = \"marsaglia\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("needs a non-empty list of a and b"), "{e}");
+        let e = parse("kind = \"compare\"\na = \"marsaglla\"\nb = \"gaussian\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 4") && e.contains("marsaglia"), "{e}");
+        let e = parse("kind = \"compare\"\na = \"marsaglia@f16\"\nb = \"gaussian\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("@f32 or @f64"), "{e}");
+        let e = parse("kind = \"uniformity\"\nsamplers = [\"gaussian\"]\na = \"gaussian\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("takes no a or b"), "{e}");
+        let e = parse("kind = \"compare\"\na = \"gaussian\"\nb = \"gaussian\"\nexpect = \"equal\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("same"), "{e}");
+        let e = parse(
+            "kind = \"compare\"\nsamplers = [\"gaussian\"]\na = \"gaussian\"\nb = \"gaussian\"",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("a compare check takes a and b, not samplers"),
+            "{e}"
+        );
+    }
+}

@@ -77,8 +77,8 @@ impl ComparisonFamily {
         }
     }
 
-    /// Summarises every direction `reader` holds; `precision` is the precision they were
-    /// stored in (it sets the unit-norm tolerance).
+    /// Summarises every direction `reader` holds, one chunk in memory at a time; `precision`
+    /// is the precision they were stored in (it sets the unit-norm tolerance).
     pub fn summarize_reader(
         &self,
         reader: &mut dyn DirectionReader,
@@ -86,10 +86,15 @@ impl ComparisonFamily {
     ) -> Result<StreamSummary, HatboxError> {
         let mut s = self.empty_summary(precision);
         let mut buf = Vec::with_capacity(CHUNK);
+        // The reported pdfs of an N x 4 file are not compared (yet): drop them as they come,
+        // so that memory stays bounded.
+        let mut pdfs = Vec::new();
         let mut first = 0u64;
         loop {
             buf.clear();
             let got = reader.read(&mut buf, CHUNK)?;
+            reader.take_reported_pdfs(&mut pdfs);
+            pdfs.clear();
             if got == 0 {
                 break;
             }

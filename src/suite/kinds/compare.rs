@@ -155,3 +155,57 @@ impl CheckKind for CompareKind {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::results::Expect;
+    use crate::samplers::SamplerParams;
+    use crate::suite::Kind;
+
+    fn unit(a: &str, b: &str, tests: &[&'static str], expect: Expect) -> PlannedUnit {
+        let id = format!("compare/{a}-vs-{b}/f64");
+        PlannedUnit {
+            stream: crate::rng::stream_id(&id),
+            id,
+            check_id: "compare".into(),
+            kind: Kind::Compare,
+            subject: Subject::Pair {
+                a: a.into(),
+                b: b.into(),
+            },
+            precision: Precision::F64,
+            samples: 50_000,
+            tests: tests.iter().map(|t| TestSpec::Named(t)).collect(),
+            params: SamplerParams::default(),
+            expect,
+            envmap: Default::default(),
+            estimate_seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn rows_are_the_family_a_vectors_row_and_an_informational_equivalence_row() {
+        let ctx = RunContext::standalone(1, 1e-3);
+        let u = unit("marsaglia@f32", "gaussian", &["family"], Expect::Accept);
+        let out = CompareKind.run(&u, &ctx).unwrap();
+        let tests: Vec<&str> = out.results.iter().map(|r| r.test.as_str()).collect();
+        assert_eq!(tests.len(), 15, "{tests:?}");
+        assert!(!tests.iter().any(|t| t.contains("serial")));
+        assert_eq!(tests[13..], ["vectors", "equivalence"]);
+        let eq = &out.results[14];
+        assert_eq!(eq.metrics.get(GATE), Some(&json!(false)));
+        assert!(eq.metrics["tv_upper"].as_f64().unwrap() > 0.0);
+        assert!(out.results[..13].iter().all(|r| r.p_value.is_some()));
+        let u = unit(
+            "marsaglia",
+            "gaussian",
+            &["family", "serial"],
+            Expect::Accept,
+        );
+        let out = CompareKind.run(&u, &ctx).unwrap();
+        assert_eq!(out.results.len(), 19);
+        let u = unit("marsaglia@f16", "gaussian", &["family"], Expect::Accept);
+        assert!(CompareKind.run(&u, &ctx).is_err());
+    }
+}
