@@ -81,6 +81,10 @@ fn tests() -> Vec<TestsRow> {
             kind: "envmap",
             forms: ENVMAP_TESTS.to_vec(),
         },
+        TestsRow {
+            kind: "compare",
+            forms: COMPARE_TESTS.to_vec(),
+        },
     ]
 }
 
