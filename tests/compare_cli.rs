@@ -53,6 +53,9 @@ fn same_law_holds_and_a_pole_bias_fails() {
     let (code, out, err) = hatbox(&["compare", "--a", &a, "--b", &b]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("PASS: 17 tests held"), "{out}");
+    let (code, out, err) = hatbox(&["compare", "--a", &a, "--b", &b, "--pooled-rings", "32x8"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("pooled-rings-32x8-chi2"), "{out}");
     assert!(out.contains("150000 directions (f64)"), "{out}");
     assert!(out.contains("total variation <"), "{out}");
     let biased = write_directions("biased.f64", 150_000, 3, 1.05);
@@ -127,6 +130,9 @@ fn bad_input_exits_2_naming_the_file() {
     let (code, _, err) = hatbox(&["compare", "--a", &a, "--b-sampler", "marsaglla"]);
     assert_eq!(code, 2);
     assert!(err.contains("marsaglia"), "{err}");
+    let (code, _, err) = hatbox(&["compare", "--a", &a, "--b", &a, "--pooled-rings", "16y4"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("RINGSxSECTORS"), "{err}");
     let (code, _, err) = hatbox(&["compare", "--a", &a, "--b", &a, "--axis", "1,2"]);
     assert_eq!(code, 2);
     assert!(err.contains("--axis"), "{err}");

@@ -11,6 +11,8 @@
 //!   the uniformity family's sizing for the smaller sample), cells pooled by the pooled counts;
 //! - `harmonics-1` .. `harmonics-4`, `harmonics-1..4`: Hotelling's `T^2` on the mean real
 //!   spherical harmonics, binning-free;
+//! - optionally `pooled-rings-RxS-chi2` ([`ComparisonSpec::pooled_rings`]): the same on
+//!   cells fitted to the pooled sample without its labels, which resolves narrow lobes;
 //! - `ks-w`, `ad-w`, `ks-phi`, `ad-phi`: two-sample KS and Anderson-Darling on `w = cos theta`
 //!   and `phi / 2 pi` about [`ComparisonSpec::axis`], on the first
 //!   [`ComparisonSpec::marginal_cap`] directions of each sample (as `check` caps its marginals);
@@ -56,6 +58,11 @@ pub struct ComparisonSpec {
     /// Run the serial tests on each stream.
     pub serial: bool,
     pub rotation_seed: u64,
+    /// Also chi-square homogeneity on `rings x sectors` cells fitted to the pooled sample about
+    /// the axis ([`crate::stats::two_sample::pooled_rings`]): resolves narrow lobes that fixed
+    /// partitions put in one cell. Needs every direction's marginals (at most
+    /// [`ComparisonSpec::marginal_cap`] a sample), else the test is skipped.
+    pub pooled_rings: Option<(usize, usize)>,
 }
 
 /// The default equivalence partition: the cube map at 4 x 4 texels a face, 96 cells of
@@ -76,6 +83,7 @@ impl ComparisonSpec {
             marginal_cap: one_sample.marginal_cap,
             serial: true,
             rotation_seed: one_sample.rotation_seed,
+            pooled_rings: None,
         }
     }
 }
@@ -151,6 +159,9 @@ impl ComparisonFamily {
             let t = chi_square_homogeneity(&a.counts[i], &b.counts[i])?;
             tests.push(t.renamed(format!("{}-chi2", p.name())));
         }
+        if let Some((rings, sectors)) = self.spec.pooled_rings {
+            tests.push(pooled_rings_test(a, b, rings, sectors)?);
+        }
         tests.extend(hotelling_harmonics(&a.harmonics, &b.harmonics));
         let (mut aw, mut bw) = (a.marginal_w.clone(), b.marginal_w.clone());
         let (mut ap, mut bp) = (a.marginal_phi.clone(), b.marginal_phi.clone());
@@ -181,6 +192,37 @@ impl ComparisonFamily {
             equivalence,
         })
     }
+}
+
+/// Chi-square homogeneity on cells fitted to the pooled sample, named
+/// `pooled-rings-RxS-chi2`; skipped when a sample's marginals were not all kept.
+fn pooled_rings_test(
+    a: &StreamSummary,
+    b: &StreamSummary,
+    rings: usize,
+    sectors: usize,
+) -> Result<TestOutcome, HatboxError> {
+    let name = format!("pooled-rings-{rings}x{sectors}-chi2");
+    let kept = |s: &StreamSummary| s.marginal_w.len() as u64 == s.n();
+    if !(kept(a) && kept(b)) {
+        return Ok(TestOutcome::skipped(
+            name,
+            format!(
+                "n_a = {}, n_b = {}: cells fitted to the pooled sample need every direction's \
+                 marginals, and at most {} a sample are kept",
+                a.n(),
+                b.n(),
+                a.marginal_w.len().max(b.marginal_w.len())
+            ),
+        ));
+    }
+    let (ca, cb) = crate::stats::two_sample::pooled_rings::pooled_ring_counts(
+        (&a.marginal_w, &a.marginal_phi),
+        (&b.marginal_w, &b.marginal_phi),
+        rings,
+        sectors,
+    );
+    Ok(chi_square_homogeneity(&ca, &cb)?.renamed(name))
 }
 
 fn serial_tests(label: &str, s: &SerialMoments) -> Vec<TestOutcome> {

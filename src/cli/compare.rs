@@ -77,6 +77,11 @@ pub struct CompareArgs {
     /// Also require the total variation bound to be below this.
     #[arg(long, value_parser = super::positive_arg)]
     pub epsilon: Option<f64>,
+    /// Also chi-square homogeneity on RINGSxSECTORS cells fitted to the pooled sample about
+    /// --axis (rings of equal pooled count): resolves a narrow lobe. Needs every direction's
+    /// marginals (at most 2^22 a sample).
+    #[arg(long, value_name = "RINGSxSECTORS")]
+    pub pooled_rings: Option<String>,
     /// Do not time two catalog samplers.
     #[arg(long)]
     pub no_timing: bool,
@@ -143,6 +148,18 @@ fn expected_directions(side: &Side, args: &CompareArgs) -> Result<u64, HatboxErr
         .filter(|m| m.is_file())
         .map_or(10_000_000, |m| m.len() / bytes_per_record)
         .max(1))
+}
+
+/// `RINGSxSECTORS`, each from 1 to 4096.
+fn parse_rings(s: &str) -> Result<(usize, usize), HatboxError> {
+    let side = |t: &str| t.parse::<usize>().ok().filter(|n| (1..=4096).contains(n));
+    s.split_once('x')
+        .and_then(|(r, k)| Some((side(r)?, side(k)?)))
+        .ok_or_else(|| {
+            HatboxError::Invalid(format!(
+                "--pooled-rings '{s}': expected RINGSxSECTORS, two integers from 1 to 4096, as in 16x4"
+            ))
+        })
 }
 
 fn summarize(
@@ -217,6 +234,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<Outcome> {
     let n_hint = expected_directions(&side_a, args)?.min(expected_directions(&side_b, args)?);
     let mut spec = ComparisonSpec::default_for(n_hint);
     spec.axis = parse_axis(&args.axis)?;
+    spec.pooled_rings = args.pooled_rings.as_deref().map(parse_rings).transpose()?;
     let family = ComparisonFamily::new(spec)?;
     let (sa, sb) = with_threads(args.threads, || {
         rayon::join(

@@ -82,3 +82,42 @@ fn cost_names_both_samplers_and_their_uniforms() {
     assert!(c.b_speedup.is_finite() && c.b_speedup > 0.0);
     assert!(c.one_line().contains("uniforms per sample"));
 }
+
+#[test]
+fn cells_fitted_to_the_pooled_sample_resolve_a_narrow_lobe() {
+    // vMF of width 0.01 rad: the fixed partitions put it in one or two cells and skip; rings
+    // of equal pooled count see a 10% change of kappa, and hold for the same law.
+    let n = 20_000;
+    let mut spec = ComparisonSpec::default_for(n);
+    spec.pooled_rings = Some((16, 4));
+    let family = ComparisonFamily::new(spec).unwrap();
+    let vmf = |kappa: f64, seed: u64| {
+        let p = SamplerParams {
+            kappa: Some(kappa),
+            ..SamplerParams::default()
+        };
+        let s = build("vmf", &p).unwrap();
+        family.summarize_sampler(s.as_ref(), Precision::F64, n, seed, stream_id("vmf"))
+    };
+    let (a, b, c) = (vmf(1e4, 1), vmf(1e4, 2), vmf(1.1e4, 3));
+    let p = |x: &StreamSummary, y: &StreamSummary| {
+        let r = family.compare(x, y, 1e-3).unwrap();
+        let t = r
+            .tests
+            .iter()
+            .find(|t| t.name() == "pooled-rings-16x4-chi2")
+            .unwrap();
+        t.p_value().unwrap().value
+    };
+    assert!(p(&a, &b) > 1e-3, "{}", p(&a, &b));
+    assert!(p(&a, &c) < 1e-6, "{}", p(&a, &c));
+    // Marginals not all kept: skipped, never run on part of the data.
+    let mut spec = ComparisonSpec::default_for(n);
+    spec.pooled_rings = Some((16, 4));
+    spec.marginal_cap = 1000;
+    let capped = ComparisonFamily::new(spec).unwrap();
+    let s = build("marsaglia", &SamplerParams::default()).unwrap();
+    let x = capped.summarize_sampler(s.as_ref(), Precision::F64, 5000, 1, 1);
+    let r = capped.compare(&x, &x, 1e-3).unwrap();
+    assert!(matches!(&r.tests[4], TestOutcome::Skipped(s) if s.name == "pooled-rings-16x4-chi2"));
+}

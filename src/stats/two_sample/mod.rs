@@ -2,8 +2,8 @@
 //! of directions? No target, no pdf: the null is "same law, whatever it is".
 //!
 //! - [`homogeneity`]: Pearson's chi-square test of homogeneity on a partition of the sphere
-//!   that no sampler is built from (or one fitted to the pooled sample without labels; the
-//!   module says why that keeps the level);
+//!   that no sampler is built from, or on one fitted to the pooled sample without labels
+//!   ([`pooled_rings`]; the modules say why that keeps the level);
 //! - [`harmonics`]: binning-free, Hotelling's `T^2` on the mean spherical harmonics of degrees
 //!   1 to 4 whitened by the pooled covariance;
 //! - [`marginals`]: two-sample Kolmogorov-Smirnov and Anderson-Darling (Scholz-Stephens) on a
@@ -18,6 +18,7 @@ pub mod equivalence;
 pub mod harmonics;
 pub mod homogeneity;
 pub mod marginals;
+pub mod pooled_rings;
 
 pub use equivalence::Equivalence;
 pub use harmonics::{hotelling_harmonics, HarmonicMoments};
