@@ -2,7 +2,7 @@
 //!
 //! Calibration: `REPEATS` independent pairs of correct streams (A: three normalised Gaussians,
 //! B: the equal-area cylindrical map, unequal sizes), whose laws are the same; for every test
-//! of the family the `REPEATS` p-values must pass a KS test against U(0, 1) at level
+//! of the family (with the cells fitted to the pooled sample) the `REPEATS` p-values must pass a KS test against U(0, 1) at level
 //! `1e-3 / tests` (Bonferroni over the family's tests) and fall below 0.01 a number of times
 //! inside the 99.9% interval of Binomial(REPEATS, 0.01). Fixed seeds: deterministic.
 //!
@@ -27,7 +27,11 @@ fn summary(family: &ComparisonFamily, name: &str, n: u64, seed: u64, which: &str
 }
 
 fn calibration(n_a: u64, n_b: u64) {
-    let family = ComparisonFamily::new(ComparisonSpec::default_for(n_a.min(n_b))).unwrap();
+    let mut spec = ComparisonSpec::default_for(n_a.min(n_b));
+    // Cells fitted to the pooled sample too: their level rests on the exchangeability
+    // argument of `stats::two_sample::pooled_rings`, which this measures.
+    spec.pooled_rings = Some((8, 4));
+    let family = ComparisonFamily::new(spec).unwrap();
     let runs: Vec<Vec<TestOutcome>> = (0..REPEATS)
         .into_par_iter()
         .map(|r| {
@@ -37,7 +41,7 @@ fn calibration(n_a: u64, n_b: u64) {
         })
         .collect();
     let tests = runs[0].len();
-    assert_eq!(tests, 17);
+    assert_eq!(tests, 18);
     for k in 0..tests {
         let name = runs[0][k].name().to_string();
         let p: Vec<f64> = runs
