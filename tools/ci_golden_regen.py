@@ -5,7 +5,7 @@ outcome and passed flag (only Holm thresholds may move when rows join the run) a
 
     CI=true target/release/hatbox run suites/ci.toml --scale 0.05 --out /tmp/ci-new
     python3 tools/ci_golden_regen.py        # check only
-    python3 tools/ci_golden_regen.py write  # check, then write the golden (edit its note first)
+    python3 tools/ci_golden_regen.py write "WHAT JOINED"  # check, then write the golden
 """
 import json, sys
 old = json.load(open('tests/golden/ci-scale-0.05.json'))
@@ -40,11 +40,12 @@ old_ids = {g['id'] for g in old['rows']}
 added = [r['id'] for r in kept if r['id'] not in old_ids]
 print(f"new golden: {len(kept)} rows, {len(added)} of them new:", sorted({a.split('/')[0] for a in added}))
 if len(sys.argv) > 1 and sys.argv[1] == 'write':
-    note = ("suites/ci.toml at --scale 0.05 (timing rows left out: they are measurements). Regenerated when the "
-            f"compare checks (three pairs expected the same, three defects against their correct sampler: {len(added)} rows) joined the run: "
-            f"their rows join the run's Holm family, so thresholds moved ({moved} of the {len(old['rows'])} earlier rows); every statistic, dof, "
-            f"p-value, sample count, outcome and passed flag of the {len(old['rows'])} earlier rows was checked unchanged "
-            "(/tmp script, 1e-9 relative), and the verdict. tests/ci_suite.rs compares every run with it.")
+    why = sys.argv[2] if len(sys.argv) > 2 else "new checks"
+    note = ("suites/ci.toml at --scale 0.05 (timing rows left out: they are measurements). Regenerated when "
+            f"{why} ({len(added)} rows) joined the run: their rows join the run's Holm family, so thresholds moved "
+            f"({moved} of the {len(old['rows'])} earlier rows); every statistic, dof, p-value, sample count, outcome and "
+            f"passed flag of the {len(old['rows'])} earlier rows was checked unchanged (tools/ci_golden_regen.py, 1e-9 "
+            "relative), and the verdict. tests/ci_suite.rs compares every run with it.")
     out = {'note': note, 'verdict': new['verdict'], 'rows': [{k: r.get(k) for k in shape} for r in kept]}
     with open('tests/golden/ci-scale-0.05.json', 'w') as f:
         json.dump(out, f, indent=1)
