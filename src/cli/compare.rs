@@ -306,31 +306,7 @@ fn print_text(
         );
     }
     say!("two-sample tests at alpha {} (Holm)", args.alpha);
-    say!(
-        "{:<22} {:>14} {:>8} {:>12} {:>10}  result",
-        "test",
-        "statistic",
-        "dof",
-        "p-value",
-        "threshold"
-    );
-    for r in &verdict.rows {
-        say!(
-            "{:<22} {:>14.4} {:>8} {:>12} {:>10.2e}  {}",
-            r.name,
-            r.statistic,
-            r.dof.map(|d| format!("{d}")).unwrap_or_default(),
-            r.p_value.to_string(),
-            r.threshold,
-            if r.rejected { "REJECT" } else { "ok" }
-        );
-    }
-    for (n, why) in &verdict.skipped {
-        say!("{n:<22} skipped: {why}");
-    }
-    for f in &verdict.vector_failures {
-        say!("vector check failed: {f}");
-    }
+    super::check::print_tests(verdict)?;
     let e = &result.equivalence;
     say!(
         "equivalence on {} ({} cells) at {} confidence: total variation < {:.4} (observed {:.4}; these counts certify {:.4} at best); largest cell density ratio < {:.4} (observed {:.4})",
