@@ -7,6 +7,7 @@ pub mod distortion;
 pub mod jacobian;
 pub mod power;
 pub mod precision;
+#[warn(missing_docs)]
 pub mod reported_density;
 pub mod reported_pdf;
 pub mod timing;

@@ -27,9 +27,13 @@ use std::path::Path;
 /// One row, as the diff shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RowSide {
+    /// What happened: accept, reject or skipped.
     pub outcome: Outcome,
+    /// Whether the outcome was the expected one.
     pub passed: bool,
+    /// The row's p-value, if it has one.
     pub p_value: Option<f64>,
+    /// The level it was held to, if any.
     pub threshold: Option<f64>,
 }
 
@@ -56,19 +60,24 @@ impl RowSide {
 /// A row in both runs whose decision or p-value side changed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RowChange {
+    /// The row's `id` in both runs.
     pub id: String,
+    /// The row in the earlier run.
     pub old: RowSide,
+    /// The row in the later run.
     pub new: RowSide,
 }
 
 /// A timing row whose interval moved clear of the old one.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimingChange {
+    /// The timing row's `id`.
     pub id: String,
     /// `ratio_to_rng` or `ns_per_sample`.
     pub quantity: &'static str,
     /// `(median, lo, hi)`.
     pub old: (f64, f64, f64),
+    /// The same in the later run.
     pub new: (f64, f64, f64),
     /// `new / old` medians.
     pub ratio: f64,
@@ -77,15 +86,20 @@ pub struct TimingChange {
 /// A claim whose verdict changed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ClaimChange {
+    /// The claim's id, e.g. `C3`.
     pub id: String,
+    /// Its verdict in the earlier run.
     pub old: String,
+    /// Its verdict in the later run.
     pub new: String,
 }
 
 /// Everything that changed between two runs.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunDiff {
+    /// The earlier run's verdict.
     pub old_verdict: Verdict,
+    /// The later run's verdict.
     pub new_verdict: Verdict,
     /// Held before, not now.
     pub regressions: Vec<RowChange>,
@@ -94,9 +108,13 @@ pub struct RunDiff {
     /// Same decision, but the p-value is on the other side of its threshold (rows whose
     /// threshold is not their gate, or that were skipped on one side).
     pub crossed: Vec<RowChange>,
+    /// Timing rows whose intervals moved clear of each other.
     pub timing: Vec<TimingChange>,
+    /// Claims whose verdict changed.
     pub claims: Vec<ClaimChange>,
+    /// Row ids only the earlier run has.
     pub only_old: Vec<String>,
+    /// Row ids only the later run has.
     pub only_new: Vec<String>,
     /// Rows compared.
     pub rows_in_both: usize,

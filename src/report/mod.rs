@@ -3,6 +3,7 @@
 //! ([`swap`]): the report directory always holds one run's report, or none.
 
 pub mod atomic;
+#[warn(missing_docs)]
 pub mod diff;
 pub mod html;
 pub mod json;

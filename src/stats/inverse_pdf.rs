@@ -54,6 +54,7 @@ const NORMALIZATION_TOLERANCE: f64 = 1e-5;
 pub struct InversePdfSums {
     /// Directions in the sample, tested cell or not.
     pub n: u64,
+    /// Directions in each tested cell.
     pub count: Vec<u64>,
     sum_w: Vec<(f64, f64)>,
     sum_w2: Vec<(f64, f64)>,
@@ -71,6 +72,7 @@ fn add_compensated(acc: &mut (f64, f64), x: f64) {
 }
 
 impl InversePdfSums {
+    /// Empty sums over `cells` tested cells.
     pub fn new(cells: usize) -> InversePdfSums {
         InversePdfSums {
             n: 0,
@@ -104,7 +106,9 @@ impl InversePdfSums {
 /// A tested cell's estimated solid angle against its true one.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct CellMass {
+    /// The cell's index among the tested cells.
     pub cell: usize,
+    /// Directions that fell in it.
     pub directions: u64,
     /// `(1 / n) sum psi / p` over the cell: its integral of `psi`, if the pdfs are right.
     pub estimate: f64,

@@ -14,6 +14,7 @@ use crate::targets::Target;
 pub mod anderson_darling;
 pub mod chi_square;
 pub mod holm;
+#[warn(missing_docs)]
 pub mod inverse_pdf;
 pub mod kolmogorov_smirnov;
 pub mod max_cell;

@@ -45,6 +45,7 @@ pub struct CellMap {
     edges: Vec<f64>,
     /// Sectors of ring `r` and the index of its first cell in `cells`.
     rings: Vec<(usize, usize)>,
+    /// Every cell, ring by ring and sector by sector, tested or not.
     pub cells: Vec<FittedCell>,
 }
 

@@ -50,7 +50,9 @@ pub const MIN_EXPECTED: f64 = 200.0;
 /// How the test is set up for a stream.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReportedDensitySpec {
+    /// The axis the rings are about (unit): the distribution's mode gives the best cells.
     pub axis: Vec3<f64>,
+    /// Where the sampler's pdf is positive, as declared.
     pub support: Support,
     /// Valid records that choose the cells and are not tested.
     pub pilot: u64,
@@ -60,6 +62,7 @@ pub struct ReportedDensitySpec {
     pub rings: usize,
     /// Most sectors a ring is cut into.
     pub sectors: usize,
+    /// The precision the directions were made in (sets the support's tolerance).
     pub precision: Precision,
 }
 
@@ -93,8 +96,11 @@ impl ReportedDensitySpec {
 pub struct ReportedDensityResult {
     /// The family test (statistic, dof, p-value), or why it did not run.
     pub test: FamilyTest,
+    /// The declared support, in words.
     pub support: String,
+    /// Valid records used as the pilot (not tested).
     pub pilot: u64,
+    /// Valid records after the pilot, the `n` of the test.
     pub tested_records: u64,
     /// The fitted cells, tested or not.
     pub cells: Vec<FittedCell>,
@@ -106,8 +112,9 @@ pub struct ReportedDensityResult {
     pub worst: Option<CellMass>,
     /// Positivity of the reported pdfs (no target to compare them with).
     pub reported: ReportedPdfStats,
-    /// Unit directions outside the declared support, and the first such record.
+    /// Unit directions outside the declared support.
     pub outside_support: u64,
+    /// The first record outside the declared support.
     pub first_outside_support: Option<u64>,
 }
 
@@ -304,6 +311,7 @@ pub struct PdfIterReader<I> {
 }
 
 impl<I> PdfIterReader<I> {
+    /// Reads `(direction, reported pdf)` records from `records`.
     pub fn new(records: I) -> PdfIterReader<I> {
         PdfIterReader {
             records,

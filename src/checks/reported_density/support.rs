@@ -24,13 +24,16 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// One cap `omega . axis >= cos_max` of a support.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SupportCap {
+    /// The cap's axis (unit).
     pub axis: Vec3<f64>,
+    /// Its half-angle, radians, in (0, pi].
     pub theta_max: f64,
 }
 
 /// The sphere (no caps) or an intersection of caps.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Support {
+    /// The caps that intersect to the support; none for the sphere.
     pub caps: Vec<SupportCap>,
 }
 
