@@ -31,8 +31,11 @@ pub struct Comparison {
     pub samples_a: u64,
     /// Directions drawn from B.
     pub samples_b: u64,
+    /// Run seed: A and B are drawn from two streams of it.
     pub seed: u64,
+    /// Family-wise error rate (Holm), in (0, 1); the bounds' confidence is `1 - alpha`.
     pub alpha: f64,
+    /// The precision both samplers are run in.
     pub precision: Precision,
     /// Axis of the marginal tests.
     pub axis: Vec3<f64>,
@@ -48,8 +51,11 @@ pub struct Comparison {
 /// What a comparison found.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ComparisonReport {
+    /// Every test and the equivalence bounds.
     pub result: ComparisonResult,
+    /// The Holm-corrected decision at `alpha`.
     pub verdict: FamilyVerdict,
+    /// Both samplers timed side by side, when asked for ([`Comparison::timed`]).
     pub cost: Option<CostSideBySide>,
 }
 
@@ -115,18 +121,22 @@ impl Comparison {
         self.samples_b = n_b;
         self
     }
+    /// The run seed.
     pub fn seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self
     }
+    /// The family-wise error rate.
     pub fn alpha(mut self, alpha: f64) -> Self {
         self.alpha = alpha;
         self
     }
+    /// The precision both samplers run in.
     pub fn precision(mut self, precision: Precision) -> Self {
         self.precision = precision;
         self
     }
+    /// The axis of the marginal tests.
     pub fn axis(mut self, axis: Vec3<f64>) -> Self {
         self.axis = axis;
         self
@@ -136,6 +146,7 @@ impl Comparison {
         self.timing_samples = Some(n);
         self
     }
+    /// Worker threads (results do not depend on them).
     pub fn threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads);
         self

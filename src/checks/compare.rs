@@ -57,6 +57,7 @@ pub struct ComparisonSpec {
     pub marginal_cap: usize,
     /// Run the serial tests on each stream.
     pub serial: bool,
+    /// Seed of the fixed random rotations of `@rot:K` partitions.
     pub rotation_seed: u64,
     /// Also chi-square homogeneity on `rings x sectors` cells fitted to the pooled sample about
     /// the axis ([`crate::stats::two_sample::pooled_rings`]): resolves narrow lobes that fixed
@@ -99,13 +100,19 @@ pub struct ComparisonFamily {
 /// Every test of a comparison and the equivalence bounds.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ComparisonResult {
+    /// Directions of A.
     pub n_a: u64,
+    /// Directions of B.
     pub n_b: u64,
+    /// Every test of the family, run or skipped.
     pub tests: Vec<TestOutcome>,
+    /// The vector checks of A's directions.
     #[serde(skip)]
     pub vectors_a: crate::stats::vectors::VectorStats,
+    /// The vector checks of B's directions.
     #[serde(skip)]
     pub vectors_b: crate::stats::vectors::VectorStats,
+    /// Upper bounds on how far apart the two laws are.
     pub equivalence: Equivalence,
 }
 
@@ -135,6 +142,7 @@ impl ComparisonFamily {
         })
     }
 
+    /// The family this comparison runs.
     pub fn spec(&self) -> &ComparisonSpec {
         &self.spec
     }

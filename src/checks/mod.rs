@@ -1,6 +1,7 @@
 //! Checks: one file a kind. Each returns data (results), never prints.
 
 pub mod binning;
+#[warn(missing_docs)]
 pub mod compare;
 pub mod distance;
 pub mod distortion;

@@ -21,6 +21,7 @@ pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
 pub mod spherical_harmonics;
+#[warn(missing_docs)]
 pub mod two_sample;
 pub mod vectors;
 

@@ -16,18 +16,24 @@ use crate::samplers::Sampler;
 /// One sampler's cost.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Cost {
+    /// The sampler's name.
     pub sampler: String,
+    /// Nanoseconds per sample over the timing rounds.
     pub ns_per_sample: Spread,
     /// Per-round time over the two-uniform baseline's.
     pub ratio_to_rng: Spread,
+    /// Uniforms drawn per sample (a mean for rejection samplers).
     pub uniforms_per_sample: f64,
 }
 
 /// Two samplers' costs and how they compare.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CostSideBySide {
+    /// `f32` or `f64`.
     pub precision: &'static str,
+    /// Sampler A's cost.
     pub a: Cost,
+    /// Sampler B's cost.
     pub b: Cost,
     /// How many times faster B is than A: `a.ratio_to_rng / b.ratio_to_rng` (medians).
     pub b_speedup: f64,

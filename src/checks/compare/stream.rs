@@ -18,11 +18,15 @@ use std::f64::consts::TAU;
 /// What the family keeps of one sample.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StreamSummary {
+    /// The precision the directions were made in.
     pub precision: Precision,
+    /// The vector checks of every direction.
     pub vectors: VectorStats,
     /// Cell counts, one vector a partition of the family, the equivalence partition last.
     pub counts: Vec<Vec<u64>>,
+    /// Sums of the spherical harmonics and their products (the binning-free test).
     pub harmonics: HarmonicMoments,
+    /// Lag-1 cross moments (the serial tests).
     pub serial: SerialMoments,
     /// `w = cos theta` about the axis, for the first directions up to the cap.
     pub marginal_w: Vec<f64>,

@@ -49,8 +49,11 @@ use statrs::distribution::{Beta, ContinuousCDF};
 pub struct Equivalence {
     /// The partition's name, e.g. `"cube-4"`.
     pub partition: String,
+    /// Cells of the partition.
     pub cells: usize,
+    /// Directions of A.
     pub n_a: u64,
+    /// Directions of B.
     pub n_b: u64,
     /// The confidence of every bound, `1 - alpha`.
     pub confidence: f64,

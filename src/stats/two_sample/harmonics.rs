@@ -83,6 +83,7 @@ impl Default for HarmonicMoments {
 }
 
 impl HarmonicMoments {
+    /// Empty sums.
     pub fn new() -> HarmonicMoments {
         HarmonicMoments::default()
     }
