@@ -231,7 +231,7 @@ impl<'a> ReportedDensityTap<'a> {
         let (result, cells, worst) = match &self.map {
             None => (
                 Err(format!(
-                    "{} valid records with a pdf; the pilot that chooses the cells needs {} before any is tested",
+                    "{} valid records with a pdf; the pilot that chooses the cells needs {} before any is tested (an eighth of the records expected from the file's size, at least 4096; a pipe is sized for 1e7 records, so give a file)",
                     self.pilot.len(),
                     self.spec.pilot
                 )),
