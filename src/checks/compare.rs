@@ -260,17 +260,7 @@ impl ComparisonResult {
         for (label, v) in [("A", &self.vectors_a), ("B", &self.vectors_b)] {
             vector_failures.extend(v.failures().into_iter().map(|f| format!("{label}: {f}")));
         }
-        let failed = !vector_failures.is_empty() || rows.iter().any(|r| r.rejected);
-        let inconclusive = !failed && (rows.is_empty() || !skipped.is_empty());
-        FamilyVerdict {
-            alpha,
-            passed: !failed && !inconclusive,
-            inconclusive,
-            rows,
-            skipped,
-            vector_failures,
-            cubature_undecided: Vec::new(),
-        }
+        FamilyVerdict::decide(alpha, rows, skipped, vector_failures, Vec::new())
     }
 }
 

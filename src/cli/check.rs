@@ -178,32 +178,25 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     }
     let (verdict_name, summary) = with_record_failures(&verdict, &reported_failures);
     if args.json {
-        let (tests, skipped) = tests_json(&verdict, &result);
-        let out = serde_json::json!({
-            "verdict": verdict_name,
-            "summary": summary,
-            "n": result.n,
-            "target": result.target,
-            "alpha": args.alpha,
-            "correction": "holm",
-            "tests": tests,
-            "skipped": skipped,
-            "vectors": vectors_json(&result.vectors, precision),
-            "max_cell_probability_error": result.max_cell_probability_error,
-            "pdf_integral": result.pdf_integral,
-            "reported_pdf": reported,
-            "reported_pdf_failures": reported_failures,
-        });
+        let mut out = family_json(&(verdict_name, summary), &verdict, &result, precision);
+        out.extend([
+            (
+                "max_cell_probability_error".into(),
+                serde_json::json!(result.max_cell_probability_error),
+            ),
+            (
+                "pdf_integral".into(),
+                serde_json::json!(result.pdf_integral),
+            ),
+            ("reported_pdf".into(), serde_json::json!(reported)),
+            (
+                "reported_pdf_failures".into(),
+                serde_json::json!(reported_failures),
+            ),
+        ]);
         say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        say!(
-            "{} directions ({}) against {} at alpha {} (Holm)",
-            result.n,
-            precision.name(),
-            result.target,
-            args.alpha
-        );
-        print_tests(&verdict)?;
+        print_family(&verdict, &result, precision)?;
         if let Some(r) = &reported {
             say!(
                 "reported pdf: {} records, {} compared with the target's pdf, largest relative error {:.3e} (tolerance {:e})",
@@ -232,6 +225,48 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     } else {
         Outcome::Fail
     })
+}
+
+/// The keys every `check --json` object has: the verdict and its one line, `n`, the target,
+/// the level, the tests with their Holm decisions, the skipped ones and the vector checks.
+pub fn family_json(
+    (verdict_name, summary): &(&str, String),
+    verdict: &FamilyVerdict,
+    result: &FamilyResult,
+    precision: Precision,
+) -> serde_json::Map<String, serde_json::Value> {
+    let (tests, skipped) = tests_json(verdict, result);
+    let v = serde_json::json!({
+        "verdict": verdict_name,
+        "summary": summary,
+        "n": result.n,
+        "target": result.target,
+        "alpha": verdict.alpha,
+        "correction": "holm",
+        "tests": tests,
+        "skipped": skipped,
+        "vectors": vectors_json(&result.vectors, precision),
+    });
+    match v {
+        serde_json::Value::Object(m) => m,
+        _ => serde_json::Map::new(),
+    }
+}
+
+/// The table's header line and the table of tests.
+pub fn print_family(
+    verdict: &FamilyVerdict,
+    result: &FamilyResult,
+    precision: Precision,
+) -> anyhow::Result<()> {
+    say!(
+        "{} directions ({}) against {} at alpha {} (Holm)",
+        result.n,
+        precision.name(),
+        result.target,
+        verdict.alpha
+    );
+    print_tests(verdict)
 }
 
 /// The JSON rows of the tests that ran, with their Holm decisions, and of those skipped.

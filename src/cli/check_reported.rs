@@ -2,7 +2,7 @@
 //! each, with no target (see `hatbox::checks::reported_density`).
 
 use super::check::{
-    nothing_tested, open, parse_axis, print_tests, records_hint, tests_json, vectors_json,
+    family_json, nothing_tested, open, parse_axis, print_family, records_hint,
     with_record_failures, CheckArgs,
 };
 use super::stdout::say;
@@ -43,18 +43,10 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
         .filter(|c| c.tested_index.is_some())
         .count();
     if args.json {
-        let (tests, skipped) = tests_json(&verdict, &result);
-        let out = serde_json::json!({
-            "verdict": verdict_name,
-            "summary": summary,
-            "n": result.n,
+        let mut out = family_json(&(verdict_name, summary), &verdict, &result, precision);
+        let extra = serde_json::json!({
             "target": "reported",
             "support": found.support,
-            "alpha": args.alpha,
-            "correction": "holm",
-            "tests": tests,
-            "skipped": skipped,
-            "vectors": vectors_json(&result.vectors, precision),
             "pilot": found.pilot,
             "tested_records": found.tested_records,
             "cells_tested": tested,
@@ -65,16 +57,12 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
             "reported_pdf": found.reported,
             "reported_pdf_failures": failures,
         });
+        if let serde_json::Value::Object(m) = extra {
+            out.extend(m);
+        }
         say!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        say!(
-            "{} directions ({}) against {} at alpha {} (Holm)",
-            result.n,
-            precision.name(),
-            result.target,
-            args.alpha
-        );
-        print_tests(&verdict)?;
+        print_family(&verdict, &result, precision)?;
         print_cells(&found, tested)?;
         for f in &failures {
             say!("reported pdf check failed: {f}");

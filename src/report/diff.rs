@@ -202,6 +202,19 @@ pub fn diff(old: &Results, new: &Results) -> RunDiff {
     for (id, o) in &old_rows {
         let Some(n) = new_rows.get(id) else {
             d.only_old.push(id.to_string());
+            // A held row that is gone is evidence lost.
+            if RowSide::of(o).holds() {
+                d.regressions.push(RowChange {
+                    id: id.to_string(),
+                    old: RowSide::of(o),
+                    new: RowSide {
+                        outcome: Outcome::Skipped,
+                        passed: false,
+                        p_value: None,
+                        threshold: None,
+                    },
+                });
+            }
             continue;
         };
         d.rows_in_both += 1;
@@ -242,23 +255,6 @@ pub fn diff(old: &Results, new: &Results) -> RunDiff {
         .filter(|id| !old_rows.contains_key(*id))
         .map(|id| id.to_string())
         .collect();
-    // A held row that is gone is evidence lost.
-    for id in &d.only_old {
-        if let Some(o) = old_rows.get(id.as_str()) {
-            if RowSide::of(o).holds() {
-                d.regressions.push(RowChange {
-                    id: id.clone(),
-                    old: RowSide::of(o),
-                    new: RowSide {
-                        outcome: Outcome::Skipped,
-                        passed: false,
-                        p_value: None,
-                        threshold: None,
-                    },
-                });
-            }
-        }
-    }
     for c in &old.claims {
         if let Some(n) = new.claims.iter().find(|n| n.id == c.id) {
             if n.verdict != c.verdict {

@@ -156,6 +156,18 @@ const NAIVE_LOBE: SamplerFacts = SamplerFacts {
     cone_table: false,
 };
 
+/// The precision role of a sampler that loses digits in f32 near one edge of its inputs
+/// without collapsing onto an axis: measured and shown, not gated, with no collapse angle.
+const SHOWN_WITHOUT_COLLAPSE: SamplerFacts = SamplerFacts {
+    equal_area: false,
+    rejection: None,
+    paired_streams: false,
+    sweep: SweepRole::Shown {
+        f32_collapse_below: 0.0,
+    },
+    cone_table: false,
+};
+
 const EQUAL_AREA: SamplerFacts = SamplerFacts {
     equal_area: true,
     rejection: None,
@@ -323,12 +335,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
         // c + wi_s tends to 0 and the normal h is ill-defined; the f32 reflection doubles the
         // normal's angle error there, and `hatbox precision` finds 5 of its 121 chosen inputs
         // over the bound (up to 9e-2 rad at u0 = 1 - 2^-23). It never collapses onto an axis.
-        .with(SamplerFacts {
-            sweep: SweepRole::Shown {
-                f32_collapse_below: 0.0,
-            },
-            ..SamplerFacts::default()
-        }),
+        .with(SHOWN_WITHOUT_COLLAPSE),
         needing(
             GgxVisibleHeitz::NAME,
             "GGX normals visible from wi at theta_i: disk warp in a basis about the stretched wi, unstretched (Heitz 2018)",
@@ -339,12 +346,7 @@ pub fn catalog() -> Vec<SamplerEntry> {
         // Shown, not gated: its f32 lift sqrt(1 - t1^2 - t2^2) cancels at the disk's rim
         // (u0 -> 1), where `hatbox precision` finds angle errors over the bound (1.9e-5 rad
         // at u0 = 0.99987); it never collapses onto the axis, hence no collapse angle.
-        .with(SamplerFacts {
-            sweep: SweepRole::Shown {
-                f32_collapse_below: 0.0,
-            },
-            ..SamplerFacts::default()
-        }),
+        .with(SHOWN_WITHOUT_COLLAPSE),
         needing(
             PhongStable::NAME,
             "Phong lobe (n+1)/(2 pi) cos^n, h = -expm1(log1p(-xi)/(n+1)) (stable)",

@@ -54,6 +54,34 @@ pub struct FamilyVerdict {
     pub cubature_undecided: Vec<String>,
 }
 
+impl FamilyVerdict {
+    /// The decision on Holm's rows: failed when a vector check failed or a test rejected (and
+    /// the cubature could not have decided it); inconclusive when nothing failed but a test
+    /// did not run, none ran, or the cubature could decide a rejection; passed otherwise. A
+    /// gate never passes on nothing.
+    pub fn decide(
+        alpha: f64,
+        rows: Vec<GateRow>,
+        skipped: Vec<(String, String)>,
+        vector_failures: Vec<String>,
+        cubature_undecided: Vec<String>,
+    ) -> FamilyVerdict {
+        let failed = !vector_failures.is_empty()
+            || (rows.iter().any(|r| r.rejected) && cubature_undecided.is_empty());
+        let inconclusive =
+            !failed && (rows.is_empty() || !skipped.is_empty() || !cubature_undecided.is_empty());
+        FamilyVerdict {
+            alpha,
+            passed: !failed && !inconclusive,
+            inconclusive,
+            rows,
+            skipped,
+            vector_failures,
+            cubature_undecided,
+        }
+    }
+}
+
 impl FamilyResult {
     /// Holm-corrects the tests that ran at level `alpha` and decides.
     pub fn verdict(&self, alpha: f64) -> FamilyVerdict {
@@ -76,19 +104,7 @@ impl FamilyResult {
             ));
         }
         let cubature_undecided = self.cubature_undecided(alpha);
-        let failed = !vector_failures.is_empty()
-            || (rows.iter().any(|r| r.rejected) && cubature_undecided.is_empty());
-        let inconclusive =
-            !failed && (rows.is_empty() || !skipped.is_empty() || !cubature_undecided.is_empty());
-        FamilyVerdict {
-            alpha,
-            passed: !failed && !inconclusive,
-            inconclusive,
-            rows,
-            skipped,
-            vector_failures,
-            cubature_undecided,
-        }
+        FamilyVerdict::decide(alpha, rows, skipped, vector_failures, cubature_undecided)
     }
 
     /// The tests with a cubature p-value range, when Holm's procedure rejects something at
