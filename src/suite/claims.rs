@@ -3,15 +3,14 @@
 //! A claim's evidence is the rows of the checks it names (rows whose id starts with
 //! `<check id>/`). It is `pending` when the suite names no evidence, when an evidence check
 //! did not run (left out by `--only`, or its kind is not in this build: all rows skipped), or when
-//! the rows lack the metric its rule reads. Otherwise each claim has its own rule, below; the
-//! metric names are documented in suites/README.md so the kinds produce them. A claim whose
-//! kind hands it typed figures ([`super::evidence`]) reads those of its evidence rows instead
-//! of their metrics: C7, the envmap efficiency.
+//! the rows lack the figure its rule reads. Otherwise each claim has its own rule, below. A
+//! rule reads the rows' typed fields (outcome, p-value, expect) and the typed figures the
+//! kinds hand beside them ([`super::evidence`]): never the serialized metrics.
 
 mod c5;
 mod c7;
 
-use super::evidence::TypedEvidence;
+use super::evidence::{Figures, TypedEvidence};
 use super::ClaimSpec;
 use crate::results::{CheckResult, ClaimResult, ClaimVerdict, Expect, Outcome};
 use std::collections::BTreeMap;
@@ -32,11 +31,11 @@ fn decide_one(claim: &ClaimSpec, rows: &[CheckResult], typed: &TypedEvidence) ->
     let (verdict, measured) = match evidence(claim, rows) {
         Err(why) => (ClaimVerdict::Pending, why),
         Ok(ev) => match claim.id.as_str() {
-            "C1" => area_element(&ev),
-            "C2" => texel_ratio(&ev),
+            "C1" => area_element(&ev, typed),
+            "C2" => texel_ratio(&ev, typed),
             "C3" | "C6" => accepted(&ev),
-            "C4" => rejected(&ev),
-            "C5" => c5::timing(&ev),
+            "C4" => rejected(&ev, typed),
+            "C5" => c5::timing(&ev, typed),
             "C7" => c7::envmap_efficiency(&ev, typed),
             _ => all_passed(&ev, "evidence"),
         },
@@ -80,23 +79,11 @@ fn evidence<'a>(
     Ok(out)
 }
 
-fn metric(r: &CheckResult, key: &str) -> Option<f64> {
-    r.metrics.get(key).and_then(|v| v.as_f64())
-}
-
-fn grid(r: &CheckResult) -> String {
-    r.metrics
-        .get("grid")
-        .and_then(|v| v.as_str())
-        .map(|g| format!(" at {g}"))
-        .unwrap_or_default()
-}
-
-fn precision(r: &CheckResult) -> String {
-    r.metrics
-        .get("precision")
-        .and_then(|v| v.as_str())
-        .map(|p| format!(" ({p})"))
+/// `" (f64)"`: the float type of the unit that made row `r`, as the claims quote it.
+fn precision(r: &CheckResult, typed: &TypedEvidence) -> String {
+    typed
+        .precision(&r.id)
+        .map(|p| format!(" ({})", p.name()))
         .unwrap_or_default()
 }
 
@@ -104,46 +91,50 @@ fn is_equal_area(map: &str) -> bool {
     crate::maps::by_name(map).is_ok_and(|m| m.is_equal_area())
 }
 
-/// C1: every equal-area row with `max_rel_dev_4pi` passed its bound.
-fn area_element(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
-    let with_metric = |r: &&&CheckResult| metric(r, "max_rel_dev_4pi").is_some();
+/// The area-element figures of row `r`: (max |J/4pi - 1|, bound, grid).
+fn area_element_of<'a>(r: &CheckResult, typed: &'a TypedEvidence) -> Option<(f64, f64, &'a str)> {
+    match typed.figures(&r.id)? {
+        Figures::AreaElement {
+            max_rel_dev_4pi,
+            bound,
+            grid,
+        } => Some((*max_rel_dev_4pi, *bound, grid.as_str())),
+        _ => None,
+    }
+}
+
+/// C1: every equal-area row with an area-element figure passed its bound.
+fn area_element<'a>(ev: &[&'a CheckResult], typed: &'a TypedEvidence) -> (ClaimVerdict, String) {
+    let with_figure = |r: &&'a CheckResult| area_element_of(r, typed).map(|a| (*r, a));
     // The claim is about the cylindrical map; other equal-area maps decide it only when the
     // evidence has no row of it.
     let claimed = crate::maps::SphereMap::name(&crate::maps::EqualAreaCylindrical);
-    let mut rows: Vec<&&CheckResult> = ev
+    let mut rows: Vec<_> = ev
         .iter()
         .filter(|r| r.subject == claimed)
-        .filter(with_metric)
+        .filter_map(with_figure)
         .collect();
     if rows.is_empty() {
         rows = ev
             .iter()
             .filter(|r| is_equal_area(&r.subject))
-            .filter(with_metric)
+            .filter_map(with_figure)
             .collect();
     }
-    let Some(worst) = rows.iter().max_by(|a, b| {
-        metric(a, "max_rel_dev_4pi")
-            .unwrap_or(0.0)
-            .total_cmp(&metric(b, "max_rel_dev_4pi").unwrap_or(0.0))
-    }) else {
+    let Some((worst, (value, bound, grid))) =
+        rows.iter().max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+    else {
         return (
             ClaimVerdict::Pending,
-            "no equal-area row with metric max_rel_dev_4pi".into(),
+            "no equal-area row with an area-element figure (max |J/4pi - 1|)".into(),
         );
     };
-    let value = metric(worst, "max_rel_dev_4pi").unwrap_or(f64::NAN);
-    let bound = metric(worst, "bound").or(worst.threshold);
     let measured = format!(
-        "max |J/4pi - 1| = {value:.2e}{} on {}{}{}",
-        bound
-            .map(|b| format!(" (bound {b:.0e})"))
-            .unwrap_or_default(),
+        "max |J/4pi - 1| = {value:.2e} (bound {bound:.0e}) on {} at {grid}{}",
         worst.subject,
-        grid(worst),
-        precision(worst)
+        precision(worst, typed)
     );
-    let verdict = if rows.iter().all(|r| r.passed) {
+    let verdict = if rows.iter().all(|(r, _)| r.passed) {
         ClaimVerdict::Reproduced
     } else {
         ClaimVerdict::Refuted
@@ -151,45 +142,31 @@ fn area_element(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     (verdict, measured)
 }
 
-/// The `texel_ratio` metrics of a row (max/min texel solid angle): the key `texel_ratio`
-/// (grid in `metrics.grid`) or `texel_ratio_WxH`, as (grid, ratio).
-fn texel_ratios(r: &CheckResult) -> Vec<(String, f64)> {
-    r.metrics
-        .iter()
-        .filter_map(|(k, v)| {
-            let x = v.as_f64()?;
-            if k == "texel_ratio" {
-                Some((grid(r).trim_start_matches(" at ").to_string(), x))
-            } else {
-                k.strip_prefix("texel_ratio_").map(|g| (g.to_string(), x))
-            }
-        })
-        .collect()
-}
-
 /// C2: every equal-area row with a texel ratio passed; the other maps' ratios are quoted
 /// beside it.
-fn texel_ratio(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
-    let rows: Vec<&&CheckResult> = ev.iter().filter(|r| !texel_ratios(r).is_empty()).collect();
-    let equal: Vec<&&&CheckResult> = rows.iter().filter(|r| is_equal_area(&r.subject)).collect();
+fn texel_ratio(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdict, String) {
+    let ratio_of = |r: &CheckResult| match typed.figures(&r.id) {
+        Some(Figures::TexelRatio { grid, ratio }) => Some((grid.clone(), *ratio)),
+        _ => None,
+    };
+    let rows: Vec<(&&CheckResult, (String, f64))> = ev
+        .iter()
+        .filter_map(|r| ratio_of(r).map(|x| (r, x)))
+        .collect();
+    let equal: Vec<&&CheckResult> = rows
+        .iter()
+        .map(|(r, _)| *r)
+        .filter(|r| is_equal_area(&r.subject))
+        .collect();
     if equal.is_empty() {
         return (
             ClaimVerdict::Pending,
-            "no equal-area row with a texel_ratio metric".into(),
+            "no equal-area row with a texel ratio figure".into(),
         );
     }
     let figures: Vec<String> = rows
         .iter()
-        .flat_map(|r| {
-            texel_ratios(r).into_iter().map(|(g, x)| {
-                let at = if g.is_empty() {
-                    String::new()
-                } else {
-                    format!(" at {g}")
-                };
-                format!("{} max/min = {}{at}", r.subject, fmt_ratio(x))
-            })
-        })
+        .map(|(r, (g, x))| format!("{} max/min = {} at {g}", r.subject, fmt_ratio(*x)))
         .collect();
     let mut verdict = if equal.iter().all(|r| r.passed) {
         ClaimVerdict::Reproduced
@@ -201,15 +178,16 @@ fn texel_ratio(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
     // claim holds with that caveat, stated with its numbers.
     let shapes: Vec<String> = ev
         .iter()
-        .filter_map(|r| {
-            let a = metric(r, "max_anisotropy")?;
-            let t = metric(r, "max_anisotropy_theta").unwrap_or(f64::NAN);
-            Some(format!(
-                "{} texels up to {a:.1}:1 anisotropic (at theta = {:.1} deg){}",
+        .filter_map(|r| match typed.figures(&r.id) {
+            Some(Figures::Distortion(d)) => Some(format!(
+                "{} texels up to {:.1}:1 anisotropic (at theta = {:.1} deg) at {}x{}",
                 r.subject,
-                t.to_degrees(),
-                grid(r)
-            ))
+                d.max_anisotropy,
+                d.max_at_theta.to_degrees(),
+                d.width,
+                d.height
+            )),
+            _ => None,
         })
         .collect();
     if !shapes.is_empty() {
@@ -298,15 +276,10 @@ fn accepted(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
 }
 
 /// C4: every expect-reject family was rejected.
-fn rejected(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
+fn rejected(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdict, String) {
     let mut families: BTreeMap<String, Vec<&CheckResult>> = BTreeMap::new();
     for r in ev.iter().filter(|r| r.expect == Expect::Reject) {
-        let family = r
-            .metrics
-            .get(super::gate::FAMILY)
-            .and_then(|v| v.as_str())
-            .unwrap_or(&r.id)
-            .to_string();
+        let family = typed.unit(&r.id).unwrap_or(&r.id).to_string();
         families.entry(family).or_default().push(r);
     }
     if families.is_empty() {
@@ -330,7 +303,10 @@ fn rejected(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
         }) {
             let tv = rows
                 .iter()
-                .find_map(|r| metric(r, "tv_distance"))
+                .find_map(|r| match typed.figures(&r.id) {
+                    Some(Figures::TotalVariation(d)) => Some(*d),
+                    _ => None,
+                })
                 .map(|d| format!(", total variation {d:.4}"))
                 .unwrap_or_default();
             parts.push(format!(

@@ -233,6 +233,7 @@ pub fn run_plan(
             }
             r.metrics
                 .insert(gate::FAMILY.into(), unit.id.clone().into());
+            typed.record_row(&r.id, &unit.id, unit.precision);
             r.metrics
                 .entry("precision")
                 .or_insert_with(|| unit.precision.name().into());

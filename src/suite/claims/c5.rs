@@ -1,8 +1,10 @@
 //! Claim C5 (CLAIMS.md): the equal-area samplers against the rejection samplers, by the
 //! timing rows' same-run ratios.
 
-use super::{metric, precision};
+use super::precision;
+use crate::checks::timing::TimingData;
 use crate::results::{CheckResult, ClaimVerdict};
+use crate::suite::evidence::TypedEvidence;
 use std::collections::BTreeMap;
 
 /// A correct sampler that rejects from the cube (its catalog facts), the baseline C5
@@ -19,37 +21,31 @@ fn is_rejection_baseline(subject: &str) -> bool {
 /// C5: the equal-area samplers against the rejection samplers, compared within each
 /// (precision, test) of the timing rows: every equal-area row against the fastest
 /// rejection row of the same precision and form (an f32 time says nothing about an f64
-/// one). Where both rows carry `ratio_to_rng` (each unit timed against the same two-uniform
-/// baseline in its own rounds) the ratios are compared, since a load change on a shared
-/// machine between two units moves their ns but not their ratios; otherwise `ns_per_sample`.
+/// one), by their `ratio_to_rng` (each unit timed against the same two-uniform baseline in
+/// its own rounds), since a load change on a shared machine between two units moves their
+/// ns but not their ratios. The figures are the typed [`TimingData`] behind the rows.
 /// Reproduced when every equal-area row is faster, qualified when some are (e.g. only with a
 /// fast sincos), refuted when none is. The rejection samplers' measured acceptance is quoted.
-pub(super) fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
+pub(super) fn timing(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdict, String) {
+    let timing = |r: &CheckResult| -> Option<&TimingData> { typed.timing(&r.id) };
     let timed: Vec<&CheckResult> = ev
         .iter()
         .copied()
-        .filter(|r| metric(r, "ns_per_sample").is_some())
+        .filter(|r| timing(r).is_some())
         .collect();
     if timed.is_empty() {
         return (
             ClaimVerdict::Pending,
-            "no row with metric ns_per_sample: the suite times no sampler".into(),
+            "no timing figures (ns per sample): the suite times no sampler".into(),
         );
     }
-    let group = |r: &CheckResult| {
-        let p = r
-            .metrics
-            .get("precision")
-            .and_then(|v| v.as_str())
-            .unwrap_or("")
-            .to_string();
-        (p, r.test.clone())
-    };
     let mut groups: BTreeMap<(String, String), Vec<&CheckResult>> = BTreeMap::new();
     for r in &timed {
-        groups.entry(group(r)).or_default().push(r);
+        let p = timing(r).map_or("", |t| t.precision).to_string();
+        groups.entry((p, r.test.clone())).or_default().push(r);
     }
-    let ns = |r: &CheckResult| metric(r, "ns_per_sample").unwrap_or(f64::NAN);
+    let ns = |r: &CheckResult| timing(r).map_or(f64::NAN, |t| t.ns_per_sample.median);
+    let ratio = |r: &CheckResult| timing(r).map_or(f64::NAN, |t| t.ratio_to_rng.median);
     let mut parts = Vec::new();
     let (mut compared, mut faster) = (0usize, 0usize);
     for ((prec, test), rows) in &groups {
@@ -69,8 +65,7 @@ pub(super) fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
         }
         let mut figures = Vec::new();
         for r in &ea {
-            let by_ratio = metric(r, "ratio_to_rng").zip(metric(rejection, "ratio_to_rng"));
-            let (mine, theirs) = by_ratio.unwrap_or((ns(r), ns(rejection)));
+            let (mine, theirs) = (ratio(r), ratio(rejection));
             compared += 1;
             let wins = mine < theirs;
             faster += wins as usize;
@@ -106,25 +101,22 @@ pub(super) fn timing(ev: &[&CheckResult]) -> (ClaimVerdict, String) {
         ));
     }
     for r in ev {
-        if let Some(acc) = metric(r, "acceptance") {
-            let interval = metric(r, "acceptance_lo")
-                .zip(metric(r, "acceptance_hi"))
-                .map(|(lo, hi)| format!(" [{lo:.4}, {hi:.4}]"))
-                .unwrap_or_default();
-            let exact = metric(r, "acceptance_exact")
-                .map(|e| format!(" (exact {e:.4})"))
-                .unwrap_or_default();
+        if let Some(a) = typed.acceptance(&r.id) {
             parts.push(format!(
-                "{}{} acceptance {acc:.4}{interval}{exact}",
+                "{}{} acceptance {:.4} [{:.4}, {:.4}] (exact {:.4})",
                 r.subject,
-                precision(r)
+                precision(r, typed),
+                a.rate,
+                a.lo,
+                a.hi,
+                a.exact
             ));
         }
     }
     if compared == 0 {
         let have: Vec<String> = timed
             .iter()
-            .map(|r| format!("{}{} {:.2} ns", r.subject, precision(r), ns(r)))
+            .map(|r| format!("{}{} {:.2} ns", r.subject, precision(r, typed), ns(r)))
             .collect();
         return (
             ClaimVerdict::Pending,

@@ -2,9 +2,11 @@
 //! ([`crate::checks::jacobian`]), one row per bound, plus `texels-WxH` rows for the grids a
 //! suite names, and the area-element and per-row texel pictures.
 //!
-//! Rows carry the metrics claims C1 and C2 read: `max_rel_dev_4pi`, `bound` and `grid` on the
-//! `area-...` row, `texel_ratio` and `grid` on each `texels-...` row, and `max_anisotropy` on
-//! the informational `distortion-WxH` row (texel shape, [`crate::checks::distortion`]).
+//! Rows carry `max_rel_dev_4pi`, `bound` and `grid` on the area-element row, `texel_ratio`
+//! and `grid` on each `texels-...` row, and `max_anisotropy` on the informational
+//! `distortion-WxH` row (texel shape, [`crate::checks::distortion`]); claims C1 and C2 read
+//! the same figures typed ([`Figures::AreaElement`], [`Figures::TexelRatio`],
+//! [`Figures::Distortion`]).
 
 use crate::checks::distortion::{default_grid, texel_distortion};
 use crate::checks::jacobian::{jacobian_check, Grid, JacobianConfig, AREA_ELEMENT_BOUND};
@@ -12,6 +14,7 @@ use crate::error::HatboxError;
 use crate::figures::{Artifact, Heatmap, LinePlot, Plot, Series};
 use crate::maps::{by_name, SphereMap};
 use crate::results::Outcome;
+use crate::suite::evidence::Figures;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::TestSpec;
@@ -84,6 +87,7 @@ impl CheckKind for JacobianKind {
                 HatboxError::Invalid(format!("jacobian report has no map {name}"))
             })?;
         let mut rows = Vec::new();
+        let mut figures = Vec::new();
         let grid = format!("{divisions}x{divisions}");
         let prefix = format!("{name}/");
         for b in report.bounds.iter().filter(|b| b.id.starts_with(&prefix)) {
@@ -115,6 +119,16 @@ impl CheckKind for JacobianKind {
                 row.metrics.insert("grid".into(), json!(grid));
                 row.metrics
                     .insert("max_rel_dev_4pi_at".into(), json!(m.max_rel_dev_4pi_at));
+                if let Some(value) = b.value {
+                    figures.push((
+                        row.id.clone(),
+                        Figures::AreaElement {
+                            max_rel_dev_4pi: value,
+                            bound: AREA_ELEMENT_BOUND,
+                            grid: grid.clone(),
+                        },
+                    ));
+                }
             }
             rows.push(row);
         }
@@ -135,6 +149,13 @@ impl CheckKind for JacobianKind {
                 row.metrics.insert("expected_ratio".into(), json!(expected));
                 row.metrics.insert("grid".into(), json!(format!("{w}x{h}")));
                 row.metrics.insert("bound".into(), json!(TEXEL_RATIO_BOUND));
+                figures.push((
+                    row.id.clone(),
+                    Figures::TexelRatio {
+                        grid: format!("{w}x{h}"),
+                        ratio,
+                    },
+                ));
                 rows.push(row);
             }
         }
@@ -155,11 +176,12 @@ impl CheckKind for JacobianKind {
             "fraction_anisotropy_above_4".into(),
             json!(d.fraction_above_4),
         );
+        figures.push((row.id.clone(), Figures::Distortion(d)));
         rows.push(row);
         Ok(UnitOutput {
             results: rows,
             artifacts: pictures(map.as_ref()),
-            ..UnitOutput::default()
+            figures,
         })
     }
 }

@@ -20,6 +20,7 @@ use crate::error::HatboxError;
 use crate::figures::{Artifact, Bar, BarChart, Plot};
 use crate::results::Outcome;
 use crate::samplers::build;
+use crate::suite::evidence::Figures;
 use crate::suite::gate::GATE;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
@@ -103,6 +104,7 @@ impl CheckKind for TimingKind {
         let progress = |n: u64| ctx.advance(n / share);
         let mut rows = Vec::new();
         let mut bars = Vec::new();
+        let mut figures = Vec::new();
         let precision = unit.precision.name();
         for (i, form) in forms.iter().enumerate() {
             let start = Instant::now();
@@ -115,7 +117,9 @@ impl CheckKind for TimingKind {
                 &mut rngs,
                 &progress,
             )?;
-            rows.push(timing_row(unit, &d, start.elapsed().as_secs_f64()));
+            let row = timing_row(unit, &d, start.elapsed().as_secs_f64());
+            figures.push((row.id.clone(), Figures::Timing(d.clone())));
+            rows.push(row);
             bars.push(bar(format!("{name} {}", form.name()), &d.ns_per_sample));
             if i == 0 {
                 bars.push(bar(
@@ -150,6 +154,7 @@ impl CheckKind for TimingKind {
                 "trials_per_sample".into(),
                 json!(a.trials as f64 / a.samples.max(1) as f64),
             );
+            figures.push((row.id.clone(), Figures::Acceptance(a)));
             rows.push(row);
         }
         let artifacts = if bars.is_empty() {
@@ -173,7 +178,7 @@ impl CheckKind for TimingKind {
         Ok(UnitOutput {
             results: rows,
             artifacts,
-            ..UnitOutput::default()
+            figures,
         })
     }
 }

@@ -22,6 +22,7 @@ use crate::stats::chi_square::pearson_residuals;
 use crate::stats::partitions::parse_partition;
 use crate::stats::serial::default_pair_cube;
 use crate::stats::vectors::norm_tolerance;
+use crate::suite::evidence::Figures;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::{PartitionFamily, TestSpec};
@@ -206,6 +207,7 @@ impl CheckKind for UniformityKind {
             rows.push(row);
         }
         let v = &result.vectors;
+        let mut figures = Vec::new();
         let mut row = unit.result("vectors");
         row.seconds = seconds;
         row.threshold = Some(norm_tolerance(unit.precision));
@@ -234,6 +236,7 @@ impl CheckKind for UniformityKind {
         if unit.expect == Expect::Reject {
             if let Some(tv) = total_variation_from_target(sampler.as_ref()) {
                 row.metrics.insert("tv_distance".into(), json!(tv));
+                figures.push((row.id.clone(), Figures::TotalVariation(tv)));
             }
             let max_log2 = 63 - unit.samples.max(256).leading_zeros();
             let power = samples_to_reject(
@@ -255,7 +258,7 @@ impl CheckKind for UniformityKind {
         Ok(UnitOutput {
             results: rows,
             artifacts,
-            ..UnitOutput::default()
+            figures,
         })
     }
 }
