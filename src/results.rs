@@ -56,6 +56,9 @@ pub struct CheckResult {
 
 /// `metrics` key of a skipped row: why its test did not run.
 pub const SKIP_REASON: &str = "skip_reason";
+/// `metrics` key: `false` takes a row out of Holm and out of the verdict (an informational
+/// row: a timing on a shared machine, a figure shown beside the gate).
+pub const GATE: &str = "gate";
 
 impl CheckResult {
     /// Marks the row skipped, saying why.
@@ -68,6 +71,17 @@ impl CheckResult {
     /// Why the row was skipped; `None` for a row that ran.
     pub fn skip_reason(&self) -> Option<&str> {
         self.metrics.get(SKIP_REASON).and_then(|v| v.as_str())
+    }
+
+    /// Takes the row out of Holm and out of the verdict: it is shown, not gated.
+    pub fn set_informational(&mut self) {
+        self.metrics
+            .insert(GATE.into(), serde_json::Value::Bool(false));
+    }
+
+    /// True for a row shown beside the gate but not counted by it.
+    pub fn is_informational(&self) -> bool {
+        self.metrics.get(GATE) == Some(&serde_json::Value::Bool(false))
     }
 }
 

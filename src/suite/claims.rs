@@ -121,8 +121,7 @@ fn area_element<'a>(ev: &[&'a CheckResult], typed: &'a TypedEvidence) -> (ClaimV
             .filter_map(with_figure)
             .collect();
     }
-    let Some((worst, (value, bound, grid))) =
-        rows.iter().max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+    let Some((worst, (value, bound, grid))) = rows.iter().max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
     else {
         return (
             ClaimVerdict::Pending,

@@ -23,8 +23,7 @@ use std::collections::BTreeMap;
 
 /// `metrics` key: the unit id the row belongs to.
 pub const FAMILY: &str = "family";
-/// `metrics` key: `false` takes a row out of Holm and out of the verdict.
-pub const GATE: &str = "gate";
+pub use crate::results::GATE;
 /// `metrics` key: in a reject family, the tests that rejected.
 pub const REJECTED_BY: &str = "family_rejected_by";
 /// `metrics` key: `[lowest, highest]` p-value of a test on cells whose probabilities come from
@@ -39,7 +38,7 @@ fn cubature_range(r: &CheckResult) -> Option<(f64, f64)> {
 
 /// Whether a row counts toward the verdict.
 pub fn counts(r: &CheckResult) -> bool {
-    r.outcome != Outcome::Skipped && r.metrics.get(GATE) != Some(&serde_json::Value::Bool(false))
+    r.outcome != Outcome::Skipped && !r.is_informational()
 }
 
 fn is_p_row(r: &CheckResult) -> bool {
@@ -170,7 +169,7 @@ pub fn missing_evidence(results: &[CheckResult]) -> Vec<&CheckResult> {
         .iter()
         .filter(|r| {
             r.outcome == Outcome::Skipped
-                && r.metrics.get(GATE) != Some(&serde_json::Value::Bool(false))
+                && !r.is_informational()
                 && !(r.expect == Expect::Reject && caught.contains(&family(r)))
         })
         .collect()
@@ -305,7 +304,7 @@ mod tests {
     #[test]
     fn nan_p_values_reject_and_informational_rows_are_left_out_of_holm() {
         let mut info = row("a/power", "a", Some(1e-20), Expect::Accept);
-        info.metrics.insert(GATE.into(), false.into());
+        info.set_informational();
         let mut rows = vec![info, row("a/t", "a", Some(f64::NAN), Expect::Accept)];
         rows.push(row("b/t", "b", Some(0.9e-3), Expect::Accept));
         apply(&mut rows, 1e-3);

@@ -28,11 +28,7 @@ fn is_rejection_baseline(subject: &str) -> bool {
 /// fast sincos), refuted when none is. The rejection samplers' measured acceptance is quoted.
 pub(super) fn timing(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdict, String) {
     let timing = |r: &CheckResult| -> Option<&TimingData> { typed.timing(&r.id) };
-    let timed: Vec<&CheckResult> = ev
-        .iter()
-        .copied()
-        .filter(|r| timing(r).is_some())
-        .collect();
+    let timed: Vec<&CheckResult> = ev.iter().copied().filter(|r| timing(r).is_some()).collect();
     if timed.is_empty() {
         return (
             ClaimVerdict::Pending,

@@ -275,7 +275,7 @@ mod tests {
         );
         r.kind = "envmap".into();
         r.p_value = None;
-        r.metrics.insert("gate".into(), false.into());
+        r.set_informational();
         let kind = EnvSamplerKind::ALL
             .into_iter()
             .find(|k| k.name() == format!("envmap:{sampler}"))

@@ -7,7 +7,10 @@ fn unit_of(id: &str) -> &str {
 
 /// The claims decided from `rows` alone, no typed figures (shadows the glob's `decide`).
 pub(super) fn decide(claims: &[ClaimSpec], rows: &[CheckResult]) -> Vec<ClaimResult> {
-    decide_typed(claims, &rows.iter().map(|r| (r.clone(), None)).collect::<Vec<_>>())
+    decide_typed(
+        claims,
+        &rows.iter().map(|r| (r.clone(), None)).collect::<Vec<_>>(),
+    )
 }
 
 /// The claims decided from rows and the typed figures behind some of them, each row made by
@@ -116,7 +119,8 @@ fn c4_needs_every_defect_family_rejected() {
     ];
     let c = decide_typed(&[claim("C4", &["d"])], &with_tv);
     assert!(
-        c[0].measured.ends_with("(ks p = 1.000e-9), total variation 0.2105"),
+        c[0].measured
+            .ends_with("(ks p = 1.000e-9), total variation 0.2105"),
         "{}",
         c[0].measured
     );
@@ -335,15 +339,13 @@ fn c2_quotes_ratios_and_qualifies_on_texel_shape() {
     let c = c2(&[cyl.clone(), ll.clone()]);
     assert_eq!(c.verdict, ClaimVerdict::Reproduced, "{}", c.measured);
     assert!(
-        c.measured.contains("lat-long max/min = 162.9700 at 512x256"),
+        c.measured
+            .contains("lat-long max/min = 162.9700 at 512x256"),
         "{}",
         c.measured
     );
-    let d = crate::checks::distortion::texel_distortion(
-        &crate::maps::EqualAreaCylindrical,
-        512,
-        256,
-    );
+    let d =
+        crate::checks::distortion::texel_distortion(&crate::maps::EqualAreaCylindrical, 512, 256);
     let shape = jacobian_row(
         "equal-area-cylindrical",
         "distortion-512x256",

@@ -182,7 +182,7 @@ fn bound(row: &mut CheckResult, ok: bool, threshold: f64) {
 }
 
 fn informational(row: &mut CheckResult) {
-    row.metrics.insert("gate".into(), json!(false));
+    row.set_informational();
 }
 
 impl CheckKind for EnvmapKind {
@@ -361,8 +361,7 @@ impl UnitRun<'_, '_> {
                     // Not applicable, rather than evidence missing: the test has nothing to
                     // check on this scene, so the row is shown and gates nothing.
                     row.skip(format!("{scene_name} is not a single-lit-texel scene"));
-                    row.metrics
-                        .insert(crate::suite::gate::GATE.into(), json!(false));
+                    row.set_informational();
                 }
             },
             "ops" => {

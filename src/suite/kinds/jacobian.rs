@@ -9,7 +9,9 @@
 //! [`Figures::Distortion`]).
 
 use crate::checks::distortion::{default_grid, texel_distortion};
-use crate::checks::jacobian::{jacobian_check, Grid, JacobianConfig, AREA_ELEMENT_BOUND};
+use crate::checks::jacobian::{
+    jacobian_check, Grid, JacobianConfig, JacobianReport, AREA_ELEMENT_BOUND,
+};
 use crate::error::HatboxError;
 use crate::figures::{Artifact, Heatmap, LinePlot, Plot, Series};
 use crate::maps::{by_name, SphereMap};
@@ -81,109 +83,133 @@ impl CheckKind for JacobianKind {
             };
             Ok(jacobian_check(&config))
         })?;
-        let seconds = start.elapsed().as_secs_f64();
-        let m =
-            report.maps.iter().find(|m| m.map == name).ok_or_else(|| {
-                HatboxError::Invalid(format!("jacobian report has no map {name}"))
-            })?;
-        let mut rows = Vec::new();
-        let mut figures = Vec::new();
-        let grid = format!("{divisions}x{divisions}");
-        let prefix = format!("{name}/");
-        for b in report.bounds.iter().filter(|b| b.id.starts_with(&prefix)) {
-            let test = &b.id[prefix.len()..];
-            let mut row = unit.result(test);
-            row.seconds = seconds;
-            row.outcome = if b.passed {
-                Outcome::Accept
-            } else {
-                Outcome::Reject
-            };
-            row.metrics.insert("value".into(), json!(b.value));
-            row.metrics.insert("limit".into(), json!(b.limit));
-            if test == "max_rel_dev_analytic_resolved" {
-                row.threshold = Some(AREA_ELEMENT_BOUND);
-                row.metrics
-                    .insert("max_rel_dev_analytic".into(), json!(b.value));
-                row.metrics.insert(
-                    "max_rel_dev_analytic_at".into(),
-                    json!(m.max_rel_dev_analytic_resolved_at),
-                );
-                row.metrics.insert("grid".into(), json!(grid));
-            }
-            if test == "max_rel_dev_4pi_resolved" {
-                row.threshold = Some(AREA_ELEMENT_BOUND);
-                row.metrics.insert("max_rel_dev_4pi".into(), json!(b.value));
-                row.metrics
-                    .insert("bound".into(), json!(AREA_ELEMENT_BOUND));
-                row.metrics.insert("grid".into(), json!(grid));
-                row.metrics
-                    .insert("max_rel_dev_4pi_at".into(), json!(m.max_rel_dev_4pi_at));
-                if let Some(value) = b.value {
-                    figures.push((
-                        row.id.clone(),
-                        Figures::AreaElement {
-                            max_rel_dev_4pi: value,
-                            bound: AREA_ELEMENT_BOUND,
-                            grid: grid.clone(),
-                        },
-                    ));
-                }
-            }
-            rows.push(row);
+        let mut out = UnitOutput {
+            artifacts: pictures(map.as_ref()),
+            ..UnitOutput::default()
+        };
+        bound_rows(unit, &report, name, divisions, start, &mut out)?;
+        texel_rows(unit, map.as_ref(), start, &mut out);
+        distortion_row(unit, map.as_ref(), start, &mut out);
+        Ok(out)
+    }
+}
+
+/// One row per bound the jacobian check held map `name` to; the resolved area-element row
+/// carries the figure claim C1 reads.
+fn bound_rows(
+    unit: &PlannedUnit,
+    report: &JacobianReport,
+    name: &str,
+    divisions: usize,
+    start: Instant,
+    out: &mut UnitOutput,
+) -> Result<(), HatboxError> {
+    let seconds = start.elapsed().as_secs_f64();
+    let m = report
+        .maps
+        .iter()
+        .find(|m| m.map == name)
+        .ok_or_else(|| HatboxError::Invalid(format!("jacobian report has no map {name}")))?;
+    let grid = format!("{divisions}x{divisions}");
+    let prefix = format!("{name}/");
+    for b in report.bounds.iter().filter(|b| b.id.starts_with(&prefix)) {
+        let test = &b.id[prefix.len()..];
+        let mut row = unit.result(test);
+        row.seconds = seconds;
+        row.outcome = if b.passed {
+            Outcome::Accept
+        } else {
+            Outcome::Reject
+        };
+        row.metrics.insert("value".into(), json!(b.value));
+        row.metrics.insert("limit".into(), json!(b.limit));
+        if test == "max_rel_dev_analytic_resolved" {
+            row.threshold = Some(AREA_ELEMENT_BOUND);
+            row.metrics
+                .insert("max_rel_dev_analytic".into(), json!(b.value));
+            row.metrics.insert(
+                "max_rel_dev_analytic_at".into(),
+                json!(m.max_rel_dev_analytic_resolved_at),
+            );
+            row.metrics.insert("grid".into(), json!(grid));
         }
-        for t in &unit.tests {
-            if let TestSpec::Texels { w, h } = t {
-                let (w, h) = (*w as usize, *h as usize);
-                let (ratio, expected) = texel_ratio(map.as_ref(), w, h);
-                let dev = (ratio / expected - 1.0).abs();
-                let mut row = unit.result(&t.name());
-                row.seconds = start.elapsed().as_secs_f64();
-                row.threshold = Some(TEXEL_RATIO_BOUND);
-                row.outcome = if dev <= TEXEL_RATIO_BOUND {
-                    Outcome::Accept
-                } else {
-                    Outcome::Reject
-                };
-                row.metrics.insert("texel_ratio".into(), json!(ratio));
-                row.metrics.insert("expected_ratio".into(), json!(expected));
-                row.metrics.insert("grid".into(), json!(format!("{w}x{h}")));
-                row.metrics.insert("bound".into(), json!(TEXEL_RATIO_BOUND));
-                figures.push((
+        if test == "max_rel_dev_4pi_resolved" {
+            row.threshold = Some(AREA_ELEMENT_BOUND);
+            row.metrics.insert("max_rel_dev_4pi".into(), json!(b.value));
+            row.metrics
+                .insert("bound".into(), json!(AREA_ELEMENT_BOUND));
+            row.metrics.insert("grid".into(), json!(grid));
+            row.metrics
+                .insert("max_rel_dev_4pi_at".into(), json!(m.max_rel_dev_4pi_at));
+            if let Some(value) = b.value {
+                out.figures.push((
                     row.id.clone(),
-                    Figures::TexelRatio {
-                        grid: format!("{w}x{h}"),
-                        ratio,
+                    Figures::AreaElement {
+                        max_rel_dev_4pi: value,
+                        bound: AREA_ELEMENT_BOUND,
+                        grid: grid.clone(),
                     },
                 ));
-                rows.push(row);
             }
         }
-        // Equal area is not equal shape (CLAIMS.md, "Shape"): reported, not gated.
-        let (w, h) = default_grid(map.as_ref());
-        let d = texel_distortion(map.as_ref(), w, h);
-        let mut row = unit.result(&format!("distortion-{w}x{h}"));
-        row.seconds = start.elapsed().as_secs_f64();
-        row.metrics.insert("gate".into(), json!(false));
-        row.metrics.insert("grid".into(), json!(format!("{w}x{h}")));
-        row.metrics
-            .insert("max_anisotropy".into(), json!(d.max_anisotropy));
-        row.metrics
-            .insert("max_anisotropy_theta".into(), json!(d.max_at_theta));
-        row.metrics
-            .insert("median_anisotropy".into(), json!(d.median_anisotropy));
-        row.metrics.insert(
-            "fraction_anisotropy_above_4".into(),
-            json!(d.fraction_above_4),
-        );
-        figures.push((row.id.clone(), Figures::Distortion(d)));
-        rows.push(row);
-        Ok(UnitOutput {
-            results: rows,
-            artifacts: pictures(map.as_ref()),
-            figures,
-        })
+        out.results.push(row);
     }
+    Ok(())
+}
+
+/// A `texels-WxH` row for every grid the unit names, with the figure claim C2 reads.
+fn texel_rows(unit: &PlannedUnit, map: &dyn SphereMap, start: Instant, out: &mut UnitOutput) {
+    for t in &unit.tests {
+        let TestSpec::Texels { w, h } = t else {
+            continue;
+        };
+        let (w, h) = (*w as usize, *h as usize);
+        let (ratio, expected) = texel_ratio(map, w, h);
+        let dev = (ratio / expected - 1.0).abs();
+        let mut row = unit.result(&t.name());
+        row.seconds = start.elapsed().as_secs_f64();
+        row.threshold = Some(TEXEL_RATIO_BOUND);
+        row.outcome = if dev <= TEXEL_RATIO_BOUND {
+            Outcome::Accept
+        } else {
+            Outcome::Reject
+        };
+        row.metrics.insert("texel_ratio".into(), json!(ratio));
+        row.metrics.insert("expected_ratio".into(), json!(expected));
+        row.metrics.insert("grid".into(), json!(format!("{w}x{h}")));
+        row.metrics.insert("bound".into(), json!(TEXEL_RATIO_BOUND));
+        out.figures.push((
+            row.id.clone(),
+            Figures::TexelRatio {
+                grid: format!("{w}x{h}"),
+                ratio,
+            },
+        ));
+        out.results.push(row);
+    }
+}
+
+/// The informational `distortion-WxH` row: equal area is not equal shape (CLAIMS.md,
+/// "Shape"), reported, not gated.
+fn distortion_row(unit: &PlannedUnit, map: &dyn SphereMap, start: Instant, out: &mut UnitOutput) {
+    let (w, h) = default_grid(map);
+    let d = texel_distortion(map, w, h);
+    let mut row = unit.result(&format!("distortion-{w}x{h}"));
+    row.seconds = start.elapsed().as_secs_f64();
+    row.set_informational();
+    row.metrics.insert("grid".into(), json!(format!("{w}x{h}")));
+    row.metrics
+        .insert("max_anisotropy".into(), json!(d.max_anisotropy));
+    row.metrics
+        .insert("max_anisotropy_theta".into(), json!(d.max_at_theta));
+    row.metrics
+        .insert("median_anisotropy".into(), json!(d.median_anisotropy));
+    row.metrics.insert(
+        "fraction_anisotropy_above_4".into(),
+        json!(d.fraction_above_4),
+    );
+    out.figures.push((row.id.clone(), Figures::Distortion(d)));
+    out.results.push(row);
 }
 
 /// The area element over (u, v) in units of 4 pi, and the texel solid angle per row of a

@@ -81,7 +81,7 @@ impl CheckKind for PrecisionKind {
                     row.seconds = seconds;
                     row.outcome = outcome(s.passed);
                     if !s.gated {
-                        row.metrics.insert("gate".into(), json!(false));
+                        row.set_informational();
                     }
                     row.metrics
                         .insert("max_norm_error".into(), json!(s.random.max_norm_dev));
@@ -102,7 +102,7 @@ impl CheckKind for PrecisionKind {
                     row.seconds = seconds;
                     row.outcome = outcome(c.meets_bound);
                     if !c.gated {
-                        row.metrics.insert("gate".into(), json!(false));
+                        row.set_informational();
                     }
                     row.metrics.insert("theta_max".into(), json!(c.theta_max));
                     row.metrics.insert(
@@ -123,7 +123,7 @@ impl CheckKind for PrecisionKind {
                     row.seconds = seconds;
                     row.outcome = outcome(l.meets_bound);
                     if !l.gated {
-                        row.metrics.insert("gate".into(), json!(false));
+                        row.set_informational();
                     }
                     row.metrics.insert(
                         "distinct_polar_angles".into(),

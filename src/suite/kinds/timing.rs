@@ -21,7 +21,6 @@ use crate::figures::{Artifact, Bar, BarChart, Plot};
 use crate::results::Outcome;
 use crate::samplers::build;
 use crate::suite::evidence::Figures;
-use crate::suite::gate::GATE;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::TestSpec;
@@ -53,8 +52,8 @@ fn timing_row(unit: &PlannedUnit, d: &TimingData, seconds: f64) -> crate::result
     row.seconds = seconds;
     row.samples = (d.batch_len * d.batches) as u64;
     row.outcome = Outcome::Accept;
+    row.set_informational();
     let m = &mut row.metrics;
-    m.insert(GATE.into(), json!(false));
     m.insert("ns_per_sample".into(), json!(d.ns_per_sample.median));
     m.insert("ns_per_sample_lo".into(), json!(d.ns_per_sample.lo));
     m.insert("ns_per_sample_hi".into(), json!(d.ns_per_sample.hi));
@@ -219,7 +218,7 @@ mod tests {
         let tests: Vec<&str> = out.results.iter().map(|r| r.test.as_str()).collect();
         assert_eq!(tests, ["batch", "single", "acceptance"]);
         for r in &out.results[..2] {
-            assert_eq!(r.metrics.get(GATE), Some(&json!(false)));
+            assert!(r.is_informational());
             for k in [
                 "ns_per_sample",
                 "ns_per_sample_lo",
@@ -233,7 +232,7 @@ mod tests {
             }
         }
         let a = &out.results[2];
-        assert!(!a.metrics.contains_key(GATE));
+        assert!(!a.metrics.contains_key(crate::results::GATE));
         assert_eq!(a.outcome, Outcome::Accept, "{:?}", a.metrics);
         let lo = a.metrics["acceptance_lo"].as_f64().unwrap();
         let hi = a.metrics["acceptance_hi"].as_f64().unwrap();

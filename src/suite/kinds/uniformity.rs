@@ -202,8 +202,7 @@ impl CheckKind for UniformityKind {
                 result.target,
                 dropped.join(", ")
             ));
-            row.metrics
-                .insert(crate::suite::gate::GATE.into(), json!(false));
+            row.set_informational();
             rows.push(row);
         }
         let v = &result.vectors;

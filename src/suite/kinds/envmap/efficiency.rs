@@ -154,8 +154,8 @@ fn row_of(
     let mut row = (out.new_row)(&format!("efficiency-{}", kn.label), si);
     row.samples = r.samples * r.repeats;
     row.seconds = r.total_seconds;
+    row.set_informational();
     let m = &mut row.metrics;
-    m.insert("gate".into(), json!(false));
     m.insert("scene".into(), json!(out.scene_name));
     m.insert("integral".into(), json!(kn.label));
     if let Integral::Irradiance { normal } = kn.integral {
@@ -289,8 +289,8 @@ fn study_row(study: &SunPositionStudy, out: &Rows<'_>, si: usize) -> CheckResult
     let mut row = (out.new_row)("efficiency-sun-positions", si);
     row.seconds = study.seconds;
     row.samples = 0;
+    row.set_informational();
     let m = &mut row.metrics;
-    m.insert("gate".into(), json!(false));
     m.insert("scene".into(), json!(out.scene_name));
     m.insert("integral".into(), json!("sun-positions"));
     m.insert(
