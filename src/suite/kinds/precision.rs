@@ -7,9 +7,9 @@
 //! Samplers the sweep only shows (known defects, and `cone-naive`, whose f32 collapse is the
 //! point) get `metrics.gate = false`: reported, not gated.
 
-use crate::checks::precision::{precision_sweep, PrecisionConfig};
+use crate::checks::precision::{precision_sweep, MapRow, PrecisionConfig, PrecisionReport};
 use crate::error::HatboxError;
-use crate::results::Outcome;
+use crate::results::{CheckResult, Outcome};
 use crate::suite::plan::{PlannedUnit, Subject};
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use serde_json::json;
@@ -48,100 +48,16 @@ impl CheckKind for PrecisionKind {
             })
         })?;
         let seconds = start.elapsed().as_secs_f64();
-        let mut rows = Vec::new();
-        match &unit.subject {
-            Subject::Map(name) => {
-                for m in report
-                    .maps
-                    .iter()
-                    .filter(|m| &m.map == name && m.precision == unit.precision)
-                {
-                    let mut row = unit.result("sweep");
-                    row.seconds = seconds;
-                    row.outcome = outcome(m.passed);
-                    row.metrics
-                        .insert("max_norm_error".into(), json!(m.forward.max_norm_dev));
-                    row.metrics
-                        .insert("round_trip_max_angle".into(), json!(m.round_trip.max));
-                    row.metrics
-                        .insert("non_finite".into(), json!(m.forward.non_finite));
-                    row.metrics
-                        .insert("inverse_outside".into(), json!(m.inverse_outside));
-                    row.metrics.insert("failures".into(), json!(m.failures));
-                    rows.push(row);
-                }
-            }
-            Subject::Sampler(name) => {
-                for s in report
-                    .samplers
-                    .iter()
-                    .filter(|s| &s.sampler == name && s.precision == unit.precision)
-                {
-                    let mut row = unit.result("sweep");
-                    row.seconds = seconds;
-                    row.outcome = outcome(s.passed);
-                    if !s.gated {
-                        row.set_informational();
-                    }
-                    row.metrics
-                        .insert("max_norm_error".into(), json!(s.random.max_norm_dev));
-                    row.metrics
-                        .insert("non_finite".into(), json!(s.random.non_finite));
-                    if let Some(a) = &s.random.angle {
-                        row.metrics.insert("max_angle_error".into(), json!(a.max));
-                    }
-                    row.metrics.insert("failures".into(), json!(s.failures));
-                    rows.push(row);
-                }
-                for c in report
-                    .cones
-                    .iter()
-                    .filter(|c| &c.sampler == name && c.precision == unit.precision)
-                {
-                    let mut row = unit.result(&format!("cone-{:e}", c.theta_max));
-                    row.seconds = seconds;
-                    row.outcome = outcome(c.meets_bound);
-                    if !c.gated {
-                        row.set_informational();
-                    }
-                    row.metrics.insert("theta_max".into(), json!(c.theta_max));
-                    row.metrics.insert(
-                        "distinct_polar_angles".into(),
-                        json!(c.distinct_polar_angles),
-                    );
-                    row.metrics.insert("ks_p".into(), json!(c.ks_p.value));
-                    row.metrics
-                        .insert("ks_statistic".into(), json!(c.ks_statistic));
-                    rows.push(row);
-                }
-                for l in report
-                    .lobes
-                    .iter()
-                    .filter(|l| &l.sampler == name && l.precision == unit.precision)
-                {
-                    let mut row = unit.result(&format!("lobe-{}", l.target));
-                    row.seconds = seconds;
-                    row.outcome = outcome(l.meets_bound);
-                    if !l.gated {
-                        row.set_informational();
-                    }
-                    row.metrics.insert(
-                        "distinct_polar_angles".into(),
-                        json!(l.distinct_polar_angles),
-                    );
-                    row.metrics.insert("ks_p".into(), json!(l.ks_p.value));
-                    row.metrics
-                        .insert("ks_statistic".into(), json!(l.ks_statistic));
-                    rows.push(row);
-                }
-            }
+        let mut rows = match &unit.subject {
+            Subject::Map(name) => map_rows(unit, &report, name, seconds),
+            Subject::Sampler(name) => sampler_rows(unit, &report, name, seconds),
             Subject::Scene { .. } | Subject::Pair { .. } => {
                 return Err(HatboxError::Invalid(format!(
                     "unit {}: the precision kind takes maps and samplers, not scenes",
                     unit.id
                 )))
             }
-        }
+        };
         if rows.is_empty() {
             rows.push(
                 unit.skipped("the precision sweep has no row for this subject and precision"),
@@ -149,4 +65,102 @@ impl CheckKind for PrecisionKind {
         }
         Ok(rows.into())
     }
+}
+
+/// The `sweep` row of map `name` in the unit's float type.
+fn map_rows(
+    unit: &PlannedUnit,
+    report: &PrecisionReport,
+    name: &str,
+    seconds: f64,
+) -> Vec<CheckResult> {
+    let of_unit = |m: &&MapRow| m.map == name && m.precision == unit.precision;
+    report
+        .maps
+        .iter()
+        .filter(of_unit)
+        .map(|m| {
+            let mut row = unit.result("sweep");
+            row.seconds = seconds;
+            row.outcome = outcome(m.passed);
+            row.metrics
+                .insert("max_norm_error".into(), json!(m.forward.max_norm_dev));
+            row.metrics
+                .insert("round_trip_max_angle".into(), json!(m.round_trip.max));
+            row.metrics
+                .insert("non_finite".into(), json!(m.forward.non_finite));
+            row.metrics
+                .insert("inverse_outside".into(), json!(m.inverse_outside));
+            row.metrics.insert("failures".into(), json!(m.failures));
+            row
+        })
+        .collect()
+}
+
+/// The `sweep` row of sampler `name`, then its `cone-<theta_max>` and `lobe-<target>` rows,
+/// in the unit's float type. Rows of samplers the sweep only shows are informational.
+fn sampler_rows(
+    unit: &PlannedUnit,
+    report: &PrecisionReport,
+    name: &str,
+    seconds: f64,
+) -> Vec<CheckResult> {
+    let row = |test: &str, passed: bool, gated: bool| {
+        let mut row = unit.result(test);
+        row.seconds = seconds;
+        row.outcome = outcome(passed);
+        if !gated {
+            row.set_informational();
+        }
+        row
+    };
+    let mut rows = Vec::new();
+    for s in report
+        .samplers
+        .iter()
+        .filter(|s| s.sampler == name && s.precision == unit.precision)
+    {
+        let mut row = row("sweep", s.passed, s.gated);
+        row.metrics
+            .insert("max_norm_error".into(), json!(s.random.max_norm_dev));
+        row.metrics
+            .insert("non_finite".into(), json!(s.random.non_finite));
+        if let Some(a) = &s.random.angle {
+            row.metrics.insert("max_angle_error".into(), json!(a.max));
+        }
+        row.metrics.insert("failures".into(), json!(s.failures));
+        rows.push(row);
+    }
+    for c in report
+        .cones
+        .iter()
+        .filter(|c| c.sampler == name && c.precision == unit.precision)
+    {
+        let mut row = row(&format!("cone-{:e}", c.theta_max), c.meets_bound, c.gated);
+        row.metrics.insert("theta_max".into(), json!(c.theta_max));
+        row.metrics.insert(
+            "distinct_polar_angles".into(),
+            json!(c.distinct_polar_angles),
+        );
+        row.metrics.insert("ks_p".into(), json!(c.ks_p.value));
+        row.metrics
+            .insert("ks_statistic".into(), json!(c.ks_statistic));
+        rows.push(row);
+    }
+    for l in report
+        .lobes
+        .iter()
+        .filter(|l| l.sampler == name && l.precision == unit.precision)
+    {
+        let mut row = row(&format!("lobe-{}", l.target), l.meets_bound, l.gated);
+        row.metrics.insert(
+            "distinct_polar_angles".into(),
+            json!(l.distinct_polar_angles),
+        );
+        row.metrics.insert("ks_p".into(), json!(l.ks_p.value));
+        row.metrics
+            .insert("ks_statistic".into(), json!(l.ks_statistic));
+        rows.push(row);
+    }
+    rows
 }

@@ -13,10 +13,12 @@
 
 use crate::checks::distance::total_variation_from_target;
 use crate::checks::power::samples_to_reject;
-use crate::checks::uniformity::{FamilyData, FamilySpec, UniformityFamily, DEFAULT_MARGINAL_CAP};
+use crate::checks::uniformity::{
+    FamilyData, FamilyResult, FamilySpec, UniformityFamily, DEFAULT_MARGINAL_CAP,
+};
 use crate::error::HatboxError;
 use crate::figures::{Artifact, CellGrid, Plot, SphereField};
-use crate::results::{Expect, Outcome};
+use crate::results::{CheckResult, Expect, Outcome};
 use crate::samplers::build;
 use crate::stats::chi_square::pearson_residuals;
 use crate::stats::partitions::parse_partition;
@@ -162,39 +164,10 @@ impl CheckKind for UniformityKind {
         );
         let result = family.evaluate(&data);
         let seconds = start.elapsed().as_secs_f64();
-
-        let mut rows = Vec::new();
-        for t in &result.tests {
-            if !wanted.keeps(&t.name) {
-                continue;
-            }
-            let mut row = unit.result(&t.name);
-            row.seconds = seconds;
-            match &t.result {
-                Ok(s) => {
-                    row.statistic = Some(s.statistic);
-                    row.dof = s.dof;
-                    row.p_value = Some(s.p_value.value);
-                    row.p_value_is_bound = s.p_value.is_upper_bound;
-                    row.metrics.extend(s.metrics.clone());
-                }
-                Err(reason) => row.skip(reason.clone()),
-            }
-            if result.max_cell_probability_error > 0.0 && t.binned {
-                row.metrics.insert(
-                    "max_cell_probability_error".into(),
-                    json!(result.max_cell_probability_error),
-                );
-            }
-            if let Some((lo, hi)) = t.cubature_p_range {
-                row.metrics.insert(
-                    crate::suite::gate::CUBATURE_P_RANGE.into(),
-                    json!([lo.value, hi.value]),
-                );
-            }
-            rows.push(row);
-        }
-
+        let mut out = UnitOutput {
+            results: test_rows(unit, &result, &wanted, seconds),
+            ..UnitOutput::default()
+        };
         if !dropped.is_empty() {
             let mut row = unit.result("no-pit");
             row.skip(format!(
@@ -203,63 +176,112 @@ impl CheckKind for UniformityKind {
                 dropped.join(", ")
             ));
             row.set_informational();
-            rows.push(row);
+            out.results.push(row);
         }
-        let v = &result.vectors;
-        let mut figures = Vec::new();
-        let mut row = unit.result("vectors");
+        vectors_row(unit, ctx, sampler.as_ref(), &result, seconds, &mut out)?;
+        out.artifacts = residual_maps(unit, &family, &data)?;
+        Ok(out)
+    }
+}
+
+/// One row per test of the family that the unit asked for, with the p-value rows' statistic
+/// and the cell-probability error that bounds their decision.
+fn test_rows(
+    unit: &PlannedUnit,
+    result: &FamilyResult,
+    wanted: &Wanted,
+    seconds: f64,
+) -> Vec<CheckResult> {
+    let mut rows = Vec::new();
+    for t in result.tests.iter().filter(|t| wanted.keeps(&t.name)) {
+        let mut row = unit.result(&t.name);
         row.seconds = seconds;
-        row.threshold = Some(norm_tolerance(unit.precision));
-        row.outcome = if v.passed() {
-            Outcome::Accept
-        } else {
-            Outcome::Reject
-        };
-        row.metrics.insert(
-            "vectors".into(),
-            serde_json::to_value(v).unwrap_or_default(),
-        );
-        row.metrics
-            .insert("max_norm_error".into(), json!(v.max_norm_error));
-        if let Some(i) = result.pdf_integral {
-            row.metrics.insert("pdf_integral".into(), json!(i.value));
-            row.metrics
-                .insert("pdf_integral_error".into(), json!(i.abs_error));
-            if !i.is_one() {
-                row.outcome = Outcome::Reject;
+        match &t.result {
+            Ok(s) => {
+                row.statistic = Some(s.statistic);
+                row.dof = s.dof;
+                row.p_value = Some(s.p_value.value);
+                row.p_value_is_bound = s.p_value.is_upper_bound;
+                row.metrics.extend(s.metrics.clone());
             }
+            Err(reason) => row.skip(reason.clone()),
         }
-        if !v.passed() {
-            row.metrics.insert("failures".into(), json!(v.failures()));
+        if result.max_cell_probability_error > 0.0 && t.binned {
+            row.metrics.insert(
+                "max_cell_probability_error".into(),
+                json!(result.max_cell_probability_error),
+            );
         }
-        if unit.expect == Expect::Reject {
-            if let Some(tv) = total_variation_from_target(sampler.as_ref()) {
-                row.metrics.insert("tv_distance".into(), json!(tv));
-                figures.push((row.id.clone(), Figures::TotalVariation(tv)));
-            }
-            let max_log2 = 63 - unit.samples.max(256).leading_zeros();
-            let power = samples_to_reject(
-                sampler.as_ref(),
-                unit.precision,
-                ctx.alpha(),
-                8,
-                max_log2,
-                ctx.seed(),
-            )?;
-            row.metrics
-                .insert("samples_to_reject".into(), json!(power.family));
-            row.metrics
-                .insert("samples_to_reject_max".into(), json!(1u64 << max_log2));
+        if let Some((lo, hi)) = t.cubature_p_range {
+            row.metrics.insert(
+                crate::suite::gate::CUBATURE_P_RANGE.into(),
+                json!([lo.value, hi.value]),
+            );
         }
         rows.push(row);
-
-        let artifacts = residual_maps(unit, &family, &data)?;
-        Ok(UnitOutput {
-            results: rows,
-            artifacts,
-            figures,
-        })
     }
+    rows
+}
+
+/// The `vectors` row: every direction finite and of unit norm (and a lobe target's pdf
+/// integrating to 1). For a known defect it also carries its exact distance from the target
+/// (the figure claim C4 quotes) and the samples the family needs to reject it.
+fn vectors_row(
+    unit: &PlannedUnit,
+    ctx: &RunContext,
+    sampler: &dyn crate::samplers::Sampler,
+    result: &FamilyResult,
+    seconds: f64,
+    out: &mut UnitOutput,
+) -> Result<(), HatboxError> {
+    let v = &result.vectors;
+    let mut row = unit.result("vectors");
+    row.seconds = seconds;
+    row.threshold = Some(norm_tolerance(unit.precision));
+    row.outcome = if v.passed() {
+        Outcome::Accept
+    } else {
+        Outcome::Reject
+    };
+    row.metrics.insert(
+        "vectors".into(),
+        serde_json::to_value(v).unwrap_or_default(),
+    );
+    row.metrics
+        .insert("max_norm_error".into(), json!(v.max_norm_error));
+    if let Some(i) = result.pdf_integral {
+        row.metrics.insert("pdf_integral".into(), json!(i.value));
+        row.metrics
+            .insert("pdf_integral_error".into(), json!(i.abs_error));
+        if !i.is_one() {
+            row.outcome = Outcome::Reject;
+        }
+    }
+    if !v.passed() {
+        row.metrics.insert("failures".into(), json!(v.failures()));
+    }
+    if unit.expect == Expect::Reject {
+        if let Some(tv) = total_variation_from_target(sampler) {
+            row.metrics.insert("tv_distance".into(), json!(tv));
+            out.figures
+                .push((row.id.clone(), Figures::TotalVariation(tv)));
+        }
+        let max_log2 = 63 - unit.samples.max(256).leading_zeros();
+        let power = samples_to_reject(
+            sampler,
+            unit.precision,
+            ctx.alpha(),
+            8,
+            max_log2,
+            ctx.seed(),
+        )?;
+        row.metrics
+            .insert("samples_to_reject".into(), json!(power.family));
+        row.metrics
+            .insert("samples_to_reject_max".into(), json!(1u64 << max_log2));
+    }
+    out.results.push(row);
+    Ok(())
 }
 
 /// The density ratio and Pearson residual maps of the first lat-long or HEALPix binning (the
