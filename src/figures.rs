@@ -91,7 +91,7 @@ pub struct SphereField {
     pub values: Vec<f64>,
     pub centre: f64,
     pub range: Option<f64>,
-    pub log: bool,
+    pub(crate) log: bool,
 }
 
 impl SphereField {
@@ -108,7 +108,11 @@ impl SphereField {
         }
     }
     /// Pearson residual (O - E) / sqrt(E) per cell; centre 0.
-    pub fn residual(title: impl Into<String>, cells: CellGrid, values: Vec<f64>) -> SphereField {
+    pub(crate) fn residual(
+        title: impl Into<String>,
+        cells: CellGrid,
+        values: Vec<f64>,
+    ) -> SphereField {
         SphereField {
             title: title.into(),
             label: "(O - E) / sqrt(E)".into(),
@@ -157,18 +161,18 @@ pub struct LinePlot {
 /// One bar: `value`, with a whisker from `low` to `high` when given (e.g. the quartiles of
 /// the timed batches).
 #[derive(Clone, Debug)]
-pub struct Bar {
+pub(crate) struct Bar {
     pub label: String,
     pub value: f64,
     pub low: Option<f64>,
-    pub high: Option<f64>,
+    pub(crate) high: Option<f64>,
 }
 
 #[derive(Clone, Debug)]
 pub struct BarChart {
     pub title: String,
     pub y_label: String,
-    pub bars: Vec<Bar>,
+    pub(crate) bars: Vec<Bar>,
 }
 
 /// One defect: the smallest power-of-two sample count at which the family rejected it
@@ -176,8 +180,8 @@ pub struct BarChart {
 #[derive(Clone, Debug)]
 pub struct RejectRow {
     pub label: String,
-    pub log2_samples: Option<f64>,
-    pub log2_max_tried: f64,
+    pub(crate) log2_samples: Option<f64>,
+    pub(crate) log2_max_tried: f64,
 }
 
 #[derive(Clone, Debug)]

@@ -13,7 +13,7 @@ pub fn dot<F: Real>(a: Vec3<F>, b: Vec3<F>) -> F {
 }
 
 #[inline(always)]
-pub fn cross<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
+pub(crate) fn cross<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -32,7 +32,7 @@ pub fn scale<F: Real>(a: Vec3<F>, s: F) -> Vec3<F> {
 }
 
 #[inline(always)]
-pub fn sub<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
+pub(crate) fn sub<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
@@ -91,7 +91,7 @@ pub fn frame_from_axis(n: Vec3<f64>) -> [Vec3<f64>; 3] {
 
 /// Expresses `v` in the frame `f` (returns the coordinates along t, b, n).
 #[inline]
-pub fn to_frame(f: &[Vec3<f64>; 3], v: Vec3<f64>) -> Vec3<f64> {
+pub(crate) fn to_frame(f: &[Vec3<f64>; 3], v: Vec3<f64>) -> Vec3<f64> {
     [dot(f[0], v), dot(f[1], v), dot(f[2], v)]
 }
 
@@ -103,11 +103,9 @@ pub fn from_frame<F: Real>(f: &[Vec3<F>; 3], v: Vec3<F>) -> Vec3<F> {
 
 /// A 3x3 rotation matrix, rows first.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rotation(pub [[f64; 3]; 3]);
+pub(crate) struct Rotation(pub [[f64; 3]; 3]);
 
 impl Rotation {
-    pub const IDENTITY: Rotation = Rotation([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
-
     /// The rotation taking `v` to `R v`.
     #[inline]
     pub fn apply(&self, v: Vec3<f64>) -> Vec3<f64> {
@@ -116,6 +114,7 @@ impl Rotation {
     }
 
     /// The inverse (transpose).
+    #[cfg(test)]
     pub fn transpose(&self) -> Rotation {
         let m = &self.0;
         Rotation([

@@ -103,7 +103,7 @@ pub fn verdict_line(results: &Results) -> String {
 }
 
 /// A bar per unit, kept on screen when it finishes.
-pub struct Bars {
+pub(crate) struct Bars {
     multi: MultiProgress,
     bars: Mutex<Vec<(usize, ProgressBar)>>,
 }

@@ -45,7 +45,7 @@ pub fn uniform_pair_f32(rng: &mut HatRng) -> (f32, f32) {
 
 /// The f32 uniform made from a 32-bit word: its top 24 bits times 2^-24.
 #[inline(always)]
-pub fn f32_from_bits(bits: u32) -> f32 {
+pub(crate) fn f32_from_bits(bits: u32) -> f32 {
     (bits >> 8) as f32 * F32_SCALE
 }
 
@@ -58,7 +58,7 @@ pub fn f64_from_bits(bits: u64) -> f64 {
 /// SplitMix64's output function (Steele, Lea, Flood, "Fast splittable pseudorandom number
 /// generators", OOPSLA 2014), used to mix seeds.
 #[inline]
-pub fn splitmix64(mut z: u64) -> u64 {
+pub(crate) fn splitmix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);

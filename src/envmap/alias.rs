@@ -16,7 +16,7 @@
 #[repr(C)]
 pub struct AliasEntry {
     /// Threshold in [0, 1]: keep this column when the fraction is below it.
-    pub prob: f64,
+    pub(crate) prob: f64,
     /// The weight of outcome k (this column's own), as given.
     pub weight: f64,
     pub alias: u32,
@@ -25,7 +25,11 @@ pub struct AliasEntry {
 /// Builds the alias table of the entries' weights in place (`prob`, `alias`), with `small`
 /// and `large` as scratch work lists. The weights must be finite, >= 0, with a positive sum
 /// (the caller checks).
-pub fn build_entries(entries: &mut [AliasEntry], small: &mut Vec<u32>, large: &mut Vec<u32>) {
+pub(crate) fn build_entries(
+    entries: &mut [AliasEntry],
+    small: &mut Vec<u32>,
+    large: &mut Vec<u32>,
+) {
     let n = entries.len();
     let sum: f64 = entries.iter().map(|e| e.weight).sum();
     let scale = n as f64 / sum;
@@ -71,7 +75,7 @@ pub fn build_entries(entries: &mut [AliasEntry], small: &mut Vec<u32>, large: &m
 /// Draws from a table: the outcome, its weight, and the uniform remapped into [0, 1) for
 /// reuse (the fraction within the chosen branch, uniform given the outcome).
 #[inline(always)]
-pub fn sample_from(entries: &[AliasEntry], xi: f64) -> (usize, f64, f64) {
+pub(crate) fn sample_from(entries: &[AliasEntry], xi: f64) -> (usize, f64, f64) {
     let n = entries.len();
     let x = xi * n as f64;
     let k = (x as usize).min(n - 1);
@@ -91,7 +95,7 @@ pub fn sample_from(entries: &[AliasEntry], xi: f64) -> (usize, f64, f64) {
 
 /// Clamps into [0, 1): a remapped uniform that rounds to 1 becomes the float below it.
 #[inline(always)]
-pub fn below_one(t: f64) -> f64 {
+pub(crate) fn below_one(t: f64) -> f64 {
     t.clamp(0.0, 1.0 - f64::EPSILON / 2.0)
 }
 

@@ -20,7 +20,7 @@ pub const SCENES: [(&str, &str); 10] = [
 ];
 
 /// The scene named `name`; lit-texel scenes are placed on the W x H grid of `param`.
-pub fn scene_by_name(
+pub(crate) fn scene_by_name(
     name: &str,
     param: Parametrization,
     w: usize,

@@ -38,10 +38,10 @@ pub struct PdfConsistency {
     pub max_rel_diff: f64,
     /// Samples whose relative difference exceeds 1e-12 (a sample that lands, by rounding,
     /// in a neighbouring texel counts here).
-    pub over_1e12: u64,
+    pub(crate) over_1e12: u64,
     /// Samples with a zero, negative or non-finite returned pdf.
     pub bad_pdf: u64,
-    pub worst_direction: Vec3<f64>,
+    pub(crate) worst_direction: Vec3<f64>,
 }
 
 /// Draws `n` samples (stream `sampler name`, chunk 0 under `seed`) and compares each
@@ -82,7 +82,7 @@ pub struct PdfIntegral {
     /// (phi, z): independent of the sampler; its error is bounded by `max pdf` times the
     /// solid angle of grid cells cut by texel edges, and for lat-long by the `1/sin` pole.
     pub sphere_grid: f64,
-    pub sphere_grid_cells: [usize; 2],
+    pub(crate) sphere_grid_cells: [usize; 2],
 }
 
 /// See [`PdfIntegral`].
@@ -172,7 +172,7 @@ pub struct LitTexelCheck {
     pub samples: u64,
     /// Samples whose direction's texel (by the map's inverse) is not the lit one.
     pub outside: u64,
-    pub first_outside: Option<(Vec3<f64>, (usize, usize))>,
+    pub(crate) first_outside: Option<(Vec3<f64>, (usize, usize))>,
 }
 
 pub fn lit_texel(

@@ -246,7 +246,7 @@ impl PiecewiseConstant2D {
     }
 
     /// Bytes held (weights and tables), for the memory figures.
-    pub fn heap_bytes(&self) -> usize {
+    pub(crate) fn heap_bytes(&self) -> usize {
         let t = match &self.tables {
             Tables::BinarySearch {
                 weights,
@@ -334,7 +334,7 @@ fn search(cdf: &[f64], x: f64, weights: &[f64]) -> (usize, f64) {
 /// The coordinate `(k + f) / n` for `f` in [0, 1), nudged by an ulp where rounding would put
 /// it outside cell k, so that `floor(t n) = k` holds for the returned `t`.
 #[inline(always)]
-pub fn point_in_cell(k: usize, n: usize, f: f64) -> f64 {
+pub(crate) fn point_in_cell(k: usize, n: usize, f: f64) -> f64 {
     let nf = n as f64;
     let mut t = (k as f64 + f) / nf;
     // At most a step or two: the quotient is within an ulp or so of the cell.

@@ -73,7 +73,7 @@ pub struct Contestant<'a> {
 
 /// An integral with its known value, under the label its figures carry.
 #[derive(Clone, Copy, Debug)]
-pub struct Known<'a> {
+pub(crate) struct Known<'a> {
     pub label: &'a str,
     pub integral: Integral,
     pub exact: f64,
@@ -94,11 +94,11 @@ pub struct ErrorVsTime {
     pub bias: f64,
     pub rmse: f64,
     /// `rmse / |exact|`.
-    pub rel_rmse: f64,
+    pub(crate) rel_rmse: f64,
     /// Median wall time of one estimate, seconds.
     pub seconds: f64,
     /// Wall time of all the repeats, seconds.
-    pub total_seconds: f64,
+    pub(crate) total_seconds: f64,
     /// `1 / (MSE seconds)`; infinite when the estimate was exact every time.
     pub efficiency: f64,
     /// `seconds / samples`, in ns: sampling, pdf and integrand together.
@@ -146,12 +146,12 @@ impl ErrorVsTime {
 
     /// The relative standard error of the MSE (and so of the efficiency) from R repeats,
     /// about `sqrt(2 / R)` for normal estimates.
-    pub fn efficiency_rel_se(&self) -> f64 {
+    pub(crate) fn efficiency_rel_se(&self) -> f64 {
         (2.0 / self.repeats as f64).sqrt()
     }
 
     /// `1 / (MSE seconds)` with the MSE of quadrature `q` in place of the repeats'.
-    pub fn efficiency_with(&self, q: &QuadratureVariance) -> f64 {
+    pub(crate) fn efficiency_with(&self, q: &QuadratureVariance) -> f64 {
         1.0 / (q.variance_per_sample * (self.seconds / self.samples as f64))
     }
 }
@@ -192,7 +192,7 @@ fn estimate(
 
 /// How many estimates of how many samples, under which seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Repeats {
+pub(crate) struct Repeats {
     /// N, the samples of one estimate.
     pub samples: u64,
     /// R, the estimates.
@@ -232,7 +232,7 @@ fn interleaved(
 /// Every contestant on every known integral, timed side by side (see the module doc):
 /// `out[k][c]` for integral k and contestant c. Repeat r of contestant c on integral k is
 /// chunk r of the stream `stream ^ stream_id("<short>/<label>/<samples>")`.
-pub fn side_by_side(
+pub(crate) fn side_by_side(
     contestants: &[Contestant<'_>],
     integrand: Integrand<'_>,
     known: &[Known<'_>],
@@ -317,7 +317,7 @@ pub fn error_vs_time_curve(
 /// at each of `sample_counts` (`repeats` estimates at each, streams of [`side_by_side`]
 /// under `stream`): per contestant, `(log10 seconds per estimate, relative RMSE)` at each
 /// count where both are positive. `None` when the power has no known value.
-pub fn power_curves(
+pub(crate) fn power_curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
     sample_counts: &[u64],
@@ -349,9 +349,9 @@ pub fn power_curves(
 /// One sampler's variance by quadrature over sun positions: geometric means over the
 /// (position, integral) pairs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct SunPositionStudy {
+pub(crate) struct SunPositionStudy {
     /// `rel_variance` of each (position, integral) pair, positions outer.
-    pub rel_variance_each: Vec<f64>,
+    pub(crate) rel_variance_each: Vec<f64>,
     /// Geometric mean of `1 / variance_per_sample`.
     pub inverse_variance_per_sample: f64,
     /// The ns per sample the efficiency is taken at (measured elsewhere).
@@ -364,12 +364,13 @@ pub struct SunPositionStudy {
 }
 
 /// Builds the sampler of a scene: `None` for a sampler without a table.
-pub type Rebuild<'a> = dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
+pub(crate) type Rebuild<'a> =
+    dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
 
 /// [`variance_by_quadrature`] of the sampler `rebuild` makes for each of `scenes` (`None`:
 /// a sampler without a table, and the study stops there), on each of `integrals`; the
 /// efficiency at `ns_per_sample`. `None` when no pair had a variance.
-pub fn sun_position_study(
+pub(crate) fn sun_position_study(
     scenes: &[Scene],
     integrals: &[Integral],
     ns_per_sample: f64,
@@ -419,7 +420,7 @@ pub struct EfficiencyEvidence {
     /// The scene's catalog name.
     pub scene: String,
     /// The sampler's map, width x height.
-    pub map_size: (usize, usize),
+    pub(crate) map_size: (usize, usize),
     pub over: EfficiencyOver,
     pub efficiency: Option<f64>,
     pub inverse_variance_per_sample: Option<f64>,
@@ -432,7 +433,7 @@ fn finite(x: f64) -> Option<f64> {
 
 impl EfficiencyEvidence {
     /// The evidence of one integral's figures.
-    pub fn of_integral(
+    pub(crate) fn of_integral(
         sampler: EnvSamplerKind,
         scene: &str,
         map_size: (usize, usize),
@@ -450,7 +451,7 @@ impl EfficiencyEvidence {
     }
 
     /// The evidence of a sun-position study.
-    pub fn of_sun_positions(
+    pub(crate) fn of_sun_positions(
         sampler: EnvSamplerKind,
         scene: &str,
         map_size: (usize, usize),
@@ -475,7 +476,7 @@ pub struct QuadratureVariance {
     pub integral: String,
     pub exact: f64,
     /// `int (f w)^2 / pdf dOmega`.
-    pub second_moment: f64,
+    pub(crate) second_moment: f64,
     /// `second_moment - exact^2`.
     pub variance_per_sample: f64,
     /// `variance_per_sample / exact^2`.

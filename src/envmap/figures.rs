@@ -29,7 +29,7 @@ pub struct BuildFigures {
 
 /// Resets the kernel's peak-RSS mark (Linux: writing 5 to `/proc/self/clear_refs`); false
 /// where that is not possible.
-pub fn reset_peak_rss() -> bool {
+pub(crate) fn reset_peak_rss() -> bool {
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 

@@ -25,7 +25,7 @@ pub const MAX_ENVMAP_PIXELS_PER_BYTE: u64 = 256;
 
 /// The most bytes the decoder may allocate for one image (3 GiB, `image::Limits::max_alloc`):
 /// a map of [`MAX_ENVMAP_PIXELS`] as RGBA f32 needs 1 GiB.
-pub const MAX_ENVMAP_ALLOC: u64 = 3 << 30;
+pub(crate) const MAX_ENVMAP_ALLOC: u64 = 3 << 30;
 
 /// The image row holding texel row j.
 fn file_row(param: Parametrization, h: usize, j: usize) -> usize {
@@ -36,7 +36,7 @@ fn file_row(param: Parametrization, h: usize, j: usize) -> usize {
 }
 
 /// Guesses a file's parametrization from its aspect: 2:1 lat-long, 1:1 octahedral.
-pub fn guess_parametrization(w: usize, h: usize) -> Option<Parametrization> {
+pub(crate) fn guess_parametrization(w: usize, h: usize) -> Option<Parametrization> {
     if w == 2 * h {
         Some(Parametrization::LatLong)
     } else if w == h {
@@ -182,7 +182,7 @@ pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
 /// scale by `key / L_avg` with `L_avg` the log-average luminance (`key` 0.18 unless an
 /// `exposure` multiplier is given), `x / (1 + x)` per channel, then the sRGB transfer curve
 /// (IEC 61966-2-1) to 8 bits.
-pub fn tone_map(map: &EnvMap, exposure: Option<f64>) -> Vec<u8> {
+pub(crate) fn tone_map(map: &EnvMap, exposure: Option<f64>) -> Vec<u8> {
     let (w, h) = (map.width(), map.height());
     let scale = exposure.unwrap_or_else(|| {
         let mut acc = 0.0;

@@ -11,7 +11,7 @@ use crate::error::HatboxError;
 use crate::geometry::Vec3;
 
 /// Rec. 709 luminance weights for linear RGB.
-pub const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
+pub(crate) const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
 
 /// The texel values, row-major (index `j * W + i`): f32 as loaded from files, f64 as
 /// computed (procedural scenes and resampling keep f64 so that power is preserved to 1e-9).
@@ -142,7 +142,7 @@ impl EnvMap {
 
     /// Texel (i, j) as linear RGB (a luminance map gives three equal channels).
     #[inline]
-    pub fn rgb(&self, i: usize, j: usize) -> [f64; 3] {
+    pub(crate) fn rgb(&self, i: usize, j: usize) -> [f64; 3] {
         let k = j * self.width + i;
         match &self.texels {
             Texels::LuminanceF32(v) => [v[k] as f64; 3],
@@ -169,7 +169,7 @@ impl EnvMap {
 
     /// The texel holding direction `omega`.
     #[inline]
-    pub fn texel_of(&self, omega: Vec3<f64>) -> (usize, usize) {
+    pub(crate) fn texel_of(&self, omega: Vec3<f64>) -> (usize, usize) {
         self.param.texel_of(self.width, self.height, omega)
     }
 
@@ -181,7 +181,7 @@ impl EnvMap {
     }
 
     /// RGB at a direction (nearest texel).
-    pub fn lookup_rgb(&self, omega: Vec3<f64>) -> [f64; 3] {
+    pub(crate) fn lookup_rgb(&self, omega: Vec3<f64>) -> [f64; 3] {
         let (i, j) = self.texel_of(omega);
         self.rgb(i, j)
     }

@@ -30,7 +30,7 @@ pub mod efficiency;
 pub mod figures;
 pub mod io;
 pub mod map;
-pub mod octahedral_cells;
+pub(crate) mod octahedral_cells;
 pub mod parametrization;
 pub mod quadrature;
 pub mod resample;

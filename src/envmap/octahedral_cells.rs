@@ -100,7 +100,11 @@ fn pieces(s: &ZoneSector) -> Vec<Vec<HalfPlane>> {
 
 /// For each texel of a W x H octahedral grid that sector `s` (phi within [0, 2 pi]) overlaps:
 /// `(i, j, fraction of the texel's area inside s)`.
-pub fn zone_sector_texel_overlaps(w: usize, h: usize, s: &ZoneSector) -> Vec<(usize, usize, f64)> {
+pub(crate) fn zone_sector_texel_overlaps(
+    w: usize,
+    h: usize,
+    s: &ZoneSector,
+) -> Vec<(usize, usize, f64)> {
     let mut acc = std::collections::BTreeMap::<(usize, usize), f64>::new();
     let square = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
     let texel_area_ab = 4.0 / (w as f64 * h as f64);

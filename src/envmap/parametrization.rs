@@ -62,7 +62,7 @@ impl Parametrization {
 
     /// Whether every texel is a zone sector `phi in [phi0, phi1), z in [z0, z1)`, so that
     /// overlaps with other zone sectors have closed forms.
-    pub fn has_zone_sector_texels(self) -> bool {
+    pub(crate) fn has_zone_sector_texels(self) -> bool {
         !matches!(self, Parametrization::EqualAreaOctahedral)
     }
 
@@ -104,7 +104,7 @@ impl Parametrization {
 
     /// The texel holding `(u, v)` in a W x H grid, clamped into the grid.
     #[inline(always)]
-    pub fn texel_of_uv(w: usize, h: usize, u: f64, v: f64) -> (usize, usize) {
+    pub(crate) fn texel_of_uv(w: usize, h: usize, u: f64, v: f64) -> (usize, usize) {
         let i = ((u * w as f64) as usize).min(w - 1);
         let j = ((v * h as f64) as usize).min(h - 1);
         (i, j)
@@ -112,7 +112,7 @@ impl Parametrization {
 
     /// The texel holding the direction `omega` in a W x H grid.
     #[inline(always)]
-    pub fn texel_of(self, w: usize, h: usize, omega: Vec3<f64>) -> (usize, usize) {
+    pub(crate) fn texel_of(self, w: usize, h: usize, omega: Vec3<f64>) -> (usize, usize) {
         let [u, v] = self.inverse(omega);
         Self::texel_of_uv(w, h, u, v)
     }
@@ -123,7 +123,7 @@ impl Parametrization {
     /// Lat-long rows use `z = cos(pi j / H)` written as `1 - 2 sin^2(pi j / 2H)` on the
     /// northern half and `-(1 - 2 sin^2(pi (H - j) / 2H))` on the southern, so the thin polar
     /// rows keep their relative precision.
-    pub fn zone_sector(self, w: usize, h: usize, i: usize, j: usize) -> Option<ZoneSector> {
+    pub(crate) fn zone_sector(self, w: usize, h: usize, i: usize, j: usize) -> Option<ZoneSector> {
         let tau = std::f64::consts::TAU;
         let phi = [tau * i as f64 / w as f64, tau * (i + 1) as f64 / w as f64];
         match self {
@@ -144,7 +144,7 @@ impl Parametrization {
 }
 
 /// `cos(pi k / H)`, the height of the k-th lat-long row boundary, without cancellation.
-pub fn lat_long_row_z(h: usize, k: usize) -> f64 {
+pub(crate) fn lat_long_row_z(h: usize, k: usize) -> f64 {
     use std::f64::consts::FRAC_PI_2;
     if 2 * k == h {
         0.0
@@ -167,7 +167,7 @@ pub struct ZoneSector {
 }
 
 impl ZoneSector {
-    pub fn solid_angle(&self) -> f64 {
+    pub(crate) fn solid_angle(&self) -> f64 {
         (self.phi[1] - self.phi[0]) * (self.z[1] - self.z[0])
     }
 }

@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 
 /// `int_texel f dOmega` by the midpoint rule on k x k subtexels of equal solid angle: equal
 /// steps in (phi, z) for zone-sector texels, in (u, v) for the (equal-area) octahedral map.
-pub fn midpoint_quadrature(
+pub(crate) fn midpoint_quadrature(
     param: Parametrization,
     w: usize,
     h: usize,
@@ -31,7 +31,7 @@ pub fn midpoint_quadrature(
 }
 
 /// Calls `f` at the centres of the k x k equal-solid-angle subtexels of texel (i, j).
-pub fn for_each_subtexel(
+pub(crate) fn for_each_subtexel(
     param: Parametrization,
     w: usize,
     h: usize,
@@ -68,7 +68,7 @@ pub fn for_each_subtexel(
 /// The texels a disk of half-angle `alpha` about `axis` may touch (centre within `alpha`
 /// plus 1.1 times the texel's centre-to-boundary radius), each with the subtexels a side
 /// (16 to 256) that make a subtexel at most 1/32 of the disk radius.
-pub fn disk_texels(
+pub(crate) fn disk_texels(
     param: Parametrization,
     w: usize,
     h: usize,

@@ -40,9 +40,9 @@ pub struct ResampleReport {
     /// Luminance power of the result.
     pub power_out: f64,
     /// `|P_quadrature / P_src - 1|` before the rescale (0 when exact).
-    pub quadrature_power_error: f64,
+    pub(crate) quadrature_power_error: f64,
     /// `max |texel(k) - texel(2k)| / mean texel`, when asked for.
-    pub texel_error_estimate: Option<f64>,
+    pub(crate) texel_error_estimate: Option<f64>,
 }
 
 /// Options for [`resample`].

@@ -165,7 +165,7 @@ pub enum Scene {
 }
 
 /// The sun's angular diameter, 0.53 degrees.
-pub const SUN_DIAMETER_DEGREES: f64 = 0.53;
+pub(crate) const SUN_DIAMETER_DEGREES: f64 = 0.53;
 
 impl Scene {
     /// Sky `1 + 0.5 z`.
@@ -422,7 +422,7 @@ impl Scene {
     }
 
     /// `int_sector L dOmega` exactly, where a closed form exists.
-    pub fn sector_integral(&self, s: &ZoneSector) -> Option<f64> {
+    pub(crate) fn sector_integral(&self, s: &ZoneSector) -> Option<f64> {
         let dphi = s.phi[1] - s.phi[0];
         let dz = s.z[1] - s.z[0];
         match *self {

@@ -24,17 +24,17 @@ pub fn overlap(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Solid angle of the intersection of two zone sectors whose phi ranges lie in [0, 2 pi].
 #[inline]
-pub fn sector_overlap(a: &ZoneSector, b: &ZoneSector) -> f64 {
+pub(crate) fn sector_overlap(a: &ZoneSector, b: &ZoneSector) -> f64 {
     overlap(a.phi, b.phi) * overlap(a.z, b.z)
 }
 
 /// The normals for which [`clipped_cosine`] has a closed form: `+-z` and horizontal ones.
-pub fn is_separable_normal(n: Vec3<f64>) -> bool {
+pub(crate) fn is_separable_normal(n: Vec3<f64>) -> bool {
     n[2] == 0.0 || (n[0] == 0.0 && n[1] == 0.0)
 }
 
 /// `int_sector max(0, n . omega) dOmega` for a unit `n` that is `+-z` or horizontal.
-pub fn clipped_cosine(s: &ZoneSector, n: Vec3<f64>) -> Option<f64> {
+pub(crate) fn clipped_cosine(s: &ZoneSector, n: Vec3<f64>) -> Option<f64> {
     let dphi = s.phi[1] - s.phi[0];
     let [z0, z1] = s.z;
     if n[0] == 0.0 && n[1] == 0.0 {
@@ -94,7 +94,7 @@ pub fn map_irradiance(map: &EnvMap, n: Vec3<f64>) -> Option<f64> {
 }
 
 /// The full sphere as one sector.
-pub const SPHERE: ZoneSector = ZoneSector {
+pub(crate) const SPHERE: ZoneSector = ZoneSector {
     phi: [0.0, TAU],
     z: [-1.0, 1.0],
 };

@@ -11,9 +11,9 @@ mod coefficients;
 mod sincos_2pi;
 
 pub use sincos_2pi::{
-    sincos_2pi_f32, sincos_2pi_f64, sincos_quarter_turns_f32, sincos_quarter_turns_f64,
-    SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,
+    sincos_2pi_f32, sincos_2pi_f64, SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,
 };
+pub(crate) use sincos_2pi::{sincos_quarter_turns_f32, sincos_quarter_turns_f64};
 
 #[cfg(test)]
 mod tests;

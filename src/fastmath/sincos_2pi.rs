@@ -78,7 +78,7 @@ pub fn sincos_2pi_f32(u: f32) -> (f32, f32) {
 /// (exact) `x = 4u`, with the same bounds for x in [0, 4). For callers that can fold the
 /// factor 4 into a scaling they do anyway (as the samplers fold it into `2^-24`).
 #[inline(always)]
-pub fn sincos_quarter_turns_f32(x: f32) -> (f32, f32) {
+pub(crate) fn sincos_quarter_turns_f32(x: f32) -> (f32, f32) {
     let m = x + ROUND_F32;
     let t = x - (m - ROUND_F32);
     let z = t * t;
@@ -104,7 +104,7 @@ pub fn sincos_2pi_f64(u: f64) -> (f64, f64) {
 /// `(sin pi/2 x, cos pi/2 x)` in f64, `x` in quarter turns: `sincos_2pi_f64(u)` is this at the
 /// (exact) `x = 4u`, with the same bounds for x in [0, 4).
 #[inline(always)]
-pub fn sincos_quarter_turns_f64(x: f64) -> (f64, f64) {
+pub(crate) fn sincos_quarter_turns_f64(x: f64) -> (f64, f64) {
     let m = x + ROUND_F64;
     let t = x - (m - ROUND_F64);
     let z = t * t;

@@ -67,7 +67,7 @@ impl LatLong {
     /// at 4096x2048, quoted to 1e-3 relative. The exact values are
     /// `sin(pi (H/2 - 1/2) / H) / sin(pi / (2H))` by the product formula for a row's solid
     /// angle, `(2 pi / W) (cos theta_j - cos theta_{j+1})`.
-    pub const TEXEL_RATIOS: [crate::maps::TexelRatio; 2] = [
+    pub(crate) const TEXEL_RATIOS: [crate::maps::TexelRatio; 2] = [
         crate::maps::TexelRatio {
             grid: [512, 256],
             ratio: 162.97,

@@ -65,7 +65,7 @@ pub enum Smoothness {
 
 /// A map's ratio of its largest to its smallest texel solid angle on a W x H grid.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TexelRatio {
+pub(crate) struct TexelRatio {
     /// `[W, H]`.
     pub grid: [usize; 2],
     pub ratio: f64,
@@ -76,11 +76,11 @@ pub struct TexelRatio {
 /// name.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MapFacts {
-    pub smoothness: Smoothness,
+    pub(crate) smoothness: Smoothness,
     /// For a map that is not equal-area, its texel solid-angle spread where CLAIMS.md quotes
     /// it (C2 for lat-long), which the area-element check reproduces; empty otherwise (an
     /// equal-area map's ratio is 1 on every grid, and is checked as such).
-    pub texel_ratios: &'static [TexelRatio],
+    pub(crate) texel_ratios: &'static [TexelRatio],
 }
 
 macro_rules! impl_sphere_map {

@@ -21,15 +21,12 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-pub use npy::{NpyHeader, NPY_MAX_HEADER_LEN};
-pub use text::{significant_digits, F32_TEXT_DIGITS, MAX_TEXT_LINE, TEXT_PRECISION_LOOKAHEAD};
-
 /// The most data bytes of a Fortran-order `.npy` read from a pipe, FIFO or standard input
 /// (1 GiB). Such an array is stored column by column, so its first direction needs bytes from
 /// all three thirds of the data, and a stream that cannot seek is held in memory whole; a
 /// larger one is refused before anything is allocated. A regular file of any size is read in
 /// place, with positioned reads.
-pub const MAX_STREAM_FORTRAN_BYTES: u64 = 1 << 30;
+pub(crate) const MAX_STREAM_FORTRAN_BYTES: u64 = 1 << 30;
 
 /// How a sample file is laid out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -195,7 +192,7 @@ pub(crate) mod test_support {
     use crate::geometry::Vec3;
     use std::io::Write;
 
-    pub fn read_all(path: &Path, f: SampleFormat) -> Result<Vec<Vec3<f64>>, HatboxError> {
+    pub(crate) fn read_all(path: &Path, f: SampleFormat) -> Result<Vec<Vec3<f64>>, HatboxError> {
         let (mut r, _) = open_samples(path, f)?;
         let mut out = Vec::new();
         while r.read(&mut out, 7)? > 0 {}
@@ -203,7 +200,7 @@ pub(crate) mod test_support {
     }
 
     /// A `.npy` file with the given header dict text, padded as NumPy pads it.
-    pub fn npy_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
+    pub(crate) fn npy_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
         let mut h = dict.to_string();
         while (10 + h.len() + 1) % 64 != 0 {
             h.push(' ');

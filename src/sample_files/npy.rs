@@ -8,14 +8,14 @@ use super::{read_full, Source, StoredPrecision, MAX_STREAM_FORTRAN_BYTES};
 use crate::checks::uniformity::DirectionReader;
 use crate::error::HatboxError;
 use header::shape_text;
-pub use header::NpyHeader;
+pub(crate) use header::NpyHeader;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
 /// The longest `.npy` header accepted (64 KiB), checked before it is read. NumPy writes
 /// headers of a few hundred bytes (at most a few KiB for structured dtypes with many
 /// fields); a longer one is a corrupt length field.
-pub const NPY_MAX_HEADER_LEN: usize = 1 << 16;
+pub(crate) const NPY_MAX_HEADER_LEN: usize = 1 << 16;
 
 mod header;
 

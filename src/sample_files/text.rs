@@ -11,23 +11,23 @@ use std::path::PathBuf;
 /// The longest text line accepted (4096 bytes, not counting its line ending): three numbers
 /// need under 100. A longer one (a file without newlines, a binary file read as text) is
 /// refused with its line number and byte offset rather than buffered whole.
-pub const MAX_TEXT_LINE: usize = 4096;
+pub(crate) const MAX_TEXT_LINE: usize = 4096;
 
 /// Text whose numbers all have at most this many significant digits (9, enough to
 /// round-trip any f32, as `%.9g` or f32's shortest form prints) is judged as f32 data, at
 /// the f32 unit-norm tolerance (1e-5); text with any longer number as f64 (1e-10). Rounding
 /// a unit vector to 9 digits moves its norm by up to about 1e-9, so 9-digit text could not
 /// meet the f64 tolerance however it was made.
-pub const F32_TEXT_DIGITS: usize = 9;
+pub(crate) const F32_TEXT_DIGITS: usize = 9;
 
 /// Text from a regular file is scanned whole for its precision before it is read; text from
 /// a pipe or standard input is judged by its first 16 MiB (about 400000 directions), held in
 /// memory, or by all of it when it is shorter.
-pub const TEXT_PRECISION_LOOKAHEAD: usize = 16 << 20;
+pub(crate) const TEXT_PRECISION_LOOKAHEAD: usize = 16 << 20;
 
 /// The significant digits of a decimal number as written: the digits of its mantissa
 /// without leading zeros (trailing zeros count: `1.000` has 4). 0 for words such as `nan`.
-pub fn significant_digits(token: &str) -> usize {
+pub(crate) fn significant_digits(token: &str) -> usize {
     let t = token.trim_start_matches(['+', '-']);
     let mantissa = t.split(['e', 'E']).next().unwrap_or("");
     if !mantissa.bytes().all(|b| b.is_ascii_digit() || b == b'.') {

@@ -61,7 +61,7 @@ impl Cone {
 }
 
 /// `cos theta = (1 - u) + u cos theta_max`, `sin theta = sqrt(1 - cos^2 theta)`.
-pub struct ConeNaive {
+pub(crate) struct ConeNaive {
     cone: Cone,
     cos_max: f64,
 }
@@ -69,7 +69,7 @@ pub struct ConeNaive {
 impl ConeNaive {
     /// Below this half-angle (2^-12 rad) `cos theta_max` rounds to exactly 1 in f32, and the
     /// f32 form collapses onto the axis (CLAIMS.md, precision).
-    pub const F32_COLLAPSE_BELOW: f64 = 2.4e-4;
+    pub(crate) const F32_COLLAPSE_BELOW: f64 = 2.4e-4;
 
     pub fn new(params: &SamplerParams) -> Result<ConeNaive, HatboxError> {
         let cone = Cone::new("cone-naive", params)?;
@@ -99,7 +99,7 @@ impl TwoUniformWarp for ConeNaive {
 }
 
 /// `h = u * 2 sin^2(theta_max / 2)`, `cos theta = 1 - h`, `sin theta = sqrt(h (2 - h))`.
-pub struct ConeVersine {
+pub(crate) struct ConeVersine {
     cone: Cone,
     h_max: f64,
 }

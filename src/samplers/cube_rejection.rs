@@ -45,7 +45,7 @@ const BLOCK_F32: usize = 16;
 pub(crate) const R2_MIN: f64 = 1.0 / (1u64 << 20) as f64;
 
 /// Cube rejection, counting trials.
-pub struct CubeRejection {
+pub(crate) struct CubeRejection {
     info: SamplerInfo,
 }
 
@@ -135,7 +135,7 @@ dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl CubeRejection {
     /// The exact probability that one trial is accepted: the ball's share of the cube, (4/3 pi) / 8.
-    pub const ACCEPTANCE: f64 = PI / 6.0;
+    pub(crate) const ACCEPTANCE: f64 = PI / 6.0;
 
     pub fn new(params: &SamplerParams) -> Result<CubeRejection, HatboxError> {
         // 3 uniforms a trial, trials geometric with success pi/6 (the near-origin cut changes

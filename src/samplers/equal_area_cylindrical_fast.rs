@@ -34,9 +34,9 @@ use rand::RngCore;
 /// Samples per block of the f64 batch form: small, so that the out-of-order core overlaps one
 /// block's generator chain with the previous block's vector arithmetic (measured best of
 /// 4, 8, 16, 32, 64 on a Sapphire-Rapids-class Xeon: 8 and 16).
-pub const BLOCK_F64: usize = 16;
+pub(crate) const BLOCK_F64: usize = 16;
 /// Samples per block of the f32 batch form (measured best: 64, four 16-lane vectors).
-pub const BLOCK_F32: usize = 64;
+pub(crate) const BLOCK_F32: usize = 64;
 
 /// The note's map with the polynomial sincos; registry name `equal-area-cylindrical-fast`.
 #[derive(Clone, Debug)]

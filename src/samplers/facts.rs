@@ -36,7 +36,7 @@ pub enum TrialDomain {
 /// A rejection sampler's trials.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Rejection {
-    pub trials_in: TrialDomain,
+    pub(crate) trials_in: TrialDomain,
     /// The exact probability that one trial is accepted: pi/6 for the cube, pi/4 for the
     /// square.
     pub acceptance: f64,

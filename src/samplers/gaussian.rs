@@ -30,7 +30,7 @@ const R2_MIN: f64 = 1e-30;
 /// 64-bit words per standard normal drawn by rand_distr's ziggurat, measured (see above).
 const WORDS_PER_NORMAL: f64 = 1.0220;
 
-pub struct Gaussian {
+pub(crate) struct Gaussian {
     info: SamplerInfo,
 }
 

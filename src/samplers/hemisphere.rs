@@ -14,7 +14,7 @@ use crate::geometry::Vec3;
 use crate::real::Real;
 use crate::targets::Target;
 
-pub struct Hemisphere {
+pub(crate) struct Hemisphere {
     frame: AxisFrame,
     target: Target,
     info: SamplerInfo,

@@ -35,7 +35,7 @@ const BLOCK_F64: usize = 32;
 /// same, 16 and 32 3.2-3.4).
 const BLOCK_F32: usize = 64;
 
-pub struct Marsaglia {
+pub(crate) struct Marsaglia {
     info: SamplerInfo,
 }
 
@@ -111,7 +111,7 @@ dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl Marsaglia {
     /// The exact probability that one trial is accepted: the disk's share of the square, pi / 4.
-    pub const ACCEPTANCE: f64 = std::f64::consts::FRAC_PI_4;
+    pub(crate) const ACCEPTANCE: f64 = std::f64::consts::FRAC_PI_4;
 
     pub fn new(params: &SamplerParams) -> Result<Marsaglia, HatboxError> {
         Ok(Marsaglia {

@@ -27,22 +27,22 @@ mod rejection_blocks;
 mod through_map;
 mod warp;
 
-pub use axis::THETA_MAX_MIN;
+pub(crate) use axis::THETA_MAX_MIN;
 pub use catalog::*;
-pub use cone::{ConeNaive, ConeVersine};
+pub(crate) use cone::{ConeNaive, ConeVersine};
 pub use cosine_hemisphere::CosineHemisphere;
-pub use cube_rejection::CubeRejection;
+pub(crate) use cube_rejection::CubeRejection;
 pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
-pub use gaussian::Gaussian;
-pub use hemisphere::Hemisphere;
-pub use lobes::{
+pub(crate) use gaussian::Gaussian;
+pub(crate) use hemisphere::Hemisphere;
+pub(crate) use lobes::{
     GgxNaive, GgxReflected, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive,
     PhongStable, VmfNaive, VmfStable, NAIVE_F32_COLLAPSE_BELOW,
 };
-pub use marsaglia::Marsaglia;
+pub(crate) use marsaglia::Marsaglia;
 pub use params::{EntryParam, Param, SamplerParams};
-pub use rand_distr_unit_sphere::RandDistrUnitSphere;
-pub use through_map::ThroughMap;
+pub(crate) use rand_distr_unit_sphere::RandDistrUnitSphere;
+pub(crate) use through_map::ThroughMap;
 
 pub mod equal_area_cylindrical_fast;
 

@@ -135,7 +135,7 @@ impl Param {
     }
 
     /// The lobe family the parameter belongs to (`None` for `theta_max` and `theta_i`).
-    pub fn lobe_family(self) -> Option<&'static str> {
+    pub(crate) fn lobe_family(self) -> Option<&'static str> {
         match self {
             Param::ThetaMax | Param::ThetaI => None,
             Param::Kappa => Some("vmf"),

@@ -15,7 +15,7 @@ use rand::Rng;
 use rand_distr::UnitSphere;
 use std::f64::consts::PI;
 
-pub struct RandDistrUnitSphere {
+pub(crate) struct RandDistrUnitSphere {
     info: SamplerInfo,
 }
 

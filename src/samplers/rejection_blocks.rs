@@ -176,7 +176,7 @@ impl<F: Copy + Default, const B: usize> Block<F, B> {
 
     /// Trial k's direction (garbage when rejected) and whether it is kept.
     #[inline(always)]
-    pub fn set_parts(&mut self, k: usize, (p, keep): ([F; 3], bool)) {
+    pub(crate) fn set_parts(&mut self, k: usize, (p, keep): ([F; 3], bool)) {
         (self.x[k], self.y[k], self.z[k], self.keep[k]) = (p[0], p[1], p[2], keep);
     }
 }

@@ -19,7 +19,7 @@ use crate::real::Real;
 use crate::targets::Target;
 
 /// A map whose forward formula can be evaluated in either float type.
-pub trait GenericForward: SphereMap + Default + Copy + 'static {
+pub(crate) trait GenericForward: SphereMap + Default + Copy + 'static {
     fn forward<F: Real>(u: F, v: F) -> Vec3<F>;
 }
 
@@ -45,7 +45,7 @@ impl GenericForward for EqualAreaOctahedral {
 }
 
 /// Uniform (u, v) through the map `M`; pdf `1 / M::area_element(M::inverse(omega))`.
-pub struct ThroughMap<M> {
+pub(crate) struct ThroughMap<M> {
     map: M,
     info: SamplerInfo,
 }
@@ -74,21 +74,21 @@ impl<M: GenericForward> ThroughMap<M> {
 
 impl ThroughMap<EqualAreaCylindrical> {
     /// `equal-area-cylindrical`: the note's sampler, uniform on the sphere.
-    pub fn equal_area_cylindrical() -> Self {
+    pub(crate) fn equal_area_cylindrical() -> Self {
         Self::with_info("equal-area-cylindrical", Target::UniformSphere, None, None)
     }
 }
 
 impl ThroughMap<EqualAreaOctahedral> {
     /// `equal-area-octahedral`: Clarberg's map, uniform on the sphere.
-    pub fn equal_area_octahedral() -> Self {
+    pub(crate) fn equal_area_octahedral() -> Self {
         Self::with_info("equal-area-octahedral", Target::UniformSphere, None, None)
     }
 }
 
 impl ThroughMap<LatLong> {
     /// `lat-long-naive`: claims the uniform sphere, has density `1 / (2 pi^2 sin theta)`.
-    pub fn lat_long_naive() -> Self {
+    pub(crate) fn lat_long_naive() -> Self {
         Self::with_info(
             "lat-long-naive",
             Target::UniformSphere,

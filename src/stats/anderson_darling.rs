@@ -110,7 +110,7 @@ pub fn anderson_darling_uniform(values: &mut [f64]) -> TestOutcome {
 /// Written as `-n - (1/n) sum_j [(2j - 1) ln u_(j) + (2n - 2j + 1) ln(1 - u_(j))]`, summed with
 /// Neumaier's compensation: the sum is about `-n^2` and `A^2` is O(1), so plain summation
 /// would lose `log10(n)` digits.
-pub fn ad_statistic_sorted(sorted: &[f64]) -> f64 {
+pub(crate) fn ad_statistic_sorted(sorted: &[f64]) -> f64 {
     let n = sorted.len();
     if n == 0 {
         return f64::NAN;
@@ -133,7 +133,7 @@ pub fn ad_statistic_sorted(sorted: &[f64]) -> f64 {
 }
 
 /// `P(A_n^2 > z)` for `n` values (see the module documentation).
-pub fn ad_sf(n: u64, z: f64) -> f64 {
+pub(crate) fn ad_sf(n: u64, z: f64) -> f64 {
     if n == 0 || z.is_nan() {
         return f64::NAN;
     }
@@ -182,7 +182,7 @@ fn g3_about_one() -> [f64; 6] {
 
 /// `P(A_inf^2 > z)`, the limiting law's survival function: `1 - `[`ad_limit_cdf`] below
 /// `z = 12` (where `p > 1.7e-6`), the tail expansion of the module documentation above.
-pub fn ad_limit_sf(z: f64) -> f64 {
+pub(crate) fn ad_limit_sf(z: f64) -> f64 {
     if z.is_nan() {
         return f64::NAN;
     }
@@ -197,7 +197,7 @@ pub fn ad_limit_sf(z: f64) -> f64 {
 const TAIL_FROM: f64 = 12.0;
 
 /// `ln P(A_inf^2 > z)`, finite for any finite `z` (for reporting p-values below 1e-300).
-pub fn ln_ad_limit_sf(z: f64) -> f64 {
+pub(crate) fn ln_ad_limit_sf(z: f64) -> f64 {
     if z < TAIL_FROM {
         ad_limit_sf(z).ln()
     } else {
@@ -211,7 +211,7 @@ pub fn ln_ad_limit_sf(z: f64) -> f64 {
 /// `t = (4j+1)^2 pi^2 / (8z)`, `f_j(z) = sum_{i>=0} A_i (z/8)^i / i!`,
 /// `A_0 = (pi / sqrt 2) e^-t / sqrt t`, `A_1 = (pi^1.5 / sqrt 2) erfc(sqrt t)` and
 /// `A_{i+1} = ((i - 1/2 - t) A_i + t A_{i-1}) / i`; terms with `t > 150` vanish.
-pub fn ad_limit_cdf(z: f64) -> f64 {
+pub(crate) fn ad_limit_cdf(z: f64) -> f64 {
     // ADinf(0.01) = 5.3e-53 (paper).
     if z.is_nan() {
         return f64::NAN;

@@ -36,7 +36,7 @@ pub const DEFAULT_MIN_EXPECTED: f64 = 5.0;
 /// `min(MIN_GROUPS, cells of positive probability)` groups. A partition with few cells runs
 /// unpooled; one whose cells had to be merged into a handful of groups is too coarse for its
 /// name (a "cube-64" test with 4 groups is not a cube-64 test) and too weak to report.
-pub const MIN_GROUPS: usize = 10;
+pub(crate) const MIN_GROUPS: usize = 10;
 
 /// Tolerance on `sum p_i = 1`: probabilities are normalised by their sum, but a sum further
 /// from 1 than this means the caller passed the wrong vector.
@@ -44,29 +44,29 @@ const PROB_SUM_TOLERANCE: f64 = 1e-6;
 
 /// Cells grouped so that every group has expected count `n p >= min_expected`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Pooling {
+pub(crate) struct Pooling {
     /// The group of each cell, or [`Pooling::OUTSIDE_SUPPORT`] for cells of probability 0.
-    pub group_of_cell: Vec<u32>,
+    pub(crate) group_of_cell: Vec<u32>,
     /// The probability of each group (the sum of its cells').
-    pub group_prob: Vec<f64>,
+    pub(crate) group_prob: Vec<f64>,
     /// The sample size the pooling was made for.
     pub n: u64,
-    pub min_expected: f64,
+    pub(crate) min_expected: f64,
 }
 
 /// Counts gathered into the groups of a [`Pooling`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct GroupCounts {
+pub(crate) struct GroupCounts {
     pub counts: Vec<u64>,
     /// Observations in cells of probability 0.
-    pub outside_support: u64,
+    pub(crate) outside_support: u64,
     /// The first such cell, if any.
-    pub first_outside_cell: Option<usize>,
+    pub(crate) first_outside_cell: Option<usize>,
 }
 
 impl Pooling {
     /// Marks a cell of probability 0: it belongs to no group.
-    pub const OUTSIDE_SUPPORT: u32 = u32::MAX;
+    pub(crate) const OUTSIDE_SUPPORT: u32 = u32::MAX;
 
     pub fn groups(&self) -> usize {
         self.group_prob.len()
@@ -76,7 +76,7 @@ impl Pooling {
         self.group_of_cell.len()
     }
 
-    pub fn cells_in_support(&self) -> usize {
+    pub(crate) fn cells_in_support(&self) -> usize {
         self.group_of_cell
             .iter()
             .filter(|&&g| g != Self::OUTSIDE_SUPPORT)
@@ -84,7 +84,7 @@ impl Pooling {
     }
 
     /// The smallest expected count of any group (infinite when there are no groups).
-    pub fn smallest_group_expected(&self) -> f64 {
+    pub(crate) fn smallest_group_expected(&self) -> f64 {
         let n = self.n as f64;
         self.group_prob
             .iter()
@@ -94,7 +94,7 @@ impl Pooling {
 
     /// Sums per-cell counts into groups. `counts.len()` must equal [`Pooling::cells`];
     /// extra or missing cells are the caller's bug and are ignored (zip).
-    pub fn group_counts(&self, counts: &[u64]) -> GroupCounts {
+    pub(crate) fn group_counts(&self, counts: &[u64]) -> GroupCounts {
         let mut out = GroupCounts {
             counts: vec![0; self.groups()],
             outside_support: 0,
@@ -130,7 +130,7 @@ impl Pooling {
 /// maps stay readable. Either way the grouping is a function of the expected counts alone
 /// (`n` and `probs`), never of the observed counts, so the statistic keeps its chi-square
 /// null distribution.
-pub fn pool_by_expected(probs: &[f64], n: u64, min_expected: f64) -> Pooling {
+pub(crate) fn pool_by_expected(probs: &[f64], n: u64, min_expected: f64) -> Pooling {
     let nf = n as f64;
     let mut group_of_cell = Vec::with_capacity(probs.len());
     let mut group_prob: Vec<f64> = Vec::new();
@@ -175,7 +175,7 @@ pub fn pool_by_expected(probs: &[f64], n: u64, min_expected: f64) -> Pooling {
 
 /// Pearson's `(O - E) / sqrt(E)` for every cell, unpooled (for residual maps).
 /// Cells of probability 0 give 0 when empty and `+inf` when they hold observations.
-pub fn pearson_residuals(counts: &[u64], probs: &[f64]) -> Vec<f64> {
+pub(crate) fn pearson_residuals(counts: &[u64], probs: &[f64]) -> Vec<f64> {
     let n: u64 = counts.iter().fold(0u64, |a, &c| a.saturating_add(c));
     let nf = n as f64;
     counts
@@ -404,7 +404,7 @@ fn largest_residual(counts: &[u64], probs: &[f64], n: f64) -> (f64, usize) {
 /// term's largest value is at an end of that interval and its smallest at `E = O` clamped into
 /// it. Summing the ends bounds `X^2` (ignoring that true probabilities sum to 1, which only
 /// widens the range). `None` when the test itself would not run.
-pub fn pearson_statistic_range(
+pub(crate) fn pearson_statistic_range(
     counts: &[u64],
     probs: &[f64],
     cell_error: f64,
@@ -444,7 +444,7 @@ pub fn pearson_statistic_range(
 /// A statistic whose null limit is chi-square with `dof` degrees of freedom, as a
 /// [`TestStat`]: the p-value from the survival function, and `log10_p` in the metrics where
 /// that underflows (see [`ln_chi_square_sf`]).
-pub fn chi_square_limit_stat(name: &str, statistic: f64, dof: f64) -> TestStat {
+pub(crate) fn chi_square_limit_stat(name: &str, statistic: f64, dof: f64) -> TestStat {
     let sf = ChiSquared::new(dof)
         .map(|d| d.sf(statistic))
         .unwrap_or(f64::NAN);
@@ -473,7 +473,7 @@ pub fn chi_square_limit_stat(name: &str, statistic: f64, dof: f64) -> TestStat {
 /// 6.5.31), evaluated by the modified Lentz method (Press et al., *Numerical Recipes*, 3rd ed.,
 /// sec. 5.2 and 6.2). It converges fast for `y > a + 1`, which holds wherever `Q` underflows;
 /// elsewhere `ln(sf)` is returned directly.
-pub fn ln_chi_square_sf(x: f64, dof: f64) -> f64 {
+pub(crate) fn ln_chi_square_sf(x: f64, dof: f64) -> f64 {
     let (a, y) = (0.5 * dof, 0.5 * x);
     if y.is_nan() || y <= a + 1.0 {
         return match ChiSquared::new(dof) {

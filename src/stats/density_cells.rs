@@ -25,14 +25,14 @@ use std::f64::consts::TAU;
 
 /// Relative tolerance of each band's mass: at `n = 1e9` a cell of probability `1e-4` has
 /// relative standard deviation `3e-3`, nine orders above it.
-pub const REL_TOL: f64 = 1e-12;
+pub(crate) const REL_TOL: f64 = 1e-12;
 /// [`CellProbabilities::method`](super::CellProbabilities) of cells computed here: their
 /// error bound is carried into the tests' verdicts.
 pub const METHOD: &str = "adaptive Gauss-Kronrod (7, 15) on the pdf, per versine band";
 /// An absolute floor under every tolerance: a cell probability known to 1e-20 is exact for any
 /// sample count hatbox accepts (2^53 directions expect at most 1e-4 of a count from it), and
 /// cells far out in a lobe's tail, whose mass is 1e-217, need not be integrated to 1e-229.
-pub const ABS_FLOOR: f64 = 1e-20;
+pub(crate) const ABS_FLOOR: f64 = 1e-20;
 /// Pieces per band before the cubature gives up and the target is refused.
 const MAX_PIECES: usize = 4096;
 
@@ -58,7 +58,7 @@ fn breakpoints(lobe: &Lobe, h0: f64, h1: f64) -> Vec<f64> {
 /// The mass of the band `h0 <= h <= h1` (`0 <= h0 <= h1 <= 2`) under the lobe, with its error
 /// estimate. An error when the pdf is negative, NaN or infinite at a node, or when the
 /// cubature cannot reach its tolerance.
-pub fn band_mass(lobe: &Lobe, h0: f64, h1: f64) -> Result<Estimate, HatboxError> {
+pub(crate) fn band_mass(lobe: &Lobe, h0: f64, h1: f64) -> Result<Estimate, HatboxError> {
     let mut bad: Option<(f64, f64)> = None;
     let f = |h: f64| {
         let p = lobe.pdf_versine(h);
@@ -95,7 +95,7 @@ pub fn band_mass(lobe: &Lobe, h0: f64, h1: f64) -> Result<Estimate, HatboxError>
 }
 
 /// The masses of the bands between consecutive `edges` (ascending, from 0 to 2).
-pub fn band_masses(lobe: &Lobe, edges: &[f64]) -> Result<Vec<Estimate>, HatboxError> {
+pub(crate) fn band_masses(lobe: &Lobe, edges: &[f64]) -> Result<Vec<Estimate>, HatboxError> {
     edges
         .windows(2)
         .map(|w| band_mass(lobe, w[0], w[1]))
@@ -118,7 +118,7 @@ pub fn pdf_integral(lobe: &Lobe) -> Result<Estimate, HatboxError> {
 /// The cell probabilities of `nphi` equal sectors of each band between `edges`: band `j`'s
 /// cells are `j * nphi .. (j + 1) * nphi`, each `M_j / nphi`. The bound is the largest band
 /// error over `nphi`.
-pub fn ring_sector_probabilities(
+pub(crate) fn ring_sector_probabilities(
     lobe: &Lobe,
     edges: &[f64],
     nphi: usize,
@@ -313,7 +313,7 @@ fn refuse_bad_values(d: &Density, guard: &PdfGuard) -> Result<(), HatboxError> {
 
 /// Cell probabilities of `nphi` equal sectors of each band between `edges`, for a density
 /// given by its pdf alone (in local coordinates about +z), cell by cell in parallel.
-pub fn density_ring_sector_probabilities(
+pub(crate) fn density_ring_sector_probabilities(
     d: &Density,
     edges: &[f64],
     nphi: usize,
@@ -351,7 +351,7 @@ pub fn density_ring_sector_probabilities(
 /// edges of about equal mass: `rings + 1` versines from 0 to 2, from the cumulative mass of
 /// 242 bands (geometric in `h` down to `2^-59`), interpolated linearly inside a band. The
 /// edges only shape the cells; their probabilities come from [`density_ring_sector_probabilities`].
-pub fn density_integral_and_rings(
+pub(crate) fn density_integral_and_rings(
     d: &Density,
     rings: usize,
 ) -> Result<(Estimate, Vec<f64>), HatboxError> {

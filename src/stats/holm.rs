@@ -15,7 +15,7 @@ pub struct HolmDecision {
     pub threshold: f64,
     pub reject: bool,
     /// 1-based position in the ascending order of p-values.
-    pub rank: usize,
+    pub(crate) rank: usize,
 }
 
 /// Holm's decisions for `p_values`, returned in input order.

@@ -29,9 +29,9 @@ use statrs::function::gamma::ln_gamma;
 use std::f64::consts::{LN_10, PI};
 
 /// Largest `n` for which the exact Durbin-matrix cdf is used.
-pub const EXACT_MAX_N: u64 = 140;
+pub(crate) const EXACT_MAX_N: u64 = 140;
 /// Largest `n` for which the one-sided tail is summed exactly (O(n) terms).
-pub const ONE_SIDED_EXACT_MAX_N: u64 = 1_000_000;
+pub(crate) const ONE_SIDED_EXACT_MAX_N: u64 = 1_000_000;
 /// Below this p-value the two-sided tail is taken as twice the one-sided one.
 const TAIL_SWITCH: f64 = 1e-3;
 
@@ -78,7 +78,7 @@ pub fn ks_uniform(values: &mut [f64]) -> TestOutcome {
 }
 
 /// `(D, D+, D-)` of values sorted ascending, each clamped to [0, 1] (NaN counts as 1).
-pub fn ks_statistic_sorted(sorted: &[f64]) -> (f64, f64, f64) {
+pub(crate) fn ks_statistic_sorted(sorted: &[f64]) -> (f64, f64, f64) {
     let n = sorted.len() as f64;
     let (mut dp, mut dm) = (0.0f64, 0.0f64);
     for (i, &v) in sorted.iter().enumerate() {
@@ -181,7 +181,7 @@ const PELZ_GOOD_MAX_NX2: f64 = 2.2;
 /// - `K3 = sqrt(2pi)/(6480 z^10) sum (-30z^6 - 90z^8 + pi^2 (135z^4 - 96z^6) m^2/4
 ///   + pi^4 (212z^4 - 60z^2) m^4/16 + pi^6 (5 - 30z^2) m^6/64) q^(m^2)
 ///   + sqrt(2pi) pi^2/(216 z^6) sum (3z^2 - pi^2 k^2) k^2 r^(k^2)`.
-pub fn pelz_good_cdf(n: u64, d: f64) -> f64 {
+pub(crate) fn pelz_good_cdf(n: u64, d: f64) -> f64 {
     if d.is_nan() || d <= 0.0 {
         return 0.0;
     }
@@ -242,7 +242,7 @@ pub fn pelz_good_cdf(n: u64, d: f64) -> f64 {
 /// For `lambda >= 1` the alternating series is summed directly (its terms fall by
 /// `exp(-6 lambda^2)` at least; the error is below the first omitted term). Below 1, where
 /// `P > 0.27`, the complement of `sqrt(2 pi) / lambda sum_k exp(-(2k-1)^2 pi^2 / (8 lambda^2))`.
-pub fn kolmogorov_sf(lambda: f64) -> f64 {
+pub(crate) fn kolmogorov_sf(lambda: f64) -> f64 {
     if lambda.is_nan() {
         return f64::NAN;
     }
@@ -281,7 +281,7 @@ pub fn kolmogorov_sf(lambda: f64) -> f64 {
 /// `P(D+ >= d) = d sum_{j=0}^{floor(n (1-d))} C(n, j) (1 - d - j/n)^(n-j) (d + j/n)^(j-1)`,
 /// for `0 < d < 1`. All terms are positive; they are combined in log space
 /// (log-sum-exp), so the result stays finite far below the f64 range. O(n) work.
-pub fn ln_smirnov_one_sided_sf(n: u64, d: f64) -> f64 {
+pub(crate) fn ln_smirnov_one_sided_sf(n: u64, d: f64) -> f64 {
     if d.is_nan() || d <= 0.0 {
         return 0.0;
     }
@@ -318,7 +318,7 @@ pub fn ln_smirnov_one_sided_sf(n: u64, d: f64) -> f64 {
 /// `1 / (i - j + 1)!` on and below the superdiagonal, the first column and last row reduced by
 /// powers of `h`. Scaled by powers of 2 while powering to stay in range. O(m^3 log n) work:
 /// meant for `n <= 140` and moderate `n d`.
-pub fn ks_cdf_exact(n: usize, d: f64) -> f64 {
+pub(crate) fn ks_cdf_exact(n: usize, d: f64) -> f64 {
     if n == 0 || d.is_nan() || d <= 0.0 {
         return 0.0;
     }

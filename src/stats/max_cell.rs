@@ -25,7 +25,7 @@ use serde_json::{json, Map};
 use statrs::distribution::{Binomial, DiscreteCDF};
 
 /// Cells on each side (deficit, excess) whose exact tail is evaluated.
-pub const CANDIDATES: usize = 16;
+pub(crate) const CANDIDATES: usize = 16;
 
 /// The scan test of `counts` against cell probabilities `probs` (same length, summing to 1).
 ///
@@ -33,7 +33,7 @@ pub const CANDIDATES: usize = 16;
 /// of the most extreme cell), `observed`, `expected`, `cell_p` (its two-sided tail), and
 /// `outside_support` when counts fall in cells of probability 0. Skipped without counts or
 /// when the lengths differ.
-pub fn max_cell_deviation(name: &str, counts: &[u64], probs: &[f64]) -> TestOutcome {
+pub(crate) fn max_cell_deviation(name: &str, counts: &[u64], probs: &[f64]) -> TestOutcome {
     if counts.len() != probs.len() {
         return TestOutcome::skipped(
             name,

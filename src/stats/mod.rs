@@ -3,7 +3,7 @@
 //! Everything here works on directions in f64 and is independent of how they were made: no
 //! partition is built from any sampler's map, so binning cannot be circular.
 
-pub mod density_cells;
+pub(crate) mod density_cells;
 pub mod partitions;
 pub mod quadrature;
 pub mod serial;
@@ -20,7 +20,7 @@ pub mod kolmogorov_smirnov;
 pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
-pub mod spherical_harmonics;
+pub(crate) mod spherical_harmonics;
 #[warn(missing_docs)]
 pub mod two_sample;
 pub mod vectors;
@@ -36,7 +36,7 @@ pub struct PValue {
 
 impl PValue {
     /// The smallest p-value reported as measured; below it, `< 1e-300`.
-    pub const FLOOR: f64 = 1e-300;
+    pub(crate) const FLOOR: f64 = 1e-300;
 
     /// Wraps a survival-function value, turning underflow (0 or subnormal) into a bound.
     pub fn from_sf(p: f64) -> PValue {
@@ -130,7 +130,7 @@ impl TestOutcome {
 
     /// The same outcome under another name (callers name tests after their partition or
     /// marginal, e.g. `"cube-64-chi2"`, `"ks-z"`).
-    pub fn renamed(self, name: impl Into<String>) -> TestOutcome {
+    pub(crate) fn renamed(self, name: impl Into<String>) -> TestOutcome {
         match self {
             TestOutcome::Ran(mut t) => {
                 t.name = name.into();
@@ -173,7 +173,7 @@ impl CellProbabilities {
     /// (the error bound plus 16 ulps of 1): a cell wholly outside a cap's support, say, whose
     /// corner formulas cancel to -1e-17. A value further below 0 is left for the test to
     /// refuse, since it means a wrong formula rather than rounding.
-    pub fn clamp_round_off(mut self) -> CellProbabilities {
+    pub(crate) fn clamp_round_off(mut self) -> CellProbabilities {
         let floor = -(self.max_abs_error + 16.0 * f64::EPSILON);
         for p in &mut self.p {
             if *p < 0.0 && *p >= floor {

@@ -59,11 +59,11 @@ pub struct Estimate {
     /// Whether `abs_error` met the requested tolerance within the interval budget.
     pub converged: bool,
     /// Integrand evaluations used.
-    pub evaluations: usize,
+    pub(crate) evaluations: usize,
 }
 
 /// One application of the (7, 15) pair on `[a, b]`: `(K15, error estimate)`.
-pub fn gauss_kronrod_15<F: FnMut(f64) -> f64>(f: &mut F, a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn gauss_kronrod_15<F: FnMut(f64) -> f64>(f: &mut F, a: f64, b: f64) -> (f64, f64) {
     let c = 0.5 * (a + b);
     let h = 0.5 * (b - a);
     let fc = f(c);
@@ -142,7 +142,7 @@ pub fn integrate<F: FnMut(f64) -> f64>(
 
 /// The three-point Gauss-Legendre rule on `[a, b]` as `(node, weight)` pairs: exact for
 /// polynomials of degree <= 5 (nodes 0, +-sqrt(3/5); weights 8/9, 5/9 on [-1, 1]).
-pub fn gauss_legendre_3(a: f64, b: f64) -> [(f64, f64); 3] {
+pub(crate) fn gauss_legendre_3(a: f64, b: f64) -> [(f64, f64); 3] {
     #[allow(clippy::excessive_precision)]
     const X: f64 = 0.774_596_669_241_483_377_035_853_079_956_480; // sqrt(3/5)
     let c = 0.5 * (a + b);

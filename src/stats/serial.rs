@@ -110,7 +110,7 @@ impl SerialMoments {
 
     /// [`SerialMoments::push`] for a direction whose [`sh::polynomials`] the caller has.
     #[inline]
-    pub fn push_polynomials(&mut self, p: &[f64; sh::COUNT]) {
+    pub(crate) fn push_polynomials(&mut self, p: &[f64; sh::COUNT]) {
         let f: [f64; DIM] = std::array::from_fn(|i| p[i]);
         self.n += 1;
         for a in 0..DIM {
@@ -134,7 +134,7 @@ impl SerialMoments {
 
     /// Adds the directions and pairs of another stretch (no pair is formed across the join).
     /// Merge in a fixed order for bit-identical sums.
-    pub fn merge(&mut self, other: &SerialMoments) {
+    pub(crate) fn merge(&mut self, other: &SerialMoments) {
         fn add<const K: usize>(a: &mut [f64; K], b: &[f64; K]) {
             a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
         }
@@ -209,7 +209,7 @@ impl SerialMoments {
     /// features (`ω` itself, centred by its mean): the figure to read when `serial-sh-1`
     /// rejects; near 0 for iid directions of any law, -1 for `ω, -ω, ...`, near 1 for a slow
     /// random walk.
-    pub fn successive_correlation(&self) -> f64 {
+    pub(crate) fn successive_correlation(&self) -> f64 {
         if self.pairs == 0 || self.n == 0 {
             return 0.0;
         }
@@ -409,7 +409,7 @@ fn margins(table: &[u64], k: usize) -> (Vec<u64>, Vec<u64>) {
 
 /// The cube size `M` of the default pair partition for `n` directions: the largest of
 /// 1, 2, 4 whose `36 M^4` pair cells expect about 40 pairs or more from `n / 2` pairs.
-pub fn default_pair_cube(n: u64) -> u32 {
+pub(crate) fn default_pair_cube(n: u64) -> u32 {
     let pairs = n as f64 / 2.0;
     [4u32, 2]
         .into_iter()

@@ -79,7 +79,7 @@ impl SobolevAccumulator {
     /// [`SobolevAccumulator::push`] for a direction whose [`sh::polynomials`] the caller has
     /// (the family shares them with the serial tests).
     #[inline(always)]
-    pub fn push_polynomials(&mut self, p: &[f64; COUNT]) {
+    pub(crate) fn push_polynomials(&mut self, p: &[f64; COUNT]) {
         for (s, v) in self.sums.iter_mut().zip(p) {
             *s += v;
         }
@@ -110,7 +110,7 @@ impl SobolevAccumulator {
 
     /// Adds another accumulator's directions. Merge chunks in a fixed order for
     /// bit-identical results.
-    pub fn merge(&mut self, other: &SobolevAccumulator) {
+    pub(crate) fn merge(&mut self, other: &SobolevAccumulator) {
         for (s, v) in self.sums.iter_mut().zip(&other.sums) {
             *s += v;
         }
@@ -123,7 +123,7 @@ impl SobolevAccumulator {
     }
 
     /// `sum_i Y_lm(ω_i)`, normalised, in the index order of [`super::spherical_harmonics`].
-    pub fn harmonic_sums(&self) -> [f64; COUNT] {
+    pub(crate) fn harmonic_sums(&self) -> [f64; COUNT] {
         let c = sh::normalization();
         std::array::from_fn(|i| c[i] * self.sums[i])
     }

@@ -17,12 +17,13 @@ use crate::geometry::Vec3;
 use std::f64::consts::PI;
 
 /// Number of harmonics of degrees 1 to 4: 3 + 5 + 7 + 9.
-pub const COUNT: usize = 24;
+pub(crate) const COUNT: usize = 24;
 
 /// The index range of each degree `l = 1..=4` in the arrays of this module.
-pub const DEGREE_RANGES: [std::ops::Range<usize>; 4] = [0..3, 3..8, 8..15, 15..24];
+pub(crate) const DEGREE_RANGES: [std::ops::Range<usize>; 4] = [0..3, 3..8, 8..15, 15..24];
 
 /// The array index of `Y_lm`, for `1 <= l <= 4` and `-l <= m <= l`.
+#[cfg(test)]
 pub const fn index(l: usize, m: isize) -> usize {
     (l * l - 1 + l).wrapping_add_signed(m)
 }
@@ -31,7 +32,7 @@ pub const fn index(l: usize, m: isize) -> usize {
 ///
 /// About 30 multiplications; this is the inner loop of the Sobolev tests.
 #[inline(always)]
-pub fn polynomials(omega: Vec3<f64>) -> [f64; COUNT] {
+pub(crate) fn polynomials(omega: Vec3<f64>) -> [f64; COUNT] {
     let [x, y, z] = omega;
     let (x2, y2, z2) = (x * x, y * y, z * z);
     let (xy, yz, xz) = (x * y, y * z, x * z);
@@ -73,7 +74,7 @@ pub fn polynomials(omega: Vec3<f64>) -> [f64; COUNT] {
 }
 
 /// The constants `c_lm` with `Y_lm = c_lm P_lm`, in index order.
-pub fn normalization() -> [f64; COUNT] {
+pub(crate) fn normalization() -> [f64; COUNT] {
     let c1 = (3.0 / (4.0 * PI)).sqrt();
     let c2a = 0.5 * (15.0 / PI).sqrt();
     let c20 = 0.25 * (5.0 / PI).sqrt();
@@ -99,6 +100,7 @@ pub fn normalization() -> [f64; COUNT] {
 }
 
 /// The 24 orthonormal real harmonics `Y_lm(omega)` of degrees 1 to 4, in index order.
+#[cfg(test)]
 pub fn real_sh(omega: Vec3<f64>) -> [f64; COUNT] {
     let p = polynomials(omega);
     let c = normalization();

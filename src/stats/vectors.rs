@@ -92,7 +92,7 @@ impl VectorStats {
         Some(unit)
     }
 
-    pub fn merge(&mut self, o: &VectorStats) {
+    pub(crate) fn merge(&mut self, o: &VectorStats) {
         self.n += o.n;
         self.non_finite += o.non_finite;
         self.first_non_finite = min_index(self.first_non_finite, o.first_non_finite);

@@ -12,11 +12,11 @@ use crate::geometry::{frame_from_axis, from_frame, Vec3};
 use std::sync::Arc;
 
 /// The pdf a [`Density`] evaluates: world direction in, density out.
-pub type PdfFn = dyn Fn(Vec3<f64>) -> f64 + Send + Sync;
+pub(crate) type PdfFn = dyn Fn(Vec3<f64>) -> f64 + Send + Sync;
 
 /// The azimuths (radians, in [0, 2 pi)) at which a pdf has a kink or jump on the circle of a
 /// given versine, in the frame about the target's axis.
-pub type AzimuthBreaksFn = dyn Fn(f64) -> Vec<f64> + Send + Sync;
+pub(crate) type AzimuthBreaksFn = dyn Fn(f64) -> Vec<f64> + Send + Sync;
 
 /// A density on the sphere given by its pdf.
 #[derive(Clone)]
@@ -48,14 +48,14 @@ impl Density {
     /// integral around the circle, has a kink or a jump. The cubature's error estimate
     /// assumes a smooth integrand between breakpoints: a kink it is not told of can make it
     /// report 1e-13 where the error is 1e-8.
-    pub fn versine_breaks(mut self, breaks: Vec<f64>) -> Density {
+    pub(crate) fn versine_breaks(mut self, breaks: Vec<f64>) -> Density {
         self.versine_breaks = breaks.into_iter().filter(|h| h.is_finite()).collect();
         self
     }
 
     /// Declares, for each versine, the azimuths where the pdf has a kink or a jump (a
     /// `max(0, wi . h)` factor, say), as [`Density::versine_breaks`] does for the polar angle.
-    pub fn azimuth_breaks(
+    pub(crate) fn azimuth_breaks(
         mut self,
         breaks: impl Fn(f64) -> Vec<f64> + Send + Sync + 'static,
     ) -> Density {
@@ -64,12 +64,12 @@ impl Density {
     }
 
     /// The declared versine breakpoints.
-    pub fn versine_breakpoints(&self) -> &[f64] {
+    pub(crate) fn versine_breakpoints(&self) -> &[f64] {
         &self.versine_breaks
     }
 
     /// The declared azimuth breakpoints on the circle of versine `h` (none by default).
-    pub fn azimuth_breakpoints(&self, h: f64) -> Vec<f64> {
+    pub(crate) fn azimuth_breakpoints(&self, h: f64) -> Vec<f64> {
         self.azimuth_breaks.as_ref().map_or_else(Vec::new, |f| f(h))
     }
 
@@ -102,7 +102,7 @@ impl Density {
 
     /// The same density seen in the frame whose z axis is `axis`: its pdf takes local
     /// coordinates.
-    pub fn in_frame_of(&self, axis: Vec3<f64>) -> Density {
+    pub(crate) fn in_frame_of(&self, axis: Vec3<f64>) -> Density {
         if axis == super::Z_AXIS {
             return self.clone();
         }

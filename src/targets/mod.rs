@@ -13,7 +13,7 @@ mod density;
 pub mod lobes;
 mod reflected;
 mod visible_normals;
-pub use density::{Density, PdfFn};
+pub use density::Density;
 pub use lobes::Lobe;
 pub use reflected::ggx_reflected;
 pub use visible_normals::ggx_visible_normals;
@@ -51,7 +51,7 @@ pub fn one_minus_cos(t: f64) -> f64 {
 /// into [0, 1] (values outside come only from directions outside the support, which the
 /// vector checks count).
 #[inline]
-pub fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
+pub(crate) fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
     let w = w.clamp(0.0, 1.0);
     let z = 1.0 - 2.0 * w;
     let r = 2.0 * (w * (1.0 - w)).sqrt();
@@ -96,7 +96,7 @@ impl Target {
     /// Whether the target has a probability integral transform ([`Target::to_uniform`]), on
     /// which the PIT-space binnings, the Sobolev, serial and marginal tests run. Every target
     /// but a [`Density`] given by its pdf alone has one.
-    pub fn has_pit(&self) -> bool {
+    pub(crate) fn has_pit(&self) -> bool {
         !matches!(self, Target::Density { .. })
     }
 
@@ -334,7 +334,7 @@ impl Target {
     /// z = 0, probability 2^-24 a sample) would otherwise fall in a cell of probability 0 and
     /// reject a correct sampler. Moving it by at most the tolerance cannot hide a defect: the
     /// vector checks count every direction outside the support before this.
-    pub fn nudge_into_support(&self, local: Vec3<f64>) -> Vec3<f64> {
+    pub(crate) fn nudge_into_support(&self, local: Vec3<f64>) -> Vec3<f64> {
         if matches!(self, Target::UniformSphere) {
             return local;
         }

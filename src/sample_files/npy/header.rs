@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// The dict of a `.npy` header: exactly the keys `descr`, `fortran_order` and `shape`.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct NpyHeader {
+pub(crate) struct NpyHeader {
     pub descr: String,
     pub fortran_order: bool,
     pub shape: Vec<u64>,

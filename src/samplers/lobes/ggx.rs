@@ -25,12 +25,12 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 
 /// The stable GGX normal sampler, in the versine.
-pub struct GgxStable(LobeWarp);
+pub(crate) struct GgxStable(LobeWarp);
 
 stable_sampler!(GgxStable, "ggx", Param::Alpha);
 
 /// The textbook GGX normal sampler, `cos theta = 1 / sqrt(1 + alpha^2 xi / (1 - xi))`.
-pub struct GgxNaive {
+pub(crate) struct GgxNaive {
     core: NaiveCore,
     alpha: f64,
 }

@@ -15,7 +15,7 @@ use crate::samplers::{SamplerInfo, SamplerParams};
 use crate::targets::{ggx_reflected, Target};
 
 /// GGX reflection of `wo` about a visible normal.
-pub struct GgxReflected {
+pub(crate) struct GgxReflected {
     normals: GgxVisible,
     wo: Vec3<f64>,
     target: Target,

@@ -109,7 +109,7 @@ fn unstretch<F: Real>(alpha: F, x: F, y: F, z: F) -> Vec3<F> {
 }
 
 /// The spherical-cap sampler of GGX visible normals (Dupuy and Benyoub 2023).
-pub struct GgxVisible {
+pub(crate) struct GgxVisible {
     v: Visible,
     /// `wi_s.x`.
     wx: f64,
@@ -161,7 +161,7 @@ impl TwoUniformWarp for GgxVisible {
 }
 
 /// Heitz's 2018 sampler of GGX visible normals: a disk warp in a basis about `wi_s`.
-pub struct GgxVisibleHeitz {
+pub(crate) struct GgxVisibleHeitz {
     v: Visible,
     /// `T1`, `T2`, `wi_s`.
     basis: [Vec3<f64>; 3],

@@ -29,12 +29,12 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 
 /// The stable Henyey-Greenstein sampler, in the versine about the axis of its mass.
-pub struct HgStable(LobeWarp);
+pub(crate) struct HgStable(LobeWarp);
 
 stable_sampler!(HgStable, "hg", Param::G);
 
 /// The textbook Henyey-Greenstein inversion (Henyey-Greenstein 1941; pbrt-v4).
-pub struct HgNaive {
+pub(crate) struct HgNaive {
     core: NaiveCore,
     g: f64,
 }

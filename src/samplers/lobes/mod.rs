@@ -29,13 +29,13 @@ mod hg;
 mod phong;
 mod vmf;
 
-pub use ggx::{GgxNaive, GgxStable};
-pub use ggx_reflected::GgxReflected;
+pub(crate) use ggx::{GgxNaive, GgxStable};
+pub(crate) use ggx_reflected::GgxReflected;
 pub(crate) use ggx_visible::Visible;
-pub use ggx_visible::{GgxVisible, GgxVisibleHeitz};
-pub use hg::{HgNaive, HgStable};
-pub use phong::{PhongNaive, PhongStable};
-pub use vmf::{VmfNaive, VmfStable};
+pub(crate) use ggx_visible::{GgxVisible, GgxVisibleHeitz};
+pub(crate) use hg::{HgNaive, HgStable};
+pub(crate) use phong::{PhongNaive, PhongStable};
+pub(crate) use vmf::{VmfNaive, VmfStable};
 
 use super::axis::{self, AxisFrame};
 use super::warp::TwoUniformWarp;
@@ -47,7 +47,7 @@ use crate::targets::{Lobe, Target};
 
 /// Below this median polar angle (2^-12 rad) a naive lobe form's `cos theta` rounds to 1 in
 /// f32 for more than half the samples: the f32 form collapses onto the axis.
-pub const NAIVE_F32_COLLAPSE_BELOW: f64 = 2.4e-4;
+pub(crate) const NAIVE_F32_COLLAPSE_BELOW: f64 = 2.4e-4;
 
 /// The claimed lobe target of a lobe sampler named `name` that takes `param` (with `default`
 /// for a mutant): the lobe as the user gave it, about the unit axis.
@@ -231,7 +231,7 @@ pub(crate) mod testing {
 
     /// Every f32 and f64 output over [`uniforms`] (and f64 samples from a generator) is unit
     /// within a few ulps and in the claimed support.
-    pub fn unit_and_in_support(s: &dyn Sampler) {
+    pub(crate) fn unit_and_in_support(s: &dyn Sampler) {
         let t = s.info().claims.clone();
         let mut rng = crate::rng::chunk_rng(5, 6, 7);
         let mut outs: Vec<(Vec3<f64>, f64)> = Vec::new();
@@ -255,7 +255,7 @@ pub(crate) mod testing {
     /// The largest relative error of the versine (about the claimed target's axis) of the f32
     /// output against `reference`'s f64 output for the same uniforms (the sampler itself, to
     /// measure what its f32 form loses), over [`uniforms`] with `u0` in (0, 1).
-    pub fn max_rel_versine_error(s: &dyn Sampler, reference: &dyn Sampler) -> f64 {
+    pub(crate) fn max_rel_versine_error(s: &dyn Sampler, reference: &dyn Sampler) -> f64 {
         let axis = reference.info().claims.axis();
         let mut worst = 0.0f64;
         for (a, b) in uniforms() {

@@ -22,12 +22,12 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 
 /// The stable Phong sampler, in the versine.
-pub struct PhongStable(LobeWarp);
+pub(crate) struct PhongStable(LobeWarp);
 
 stable_sampler!(PhongStable, "phong", Param::Exponent);
 
 /// The textbook Phong sampler, `cos theta = xi^{1 / (n + 1)}`.
-pub struct PhongNaive {
+pub(crate) struct PhongNaive {
     core: NaiveCore,
     /// `1 / (n + 1)`, in f64.
     inv_n1: f64,

@@ -25,12 +25,12 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 
 /// The stable vMF sampler (Jakob 2012), in the versine.
-pub struct VmfStable(LobeWarp);
+pub(crate) struct VmfStable(LobeWarp);
 
 stable_sampler!(VmfStable, "vmf", Param::Kappa);
 
 /// The textbook vMF sampler, `cos theta = 1 + ln(xi + (1 - xi) e^{-2 kappa}) / kappa`.
-pub struct VmfNaive {
+pub(crate) struct VmfNaive {
     core: NaiveCore,
     kappa: f64,
     /// `e^{-2 kappa}`, in f64 (rounded to the sampler's type where used).

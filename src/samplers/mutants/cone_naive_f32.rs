@@ -21,7 +21,7 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Sampler, SamplerInfo, SamplerParams};
 use std::f64::consts::TAU;
 
-pub struct ConeNaiveF32 {
+pub(crate) struct ConeNaiveF32 {
     naive: ConeNaive,
     axis: Vec3<f64>,
     /// `1 - fl32(cos theta_max)`, exact in f64; 0 when the cone has collapsed.
@@ -31,7 +31,7 @@ pub struct ConeNaiveF32 {
 
 impl ConeNaiveF32 {
     pub const NAME: &'static str = "mutant:cone-naive-f32";
-    pub const DEFAULT_THETA_MAX: f64 = 1e-4;
+    pub(crate) const DEFAULT_THETA_MAX: f64 = 1e-4;
 
     pub fn new(params: &SamplerParams) -> Result<ConeNaiveF32, HatboxError> {
         let theta_max = axis::theta_max(Self::NAME, params, Some(Self::DEFAULT_THETA_MAX))?;

@@ -16,7 +16,7 @@ use crate::samplers::{SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 use std::f64::consts::TAU;
 
-pub struct ConeThetaUniform {
+pub(crate) struct ConeThetaUniform {
     frame: AxisFrame,
     theta_max: f64,
     info: SamplerInfo,
@@ -24,7 +24,7 @@ pub struct ConeThetaUniform {
 
 impl ConeThetaUniform {
     pub const NAME: &'static str = "mutant:cone-theta-uniform";
-    pub const DEFAULT_THETA_MAX: f64 = 0.5;
+    pub(crate) const DEFAULT_THETA_MAX: f64 = 0.5;
 
     pub fn new(params: &SamplerParams) -> Result<ConeThetaUniform, HatboxError> {
         let theta_max = axis::theta_max(Self::NAME, params, Some(Self::DEFAULT_THETA_MAX))?;

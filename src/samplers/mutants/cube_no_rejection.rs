@@ -21,7 +21,7 @@ use crate::samplers::{Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 use std::f64::consts::PI;
 
-pub struct CubeNoRejection {
+pub(crate) struct CubeNoRejection {
     info: SamplerInfo,
 }
 

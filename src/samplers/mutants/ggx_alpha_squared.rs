@@ -16,11 +16,11 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 use crate::targets::{Lobe, Target};
 
-pub struct GgxAlphaSquared(LobeWarp);
+pub(crate) struct GgxAlphaSquared(LobeWarp);
 
 impl GgxAlphaSquared {
     pub const NAME: &'static str = "mutant:ggx-alpha-squared";
-    pub const DEFAULT_ALPHA: f64 = 0.3;
+    pub(crate) const DEFAULT_ALPHA: f64 = 0.3;
 
     pub fn new(params: &SamplerParams) -> Result<GgxAlphaSquared, HatboxError> {
         let claims = lobes::claimed(Self::NAME, params, Param::Alpha, Some(Self::DEFAULT_ALPHA))?;

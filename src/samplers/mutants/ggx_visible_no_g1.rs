@@ -20,12 +20,12 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{SamplerInfo, SamplerParams};
 use crate::targets::{Lobe, Target, Z_AXIS};
 
-pub struct GgxVisibleNoG1(LobeWarp);
+pub(crate) struct GgxVisibleNoG1(LobeWarp);
 
 impl GgxVisibleNoG1 {
     pub const NAME: &'static str = "mutant:ggx-visible-no-g1";
-    pub const DEFAULT_ALPHA: f64 = 0.3;
-    pub const DEFAULT_THETA_I: f64 = 1.0;
+    pub(crate) const DEFAULT_ALPHA: f64 = 0.3;
+    pub(crate) const DEFAULT_THETA_I: f64 = 1.0;
 
     pub fn new(params: &SamplerParams) -> Result<GgxVisibleNoG1, HatboxError> {
         let v = Visible::of(

@@ -13,7 +13,7 @@ use crate::samplers::{SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 use std::f64::consts::PI;
 
-pub struct HemisphereOnly {
+pub(crate) struct HemisphereOnly {
     info: SamplerInfo,
 }
 

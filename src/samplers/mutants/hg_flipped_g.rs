@@ -15,11 +15,11 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 use crate::targets::{Lobe, Target};
 
-pub struct HgFlippedG(LobeWarp);
+pub(crate) struct HgFlippedG(LobeWarp);
 
 impl HgFlippedG {
     pub const NAME: &'static str = "mutant:hg-flipped-g";
-    pub const DEFAULT_G: f64 = 0.7;
+    pub(crate) const DEFAULT_G: f64 = 0.7;
 
     pub fn new(params: &SamplerParams) -> Result<HgFlippedG, HatboxError> {
         let claims = lobes::claimed(Self::NAME, params, Param::G, Some(Self::DEFAULT_G))?;

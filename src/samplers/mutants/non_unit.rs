@@ -13,7 +13,7 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 
-pub struct NonUnit {
+pub(crate) struct NonUnit {
     info: SamplerInfo,
 }
 

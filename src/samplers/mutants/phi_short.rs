@@ -18,7 +18,7 @@ use std::f64::consts::{PI, TAU};
 /// The fraction of the turn the azimuth covers.
 const PHI_FRACTION: f64 = 0.99;
 
-pub struct PhiShort {
+pub(crate) struct PhiShort {
     info: SamplerInfo,
 }
 

@@ -17,7 +17,7 @@ use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Param, SamplerInfo, SamplerParams};
 use crate::targets::{Lobe, Target};
 
-pub struct PhongOffByOne {
+pub(crate) struct PhongOffByOne {
     frame: AxisFrame,
     exponent: f64,
     sampled: Target,
@@ -26,7 +26,7 @@ pub struct PhongOffByOne {
 
 impl PhongOffByOne {
     pub const NAME: &'static str = "mutant:phong-off-by-one";
-    pub const DEFAULT_EXPONENT: f64 = 20.0;
+    pub(crate) const DEFAULT_EXPONENT: f64 = 20.0;
 
     pub fn new(params: &SamplerParams) -> Result<PhongOffByOne, HatboxError> {
         let claims = lobes::claimed(

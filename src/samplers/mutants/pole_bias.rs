@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 /// The exponent on v.
 const EXPONENT: f64 = 1.01;
 
-pub struct PoleBias {
+pub(crate) struct PoleBias {
     info: SamplerInfo,
 }
 

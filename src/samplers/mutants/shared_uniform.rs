@@ -14,7 +14,7 @@ use crate::samplers::axis::no_params;
 use crate::samplers::{Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 
-pub struct SharedUniform {
+pub(crate) struct SharedUniform {
     info: SamplerInfo,
 }
 

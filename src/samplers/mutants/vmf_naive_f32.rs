@@ -22,7 +22,7 @@ use crate::samplers::lobes::VmfNaive;
 use crate::samplers::warp::TwoUniformWarp;
 use crate::samplers::{Sampler, SamplerInfo, SamplerParams};
 
-pub struct VmfNaiveF32 {
+pub(crate) struct VmfNaiveF32 {
     naive: VmfNaive,
     /// The f32 rings resolve the lobe (`kappa <= 1e4`): the vMF pdf stands for the samples.
     resolved: bool,
@@ -31,9 +31,9 @@ pub struct VmfNaiveF32 {
 
 impl VmfNaiveF32 {
     pub const NAME: &'static str = "mutant:vmf-naive-f32";
-    pub const DEFAULT_KAPPA: f64 = 1e6;
+    pub(crate) const DEFAULT_KAPPA: f64 = 1e6;
     /// Above this concentration the f32 rings of `cos theta` are too coarse for a density.
-    pub const RESOLVED_KAPPA_MAX: f64 = 1e4;
+    pub(crate) const RESOLVED_KAPPA_MAX: f64 = 1e4;
 
     pub fn new(params: &SamplerParams) -> Result<VmfNaiveF32, HatboxError> {
         let naive = VmfNaive::named(Self::NAME, params, Some(Self::DEFAULT_KAPPA))?;

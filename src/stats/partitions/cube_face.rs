@@ -214,7 +214,7 @@ impl CubeFacePartition {
     }
 
     /// `(face, [s0, s1], [t0, t1])` of a cell index (`< len()`).
-    pub fn cell_bounds(&self, cell: usize) -> (usize, [f64; 2], [f64; 2]) {
+    pub(crate) fn cell_bounds(&self, cell: usize) -> (usize, [f64; 2], [f64; 2]) {
         let face = cell / self.m2;
         let r = cell % self.m2;
         (face, self.edges(r % self.m), self.edges(r / self.m))

@@ -33,7 +33,7 @@ enum FittedTo {
 
 /// `R` equal-mass rings of `S` sectors about +z, fitted to one target.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FittedRings {
+pub(crate) struct FittedRings {
     fitted_to: FittedTo,
     rings: usize,
     sectors: usize,
@@ -63,7 +63,7 @@ pub fn versine_about_z(omega: Vec3<f64>) -> f64 {
 
 impl FittedRings {
     /// The most rings or sectors one side may have.
-    pub const MAX_SIDE: usize = 4096;
+    pub(crate) const MAX_SIDE: usize = 4096;
 
     fn check_sides(rings: usize, sectors: usize) -> Result<(), HatboxError> {
         let name = format!("fitted:{rings}x{sectors}");
@@ -88,7 +88,7 @@ impl FittedRings {
     /// `rings x sectors` cells fitted to a density given by its pdf alone (local coordinates
     /// about +z): ring edges from the cumulative mass of its cubature
     /// ([`crate::stats::density_cells::density_integral_and_rings`]).
-    pub fn for_density(
+    pub(crate) fn for_density(
         density: Density,
         rings: usize,
         sectors: usize,
@@ -123,11 +123,6 @@ impl FittedRings {
             edges,
             diamond_edges,
         })
-    }
-
-    /// The versine edges of the rings, from 0 to 2.
-    pub fn edges(&self) -> &[f64] {
-        &self.edges
     }
 }
 

@@ -36,11 +36,11 @@ use crate::geometry::Vec3;
 use crate::stats::quadrature::gauss_legendre_3;
 use crate::stats::{CellProbabilities, Partition};
 use crate::targets::Target;
-use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
 
 /// HEALPix in the RING scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Healpix {
+pub(crate) struct Healpix {
     nside: usize,
     npix: usize,
     /// Pixels in the north polar rings 1..N-1: `2 N (N - 1)`.
@@ -59,10 +59,6 @@ impl Healpix {
             npix,
             ncap: 2 * nside * (nside - 1),
         })
-    }
-
-    pub fn nside(&self) -> usize {
-        self.nside
     }
 
     /// The cell of a point in the equatorial zone, `tt` in [0, 4).
@@ -98,7 +94,9 @@ impl Healpix {
     }
 
     /// The centre of pixel `p` (ring scheme) as a unit vector (Gorski et al. 2005, sec. 5).
+    #[cfg(test)]
     pub fn pixel_center(&self, p: usize) -> Vec3<f64> {
+        use std::f64::consts::PI;
         let n = self.nside;
         let nf = n as f64;
         let polar_ring = |q: usize| {

@@ -44,7 +44,7 @@ pub struct LatLongCells {
 /// A monotone stand-in for `phi in [0, 2 pi)`: `y / (|x| + |y|)` unfolded over the four
 /// quadrants into [0, 4). Ordering directions by it orders them by azimuth.
 #[inline(always)]
-pub fn diamond_angle(x: f64, y: f64) -> f64 {
+pub(crate) fn diamond_angle(x: f64, y: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let s = ax + ay;
     if s.is_nan() || s == 0.0 {
@@ -93,7 +93,7 @@ impl LatLongCells {
     }
 
     /// `(theta_j, theta_{j+1})` of row j.
-    pub fn theta_edges(&self, j: usize) -> (f64, f64) {
+    pub(crate) fn theta_edges(&self, j: usize) -> (f64, f64) {
         let n = self.ntheta as f64;
         (PI * j as f64 / n, PI * (j + 1) as f64 / n)
     }

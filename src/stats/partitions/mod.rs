@@ -25,10 +25,11 @@ mod lat_long_cells;
 mod rotated;
 
 pub use cube_face::CubeFacePartition;
-pub use fitted_rings::{versine_about_z, FittedRings};
-pub use healpix::Healpix;
+pub use fitted_rings::versine_about_z;
+pub(crate) use fitted_rings::FittedRings;
+pub(crate) use healpix::Healpix;
 pub use lat_long_cells::LatLongCells;
-pub use rotated::{Rotated, RotatedPartition};
+pub(crate) use rotated::Rotated;
 
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
@@ -37,13 +38,13 @@ use crate::targets::{Target, Z_AXIS};
 use std::f64::consts::{FRAC_1_PI, PI};
 
 /// The most cells a partition may have (2^26, 512 MiB of f64 probabilities).
-pub const MAX_CELLS: usize = 1 << 26;
+pub(crate) const MAX_CELLS: usize = 1 << 26;
 
 /// The spec forms [`parse_partition`] accepts.
-pub const PARTITION_FORMS: [&str; 3] = ["cube:M", "healpix:NSIDE", "lat-long:NPHIxNTHETA"];
+pub(crate) const PARTITION_FORMS: [&str; 3] = ["cube:M", "healpix:NSIDE", "lat-long:NPHIxNTHETA"];
 
 /// The spec form of cells fitted to a lobe target, which [`parse_partition_for`] accepts.
-pub const FITTED_FORM: &str = "fitted:RINGSxSECTORS";
+pub(crate) const FITTED_FORM: &str = "fitted:RINGSxSECTORS";
 
 /// [`parse_partition`], and also `fitted:RINGSxSECTORS` for a lobe target (cells fitted to
 /// that lobe about +z, [`FittedRings`]).
@@ -105,10 +106,10 @@ impl<P: Partition + ?Sized> Partition for Box<P> {
 /// to the whole sphere both keep their precision.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct AxialDensity {
-    pub c0: f64,
-    pub c1: f64,
-    pub vcut: f64,
-    pub vcut_complement: f64,
+    pub(crate) c0: f64,
+    pub(crate) c1: f64,
+    pub(crate) vcut: f64,
+    pub(crate) vcut_complement: f64,
     pub kind: AxialKind,
 }
 

@@ -16,14 +16,11 @@ use crate::targets::Target;
 
 /// `inner` seen through a fixed rotation.
 #[derive(Clone, Debug)]
-pub struct Rotated<P> {
+pub(crate) struct Rotated<P> {
     inner: P,
     rotation: Rotation,
     k: u64,
 }
-
-/// A rotated partition of any kind, as [`super::parse_partition`] builds them.
-pub type RotatedPartition = Rotated<Box<dyn Partition>>;
 
 impl<P: Partition> Rotated<P> {
     /// `inner` under the `k`-th fixed rotation derived from `rotation_seed`.
@@ -42,12 +39,9 @@ impl<P: Partition> Rotated<P> {
     }
 
     /// The rotation `R` applied before the inner partition.
+    #[cfg(test)]
     pub fn rotation(&self) -> Rotation {
         self.rotation
-    }
-
-    pub fn inner(&self) -> &P {
-        &self.inner
     }
 }
 

@@ -77,7 +77,7 @@ impl HenyeyGreenstein {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub fn cdf_versine(&self, h: f64) -> f64 {
+    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
         let h = h.clamp(0.0, 2.0);
         let s = self.bracket(h).max(0.0).sqrt();
         let d = s * (s + self.one_minus_g);

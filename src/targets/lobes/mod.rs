@@ -15,10 +15,10 @@ mod phong;
 mod trowbridge_reitz;
 mod vmf;
 
-pub use henyey_greenstein::HenyeyGreenstein;
+pub(crate) use henyey_greenstein::HenyeyGreenstein;
 pub use phong::Phong;
-pub use trowbridge_reitz::TrowbridgeReitz;
-pub use vmf::VonMisesFisher;
+pub(crate) use trowbridge_reitz::TrowbridgeReitz;
+pub(crate) use vmf::VonMisesFisher;
 
 use crate::error::HatboxError;
 use crate::real::Real;
@@ -33,7 +33,7 @@ pub enum Lobe {
 }
 
 /// The `--expect` forms of the lobes, for help and error messages.
-pub const LOBE_FORMS: [&str; 4] = ["vmf:KAPPA", "hg:G", "ggx:ALPHA", "phong:EXPONENT"];
+pub(crate) const LOBE_FORMS: [&str; 4] = ["vmf:KAPPA", "hg:G", "ggx:ALPHA", "phong:EXPONENT"];
 
 macro_rules! each_lobe {
     ($self:expr, $l:ident => $body:expr) => {
@@ -122,7 +122,7 @@ impl Lobe {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub fn cdf_versine(&self, h: f64) -> f64 {
+    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
         each_lobe!(self, l => l.cdf_versine(h))
     }
 
@@ -152,7 +152,7 @@ impl Lobe {
     }
 
     /// The versine holding half the lobe's mass: its scale.
-    pub fn median_versine(&self) -> f64 {
+    pub(crate) fn median_versine(&self) -> f64 {
         self.versine_of(0.5f64)
     }
 }

@@ -25,7 +25,7 @@ impl Phong {
     /// The family's name in `--expect phong:EXPONENT`.
     pub const NAME: &'static str = "phong";
     /// The largest exponent hatbox accepts (a lobe about 1.4e-4 rad wide).
-    pub const EXPONENT_MAX: f64 = 1e8;
+    pub(crate) const EXPONENT_MAX: f64 = 1e8;
 
     /// The lobe with exponent in [0, 1e8]; an error naming the range otherwise.
     pub fn new(exponent: f64) -> Result<Phong, HatboxError> {
@@ -55,7 +55,7 @@ impl Phong {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub fn cdf_versine(&self, h: f64) -> f64 {
+    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
         if h >= 1.0 {
             return 1.0;
         }

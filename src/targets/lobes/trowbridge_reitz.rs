@@ -30,7 +30,7 @@ impl TrowbridgeReitz {
     /// The family's name in `--expect ggx:ALPHA`.
     pub const NAME: &'static str = "ggx";
     /// The roughness range hatbox accepts: from a near-mirror to far past any physical value.
-    pub const ALPHA_RANGE: (f64, f64) = (1e-6, 1e2);
+    pub(crate) const ALPHA_RANGE: (f64, f64) = (1e-6, 1e2);
 
     /// The lobe with `alpha` in [1e-6, 100]; an error naming the range otherwise.
     pub fn new(alpha: f64) -> Result<TrowbridgeReitz, HatboxError> {
@@ -49,7 +49,7 @@ impl TrowbridgeReitz {
 
     /// `D(theta)`, the microfacet distribution itself (not a density of directions: it
     /// integrates to 1 only against `cos theta`), at versine `h <= 1`.
-    pub fn distribution_versine(&self, h: f64) -> f64 {
+    pub(crate) fn distribution_versine(&self, h: f64) -> f64 {
         if !(0.0..=1.0).contains(&h) {
             return 0.0;
         }
@@ -65,7 +65,7 @@ impl TrowbridgeReitz {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub fn cdf_versine(&self, h: f64) -> f64 {
+    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
         if h >= 1.0 {
             return 1.0;
         }

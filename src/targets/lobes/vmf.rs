@@ -34,7 +34,7 @@ impl VonMisesFisher {
     pub const NAME: &'static str = "vmf";
     /// The largest concentration hatbox accepts: at 1e8 the lobe's width (about 1e-4 rad) is
     /// still a thousand f32 spacings of a unit vector's tangential coordinates.
-    pub const KAPPA_MAX: f64 = 1e8;
+    pub(crate) const KAPPA_MAX: f64 = 1e8;
 
     /// The lobe with concentration `kappa` in [0, 1e8]; an error naming the range otherwise.
     pub fn new(kappa: f64) -> Result<VonMisesFisher, HatboxError> {
@@ -66,7 +66,7 @@ impl VonMisesFisher {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub fn cdf_versine(&self, h: f64) -> f64 {
+    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
         let h = h.clamp(0.0, 2.0);
         if self.kappa == 0.0 {
             return 0.5 * h;
