@@ -1,23 +1,34 @@
 //! Errors a user can cause, each naming what was wrong, where, and what was expected.
 
+#![warn(missing_docs)]
+
 use std::path::PathBuf;
 
+/// The error every fallible library call returns: its message names the input, the place in
+/// it and what was expected (the cli maps it to exit code 2, bad input).
 #[derive(Debug, thiserror::Error)]
 pub enum HatboxError {
     /// A name (of a sampler, map, target, test, check kind ...) that does not exist.
     #[error("unknown {kind} '{name}'{}; valid: {}", nearest_hint(.nearest), .valid.join(", "))]
     UnknownName {
+        /// What kind of thing was named (`"sampler"`, `"map"`, `"format"` ...).
         kind: &'static str,
+        /// The name as given.
         name: String,
+        /// The valid name closest to it, when one is close enough to be a typo.
         nearest: Option<String>,
+        /// Every valid name.
         valid: Vec<String>,
     },
     /// A file whose content is not what was expected, at a stated place (line, byte offset,
     /// key path ...).
     #[error("{}: {place}: {message}", .file.display())]
     Input {
+        /// The file (or `-` for standard input).
         file: PathBuf,
+        /// Where in it: a line and column, a byte offset, a key path.
         place: String,
+        /// What was found and what was expected.
         message: String,
     },
     /// An argument or parameter outside its domain.
@@ -27,7 +38,9 @@ pub enum HatboxError {
     /// `source`, so that a chain-printing caller does not repeat it.)
     #[error("{}: {error}", .file.display())]
     Io {
+        /// The file.
         file: PathBuf,
+        /// The operating system's error.
         error: std::io::Error,
     },
 }
@@ -40,6 +53,7 @@ fn nearest_hint(nearest: &Option<String>) -> String {
 }
 
 impl HatboxError {
+    /// An [`HatboxError::UnknownName`] for `name`, with the nearest of `valid` as a hint.
     pub fn unknown_name(kind: &'static str, name: &str, valid: &[&str]) -> HatboxError {
         HatboxError::UnknownName {
             kind,
@@ -49,6 +63,7 @@ impl HatboxError {
         }
     }
 
+    /// An [`HatboxError::Input`] error at `place` in `file`.
     pub fn input(
         file: impl Into<PathBuf>,
         place: impl Into<String>,

@@ -3,10 +3,14 @@
 //! Directions are plain `[F; 3]` arrays (x, y, z) with z up, so that sample buffers are flat
 //! and can be written to or read from files and other languages without conversion.
 
+#![warn(missing_docs)]
+
 use crate::real::Real;
 
+/// A vector or direction: `[x, y, z]`, z up.
 pub type Vec3<F> = [F; 3];
 
+/// The dot product `a . b`.
 #[inline(always)]
 pub fn dot<F: Real>(a: Vec3<F>, b: Vec3<F>) -> F {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -21,11 +25,13 @@ pub(crate) fn cross<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
     ]
 }
 
+/// The Euclidean length `|a| = sqrt(a . a)`.
 #[inline(always)]
 pub fn norm<F: Real>(a: Vec3<F>) -> F {
     dot(a, a).sqrt()
 }
 
+/// `s a`.
 #[inline(always)]
 pub fn scale<F: Real>(a: Vec3<F>, s: F) -> Vec3<F> {
     [a[0] * s, a[1] * s, a[2] * s]
@@ -36,6 +42,7 @@ pub(crate) fn sub<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
+/// `a + b`.
 #[inline(always)]
 pub fn add<F: Real>(a: Vec3<F>, b: Vec3<F>) -> Vec3<F> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]

@@ -4,6 +4,8 @@
 //! generic over [`Real`], and instantiated for both, so a precision check compares the very
 //! code a renderer would run in f32 against the same formula in f64.
 
+#![warn(missing_docs)]
+
 use num_traits::{Float, FloatConst};
 use std::fmt::{Debug, Display};
 
@@ -45,12 +47,16 @@ impl Real for f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
+    /// IEEE 754 binary32.
     F32,
+    /// IEEE 754 binary64.
     F64,
 }
 
 impl Precision {
+    /// Both precisions, f32 first.
     pub const BOTH: [Precision; 2] = [Precision::F32, Precision::F64];
+    /// `"f32"` or `"f64"`, as in suite files and reports.
     pub fn name(self) -> &'static str {
         match self {
             Precision::F32 => "f32",

@@ -20,6 +20,9 @@ use crate::real::Real;
 pub struct EqualAreaOctahedral;
 
 impl EqualAreaOctahedral {
+    /// The direction of (u, v): `1 - |z| = r^2`, `phi = (pi / 4) ((|b| - |a|) / r + 1)` in the
+    /// quadrant of (a, b) = (2u - 1, 2v - 1), z negative on the folded corners (pbrt-v4
+    /// `EqualAreaSquareToSphere`).
     #[inline(always)]
     pub fn forward<F: Real>(u: F, v: F) -> Vec3<F> {
         let one = F::one();

@@ -15,6 +15,7 @@ use crate::real::Real;
 pub struct LatLong;
 
 impl LatLong {
+    /// `(sin theta cos phi, sin theta sin phi, cos theta)` with `theta = pi v`, `phi = 2 pi u`.
     #[inline(always)]
     pub fn forward<F: Real>(u: F, v: F) -> Vec3<F> {
         let (st, ct) = (F::PI() * v).sin_cos();

@@ -11,6 +11,8 @@
 //! [`SphereMap`] wraps them behind one object-safe interface for the registry and the CLI,
 //! with the [`MapFacts`] the checks need, so that no check keys a rule on a map's name.
 
+#![warn(missing_docs)]
+
 mod equal_area_cylindrical;
 mod equal_area_octahedral;
 mod lat_long;
@@ -33,9 +35,13 @@ pub trait SphereMap: Send + Sync {
     fn aspect(&self) -> usize;
     /// What the checks know of the map beyond its functions.
     fn facts(&self) -> MapFacts;
+    /// The direction of the point (u, v) of [0,1)^2, evaluated in f64.
     fn forward_f64(&self, u: f64, v: f64) -> Vec3<f64>;
+    /// The same formula evaluated in f32.
     fn forward_f32(&self, u: f32, v: f32) -> Vec3<f32>;
+    /// The point (u, v) of [0,1)^2 of a unit direction, in f64.
     fn inverse_f64(&self, omega: Vec3<f64>) -> [f64; 2];
+    /// The same inverse evaluated in f32.
     fn inverse_f32(&self, omega: Vec3<f32>) -> [f32; 2];
     /// Analytic area element at (u, v), steradians per unit (u, v) area.
     fn area_element(&self, u: f64, v: f64) -> f64;

@@ -43,16 +43,18 @@ pub enum SampleFormat {
     /// Raw little-endian f64, x y z and the reported pdf, 32 bytes each.
     F64WithPdf,
     /// Three numbers a line, separated by spaces, tabs or commas; blank lines and lines
-    /// starting with `#` are skipped. Lines are at most [`MAX_TEXT_LINE`] bytes. The precision
-    /// is told from the digits: when every number has at most [`F32_TEXT_DIGITS`] (9)
+    /// starting with `#` are skipped. Lines are at most 4096 bytes. The precision
+    /// is told from the digits: when every number has at most 9
     /// significant digits (as `%.9g` or f32's shortest form prints), the file is judged as
     /// f32 data (unit-norm tolerance 1e-5), otherwise as f64 (1e-10).
     Text,
 }
 
 impl SampleFormat {
+    /// The format names `--format` accepts (`txt` is also taken for `text`).
     pub const NAMES: [&'static str; 6] = ["npy", "f32", "f64", "f32x4", "f64x4", "text"];
 
+    /// The format named `s`; an unknown name is an error listing [`SampleFormat::NAMES`].
     pub fn parse(s: &str) -> Result<SampleFormat, HatboxError> {
         match s {
             "npy" => Ok(SampleFormat::Npy),
@@ -83,10 +85,12 @@ impl SampleFormat {
 /// judged in (the unit-norm tolerance of [`crate::stats::vectors::norm_tolerance`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StoredPrecision {
+    /// f32 data: unit-norm tolerance 1e-5.
     F32,
+    /// f64 data: unit-norm tolerance 1e-10.
     F64,
-    /// Decimal text of unknown precision, treated as f64. [`open_samples`] no longer returns
-    /// it: text is judged F32 or F64 by its digits (see [`SampleFormat::Text`]).
+    /// Decimal text of unknown precision, treated as f64. [`open_samples`] does not return
+    /// it: it judges text F32 or F64 by its digits (see [`SampleFormat::Text`]).
     Decimal,
 }
 
