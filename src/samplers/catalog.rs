@@ -5,12 +5,15 @@ use super::*;
 
 /// A registry entry: a name, one line of description, and a constructor.
 pub struct SamplerEntry {
+    /// The registry name (`"cone-versine"`, `"mutant:pole-bias"` ...).
     pub name: &'static str,
+    /// One line for `hatbox list`: the method and its source.
     pub summary: &'static str,
     /// The scalar parameter it takes, if any; a sampler refuses every other one.
     pub param: Option<EntryParam>,
     /// What the checks and claims need to know of it beyond its pdf.
     pub facts: SamplerFacts,
+    /// Builds the sampler from its parameters; refuses a parameter it does not take.
     pub build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
 }
 

@@ -20,6 +20,7 @@ use crate::geometry::Vec3;
 use crate::real::Real;
 use crate::targets::Target;
 
+/// Malley's method about an axis: pdf `cos theta / pi` on the hemisphere, 0 below it.
 pub struct CosineHemisphere {
     frame: AxisFrame,
     target: Target,
@@ -27,6 +28,7 @@ pub struct CosineHemisphere {
 }
 
 impl CosineHemisphere {
+    /// About `params.axis` (unit; default z); any other parameter is refused.
     pub fn new(params: &SamplerParams) -> Result<CosineHemisphere, HatboxError> {
         axis::no_scalar_params("cosine-hemisphere", params)?;
         let axis = axis::unit_axis("cosine-hemisphere", params)?;

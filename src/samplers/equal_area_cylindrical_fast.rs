@@ -15,7 +15,7 @@
 //! # Batch form
 //!
 //! The generator is sequential, the map is not: [`fill_f64`](Sampler::fill_f64) first draws a
-//! block of [`BLOCK_F64`] samples' raw words into arrays (a scalar loop), then maps the block
+//! block of `BLOCK_F64` (16) samples' raw words into arrays (a scalar loop), then maps the block
 //! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
 //! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
 //! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 and the
@@ -45,8 +45,10 @@ pub struct EqualAreaCylindricalFast {
 }
 
 impl EqualAreaCylindricalFast {
+    /// The registry name.
     pub const NAME: &'static str = "equal-area-cylindrical-fast";
 
+    /// The sampler; it takes no parameters.
     pub fn new() -> Self {
         EqualAreaCylindricalFast {
             info: SamplerInfo {

@@ -19,7 +19,10 @@ pub enum SweepRole {
     /// rounds to 1 for most samples (stated, not swept: the lobe is swept at its listing
     /// parameter only); 0 for a sampler that loses digits in f32 without collapsing onto the
     /// axis (`ggx-visible-heitz`, at the rim of its disk).
-    Shown { f32_collapse_below: f64 },
+    Shown {
+        /// The collapse angle, radians, as above.
+        f32_collapse_below: f64,
+    },
 }
 
 /// Where a rejection sampler draws its trial points.
@@ -56,6 +59,7 @@ pub struct SamplerFacts {
     /// precision sweep can compare the two from one generator state (rand_distr makes its f32
     /// standard normal by rounding the f64 one).
     pub paired_streams: bool,
+    /// Whether the precision sweep gates it or only shows it.
     pub sweep: SweepRole,
     /// In the precision sweep's table of tiny cones (`theta_max` down to 1e-8).
     pub cone_table: bool,

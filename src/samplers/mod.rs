@@ -9,6 +9,8 @@
 //! smallest float, 1 - ulp, ...) and compare the f32 result with the f64 one for the very same
 //! uniforms.
 
+#![warn(missing_docs)]
+
 mod axis;
 mod catalog;
 mod cone;
@@ -72,6 +74,7 @@ pub struct SamplerInfo {
     pub true_density: Option<String>,
     /// For a known defect: the real bug it models.
     pub defect: Option<&'static str>,
+    /// How many uniforms one sample consumes.
     pub uniforms: Uniforms,
     /// For a sampler that pushes uniform (u, v) through a square-to-sphere map: the map's
     /// registry name (its pdf must then be `1 / area_element`).
@@ -80,8 +83,11 @@ pub struct SamplerInfo {
 
 /// A direction sampler in both float types, with its true density.
 pub trait Sampler: Send + Sync {
+    /// Its name, the distribution it claims, and what it really does.
     fn info(&self) -> &SamplerInfo;
+    /// One direction, computed in f64.
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64>;
+    /// One direction by the same formula computed in f32.
     fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32>;
     /// The density the sampler really has, with respect to solid angle, at a unit direction;
     /// `None` when it has none (all mass on a curve or a point, as for `mutant:shared-uniform`).
@@ -92,6 +98,7 @@ pub trait Sampler: Send + Sync {
             *o = self.sample_f64(rng);
         }
     }
+    /// Fills `out` with f32 samples; the same stream as repeated [`Sampler::sample_f32`].
     fn fill_f32(&self, rng: &mut HatRng, out: &mut [Vec3<f32>]) {
         for o in out {
             *o = self.sample_f32(rng);

@@ -10,6 +10,7 @@ use super::*;
 /// not take.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SamplerParams {
+    /// Cone half-angle, radians, in [[`THETA_MAX_MIN`], pi].
     pub theta_max: Option<f64>,
     /// von Mises-Fisher concentration, in [0, 1e8].
     pub kappa: Option<f64>,
@@ -21,6 +22,7 @@ pub struct SamplerParams {
     pub exponent: Option<f64>,
     /// Polar angle of the incident direction of GGX visible normals, radians, in [0, pi/2).
     pub theta_i: Option<f64>,
+    /// The axis of an axis-symmetric sampler (unit; default z).
     pub axis: Vec3<f64>,
 }
 
@@ -99,6 +101,7 @@ pub enum Param {
 }
 
 impl Param {
+    /// Every parameter, in declaration order.
     pub const ALL: [Param; 6] = [
         Param::ThetaMax,
         Param::Kappa,
@@ -175,6 +178,7 @@ impl Param {
 /// The scalar parameter a catalog entry takes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EntryParam {
+    /// The parameter.
     pub param: Param,
     /// It must be given (the correct cone and lobe samplers); otherwise the sampler has a
     /// default of its own (the mutants), which is `default`.

@@ -13,6 +13,8 @@ use super::PValue;
 pub struct HolmDecision {
     /// `alpha / (m - rank + 1)`.
     pub threshold: f64,
+    /// Whether the null is rejected: the step-down procedure reached this test and
+    /// `p <= threshold`.
     pub reject: bool,
     /// 1-based position in the ascending order of p-values.
     pub(crate) rank: usize,

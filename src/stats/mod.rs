@@ -3,6 +3,8 @@
 //! Everything here works on directions in f64 and is independent of how they were made: no
 //! partition is built from any sampler's map, so binning cannot be circular.
 
+#![warn(missing_docs)]
+
 pub(crate) mod density_cells;
 pub mod partitions;
 pub mod quadrature;
@@ -81,9 +83,11 @@ impl std::fmt::Display for PValue {
 pub struct TestStat {
     /// The test's name, e.g. `"cube-chi2"`, `"sobolev-4"`, `"ks-z"`.
     pub name: String,
+    /// The test statistic (chi-square, Sobolev `S_n`, KS `D`, ...).
     pub statistic: f64,
     /// Degrees of freedom, for tests that have them.
     pub dof: Option<f64>,
+    /// Its p-value under the test's null distribution.
     pub p_value: PValue,
     /// Extra figures a report shows (cells pooled, max |residual| and where, ...).
     #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
@@ -109,11 +113,14 @@ impl std::fmt::Display for Skipped {
 /// What running one test gives: its statistic and p-value, or the reason it was skipped.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub enum TestOutcome {
+    /// The test ran.
     Ran(TestStat),
+    /// It did not, and why.
     Skipped(Skipped),
 }
 
 impl TestOutcome {
+    /// A skipped test named `name`, for `reason`.
     pub fn skipped(name: impl Into<String>, reason: impl Into<String>) -> TestOutcome {
         TestOutcome::Skipped(Skipped {
             name: name.into(),
@@ -121,6 +128,7 @@ impl TestOutcome {
         })
     }
 
+    /// The test's name, ran or skipped.
     pub fn name(&self) -> &str {
         match self {
             TestOutcome::Ran(t) => &t.name,
@@ -160,6 +168,7 @@ impl TestOutcome {
 /// The exact probability of every cell of a partition under a target.
 #[derive(Clone, Debug)]
 pub struct CellProbabilities {
+    /// `p[i]`, the probability of cell `i`; they sum to 1 up to `max_abs_error` per cell.
     pub p: Vec<f64>,
     /// A bound on `|p_i - true p_i|`, the largest over cells (0 for closed forms up to
     /// round-off; the quadrature error bound otherwise).
@@ -188,7 +197,9 @@ impl CellProbabilities {
 pub trait Partition: Send + Sync {
     /// E.g. `"cube-64"`, `"healpix-32"`, `"lat-long-64x32"`, `"cube-64@rot1"`.
     fn name(&self) -> String;
+    /// The number of cells.
     fn len(&self) -> usize;
+    /// Whether it has no cells (no partition hatbox builds is empty).
     fn is_empty(&self) -> bool {
         self.len() == 0
     }

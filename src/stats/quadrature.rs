@@ -53,6 +53,7 @@ const WG: [f64; 4] = [
 /// An integral with its error estimate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
+    /// The estimate of the integral.
     pub value: f64,
     /// Estimated bound on `|value - true integral|` (see the module doc for what it assumes).
     pub abs_error: f64,

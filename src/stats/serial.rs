@@ -98,6 +98,7 @@ pub struct SerialMoments {
 }
 
 impl SerialMoments {
+    /// No directions seen yet.
     pub fn new() -> SerialMoments {
         SerialMoments::default()
     }

@@ -63,6 +63,7 @@ pub struct SobolevAccumulator {
 }
 
 impl SobolevAccumulator {
+    /// No directions seen yet.
     pub fn new() -> SobolevAccumulator {
         SobolevAccumulator::default()
     }

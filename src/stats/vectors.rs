@@ -22,14 +22,21 @@ pub fn norm_tolerance(precision: Precision) -> f64 {
 /// depend on the order chunks are merged in.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct VectorStats {
+    /// Directions recorded.
     pub n: u64,
+    /// Directions that cannot be tested: a NaN or infinite component, or the zero vector.
     pub non_finite: u64,
+    /// The index of the first of them.
     pub first_non_finite: Option<u64>,
     /// Largest `| |omega| - 1 |` among finite vectors.
     pub max_norm_error: f64,
+    /// Finite directions whose `| |omega| - 1 |` exceeds the tolerance.
     pub non_unit: u64,
+    /// The index of the first of them.
     pub first_non_unit: Option<u64>,
+    /// Directions (normalized) where the target's density is 0.
     pub out_of_support: u64,
+    /// The index of the first of them.
     pub first_out_of_support: Option<u64>,
 }
 

@@ -85,6 +85,7 @@ impl Density {
         self
     }
 
+    /// The name it was given, as reports show it.
     pub fn name(&self) -> &str {
         &self.name
     }

@@ -6,6 +6,8 @@
 //! about its axis, computed from the direction in f64. The exact probabilities of partition
 //! cells live with the partitions (`stats`).
 
+#![warn(missing_docs)]
+
 use crate::geometry::{frame_from_axis, to_frame, versine_to_axis, Vec3};
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
@@ -24,20 +26,42 @@ pub enum Target {
     /// Uniform on the sphere, pdf `1 / (4 pi)`.
     UniformSphere,
     /// Uniform on the hemisphere `dot(omega, axis) >= 0`, pdf `1 / (2 pi)`.
-    UniformHemisphere { axis: Vec3<f64> },
+    UniformHemisphere {
+        /// The pole of the hemisphere (unit).
+        axis: Vec3<f64>,
+    },
     /// Cosine-weighted on the hemisphere about `axis`, pdf `cos(theta) / pi`.
-    CosineHemisphere { axis: Vec3<f64> },
+    CosineHemisphere {
+        /// The normal (unit): `cos theta = dot(omega, axis)`.
+        axis: Vec3<f64>,
+    },
     /// Uniform on the cap `theta <= theta_max` about `axis`,
     /// pdf `1 / (2 pi (1 - cos theta_max))`.
-    Cap { axis: Vec3<f64>, theta_max: f64 },
+    Cap {
+        /// The cap's centre (unit).
+        axis: Vec3<f64>,
+        /// The half-angle, radians, in (0, pi].
+        theta_max: f64,
+    },
     /// An axis-symmetric lobe (von Mises-Fisher, Henyey-Greenstein, GGX normals, Phong) about
     /// `axis`, with the pdf of [`Lobe::pdf_versine`].
-    Lobe { axis: Vec3<f64>, lobe: Lobe },
+    Lobe {
+        /// The lobe's mode (unit).
+        axis: Vec3<f64>,
+        /// The lobe, about +z in its own frame.
+        lobe: Lobe,
+    },
     /// Any density, given by its pdf (world coordinates), with `axis` pointing at its mode:
     /// the fitted cells are rings about it. It has no probability integral transform.
-    Density { axis: Vec3<f64>, density: Density },
+    Density {
+        /// Where the density peaks (unit).
+        axis: Vec3<f64>,
+        /// The pdf and its support.
+        density: Density,
+    },
 }
 
+/// The +z axis, `[0, 0, 1]`: the default axis of every axis-symmetric target and sampler.
 pub const Z_AXIS: Vec3<f64> = [0.0, 0.0, 1.0];
 
 /// `1 - cos(t)` without cancellation: `2 sin^2(t / 2)`.

@@ -21,13 +21,16 @@ use crate::samplers::{Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 use std::f64::consts::PI;
 
+/// The equal-area cylindrical map fed `(t_i, t_{i+1})` for sample `i` (see the module doc).
 pub struct OverlappingUniforms {
     info: SamplerInfo,
 }
 
 impl OverlappingUniforms {
+    /// The registry name.
     pub const NAME: &'static str = "mutant:overlapping-uniforms";
 
+    /// The sampler; it takes no parameters.
     pub fn new(params: &SamplerParams) -> Result<OverlappingUniforms, HatboxError> {
         no_params(Self::NAME, params)?;
         Ok(OverlappingUniforms {

@@ -15,10 +15,10 @@ mod phong;
 mod trowbridge_reitz;
 mod vmf;
 
-pub(crate) use henyey_greenstein::HenyeyGreenstein;
+pub use henyey_greenstein::HenyeyGreenstein;
 pub use phong::Phong;
-pub(crate) use trowbridge_reitz::TrowbridgeReitz;
-pub(crate) use vmf::VonMisesFisher;
+pub use trowbridge_reitz::TrowbridgeReitz;
+pub use vmf::VonMisesFisher;
 
 use crate::error::HatboxError;
 use crate::real::Real;
@@ -26,9 +26,13 @@ use crate::real::Real;
 /// An axis-symmetric lobe about +z in its own frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Lobe {
+    /// von Mises-Fisher, `--expect vmf:KAPPA`.
     VonMisesFisher(VonMisesFisher),
+    /// Henyey-Greenstein, `--expect hg:G`.
     HenyeyGreenstein(HenyeyGreenstein),
+    /// Trowbridge-Reitz (GGX) normals, `D(h) cos theta_h`, `--expect ggx:ALPHA`.
     TrowbridgeReitz(TrowbridgeReitz),
+    /// Normalized Phong, `--expect phong:EXPONENT`.
     Phong(Phong),
 }
 

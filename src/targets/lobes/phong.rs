@@ -38,6 +38,7 @@ impl Phong {
         Ok(Phong { exponent })
     }
 
+    /// The exponent `n` of `(n + 1) / (2 pi) cos^n theta`.
     pub fn exponent(&self) -> f64 {
         self.exponent
     }
