@@ -2,6 +2,8 @@
 //! draw, beside its rows of results. The report turns
 //! each [`Artifact`] into one PNG and shows it under the unit that made it.
 
+#![warn(missing_docs)]
+
 use crate::stats::Partition;
 use std::sync::Arc;
 
@@ -9,11 +11,15 @@ use std::sync::Arc;
 /// `<unit id>-<name>.png`, made file-safe) and a caption a reader can follow.
 #[derive(Clone, Debug)]
 pub struct Artifact {
+    /// Unique within its unit; names the PNG file.
     pub name: String,
+    /// One or two sentences under the picture: what is plotted and what to look for.
     pub caption: String,
+    /// The data.
     pub plot: Plot,
 }
 
+/// What kind of picture, with its data.
 #[derive(Clone, Debug)]
 pub enum Plot {
     /// Values on cells of the sphere, drawn in the Hammer equal-area projection.
@@ -34,7 +40,12 @@ pub enum CellGrid {
     /// `n_theta` rows of polar angle (row i covers theta in [i pi / n_theta, (i + 1) pi /
     /// n_theta), theta from +z) times `n_phi` columns of azimuth (column j covers phi =
     /// atan2(y, x) in [2 pi j / n_phi, 2 pi (j + 1) / n_phi)); value index `i * n_phi + j`.
-    ThetaPhi { n_theta: usize, n_phi: usize },
+    ThetaPhi {
+        /// Rows of polar angle.
+        n_theta: usize,
+        /// Columns of azimuth.
+        n_phi: usize,
+    },
     /// The cells of a partition (cube texels, HEALPix ...); value index = `cell(omega)`.
     Partition(Arc<dyn Partition>),
 }
@@ -49,12 +60,14 @@ impl std::fmt::Debug for CellGrid {
 }
 
 impl CellGrid {
+    /// The number of cells.
     pub fn len(&self) -> usize {
         match self {
             CellGrid::ThetaPhi { n_theta, n_phi } => n_theta * n_phi,
             CellGrid::Partition(p) => p.len(),
         }
     }
+    /// Whether there are no cells.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -84,12 +97,17 @@ impl CellGrid {
 /// defaults to the largest departure from the centre.
 #[derive(Clone, Debug)]
 pub struct SphereField {
+    /// The title above the picture.
     pub title: String,
     /// What a value is, for the colour bar: `"observed / expected"`.
     pub label: String,
+    /// The cells the values are on.
     pub cells: CellGrid,
+    /// One value per cell, in the grid's index order.
     pub values: Vec<f64>,
+    /// The value that means "no difference", where the diverging scale is neutral.
     pub centre: f64,
+    /// The departure from `centre` at the ends of the scale; `None`: the largest one.
     pub range: Option<f64>,
     pub(crate) log: bool,
 }
@@ -130,29 +148,47 @@ impl SphereField {
 /// around it (e.g. area element / 4 pi around 1), else sequential from min to max.
 #[derive(Clone, Debug)]
 pub struct Heatmap {
+    /// The title above the picture.
     pub title: String,
+    /// The horizontal axis.
     pub x_label: String,
+    /// The vertical axis.
     pub y_label: String,
+    /// What a colour stands for, for the colour bar.
     pub value_label: String,
+    /// Columns.
     pub nx: usize,
+    /// Rows.
     pub ny: usize,
+    /// `nx * ny` values, `values[j * nx + i]` for column i of row j.
     pub values: Vec<f64>,
+    /// The x interval the columns cover.
     pub x_range: (f64, f64),
+    /// The y interval the rows cover.
     pub y_range: (f64, f64),
+    /// The neutral value of a diverging scale; `None` for a sequential one.
     pub centre: Option<f64>,
 }
 
+/// One line of a [`LinePlot`].
 #[derive(Clone, Debug)]
 pub struct Series {
+    /// Its legend entry.
     pub label: String,
+    /// `(x, y)` points, joined in order.
     pub points: Vec<(f64, f64)>,
 }
 
+/// Lines on shared axes.
 #[derive(Clone, Debug)]
 pub struct LinePlot {
+    /// The title above the picture.
     pub title: String,
+    /// The horizontal axis.
     pub x_label: String,
+    /// The vertical axis.
     pub y_label: String,
+    /// The lines.
     pub series: Vec<Series>,
     /// Logarithmic y axis (values must then be positive; others are left out).
     pub log_y: bool,
@@ -168,9 +204,12 @@ pub(crate) struct Bar {
     pub(crate) high: Option<f64>,
 }
 
+/// Labelled bars with optional whiskers.
 #[derive(Clone, Debug)]
 pub struct BarChart {
+    /// The title above the picture.
     pub title: String,
+    /// The value axis.
     pub y_label: String,
     pub(crate) bars: Vec<Bar>,
 }
@@ -179,13 +218,17 @@ pub struct BarChart {
 /// (`log2_samples`), or None when it was not rejected up to `2^log2_max_tried`.
 #[derive(Clone, Debug)]
 pub struct RejectRow {
+    /// The defect's name.
     pub label: String,
     pub(crate) log2_samples: Option<f64>,
     pub(crate) log2_max_tried: f64,
 }
 
+/// For each defect, how many samples the tests needed to reject it.
 #[derive(Clone, Debug)]
 pub struct RejectChart {
+    /// The title above the picture.
     pub title: String,
+    /// One bar per defect.
     pub rows: Vec<RejectRow>,
 }

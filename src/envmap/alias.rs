@@ -19,6 +19,7 @@ pub struct AliasEntry {
     pub(crate) prob: f64,
     /// The weight of outcome k (this column's own), as given.
     pub weight: f64,
+    /// The outcome a draw takes when the fraction is at or above `prob`.
     pub alias: u32,
 }
 
@@ -131,12 +132,15 @@ impl AliasTable {
         Some(AliasTable { entries })
     }
 
+    /// The number of outcomes.
     pub fn len(&self) -> usize {
         self.entries.len()
     }
+    /// Whether there are no outcomes.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
+    /// The columns, one per outcome.
     pub fn entries(&self) -> &[AliasEntry] {
         &self.entries
     }

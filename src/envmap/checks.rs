@@ -34,7 +34,9 @@ fn rel_diff(a: f64, b: f64) -> f64 {
 /// Returned pdf against evaluated pdf.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PdfConsistency {
+    /// Directions drawn.
     pub samples: u64,
+    /// The largest `|returned - evaluated| / max(|returned|, |evaluated|)`.
     pub max_rel_diff: f64,
     /// Samples whose relative difference exceeds 1e-12 (a sample that lands, by rounding,
     /// in a neighbouring texel counts here).
@@ -130,9 +132,11 @@ pub fn pdf_integral(sampler: &dyn EnvSampler, n_phi: usize, n_z: usize) -> PdfIn
 /// `L / pdf` over samples, for the map's own texel lookup.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ZeroVariance {
+    /// Directions drawn.
     pub samples: u64,
     /// `sum Y Omega`, what `L / pdf` estimates.
     pub power: f64,
+    /// The mean of `L / pdf` over the samples.
     pub mean: f64,
     /// `(max - min) / power` of `L / pdf` over the samples.
     pub rel_spread: f64,
@@ -168,13 +172,18 @@ pub fn zero_variance(sampler: &dyn EnvSampler, map: &EnvMap, n: u64, seed: u64) 
 /// Where samples of a single-lit-texel map land.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct LitTexelCheck {
+    /// The lit texel (i, j).
     pub texel: (usize, usize),
+    /// Directions drawn.
     pub samples: u64,
     /// Samples whose direction's texel (by the map's inverse) is not the lit one.
     pub outside: u64,
     pub(crate) first_outside: Option<(Vec3<f64>, (usize, usize))>,
 }
 
+/// Draws `n` directions from `sampler` built on `map`, whose only non-zero texel is `texel`,
+/// and counts those whose texel, by the map's inverse, is not the lit one: a texel sampler
+/// has all its mass on the lit texel.
 pub fn lit_texel(
     sampler: &dyn EnvSampler,
     map: &EnvMap,

@@ -32,6 +32,7 @@ pub enum SamplingMethod {
 }
 
 impl SamplingMethod {
+    /// `"binary-search"` or `"alias"`, as reports and sampler names use them.
     pub fn name(self) -> &'static str {
         match self {
             SamplingMethod::BinarySearch => "binary-search",
@@ -43,10 +44,13 @@ impl SamplingMethod {
 /// A sample of the square: its texel, its point, and the density there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample2D {
+    /// The texel's column.
     pub i: usize,
+    /// The texel's row.
     pub j: usize,
     /// The point, inside texel (i, j): `floor(u W) = i`, `floor(v H) = j`.
     pub u: f64,
+    /// See `u`.
     pub v: f64,
     /// `W H w_ij / S`.
     pub pdf_uv: f64,
@@ -220,12 +224,15 @@ impl PiecewiseConstant2D {
         })
     }
 
+    /// W, texels a row.
     pub fn width(&self) -> usize {
         self.width
     }
+    /// H, rows.
     pub fn height(&self) -> usize {
         self.height
     }
+    /// How a draw finds its texel.
     pub fn method(&self) -> SamplingMethod {
         self.method
     }
@@ -233,6 +240,7 @@ impl PiecewiseConstant2D {
     pub fn total(&self) -> f64 {
         self.total
     }
+    /// `w_ij`, the weight of texel (i, j) as given.
     #[inline(always)]
     pub fn weight(&self, i: usize, j: usize) -> f64 {
         let k = j * self.width + i;
@@ -241,6 +249,7 @@ impl PiecewiseConstant2D {
             Tables::Alias { conditional, .. } => conditional[k].weight,
         }
     }
+    /// `sum_i w_ij`, the weight of row j (the marginal over rows, unnormalized).
     pub fn row_sum(&self, j: usize) -> f64 {
         self.row_sums[j]
     }

@@ -9,11 +9,11 @@
 //! efficiency `1 / (MSE t)` (Veach's thesis, 1997, sec. 2.4.2 "efficiency": the inverse of
 //! variance times cost), which does not depend on N for an unbiased estimator.
 //!
-//! [`side_by_side`] times several samplers together, the repeats interleaved (repeat r of
+//! `side_by_side` times several samplers together, the repeats interleaved (repeat r of
 //! every integral and sampler before repeat r + 1) so that a change of a shared machine's load
 //! hits every sampler alike; [`error_vs_time`] is one sampler and one integral.
 //! [`variance_by_quadrature`] gives the variance of one sample without repeats, and
-//! [`sun_position_study`] its geometric mean over sun positions. What claim C7 compares of
+//! `sun_position_study` its geometric mean over sun positions. What claim C7 compares of
 //! each is an [`EfficiencyEvidence`].
 
 use super::map::EnvMap;
@@ -28,11 +28,14 @@ use std::time::Instant;
 /// What is integrated: a procedural scene's continuous radiance, or a map's texel lookup.
 #[derive(Clone, Copy, Debug)]
 pub enum Integrand<'a> {
+    /// A procedural scene's radiance, evaluated at the direction.
     Scene(&'a Scene),
+    /// A map's piecewise-constant luminance.
     Map(&'a EnvMap),
 }
 
 impl Integrand<'_> {
+    /// The radiance `L(omega)` (luminance for a map).
     #[inline]
     pub fn radiance(&self, omega: Vec3<f64>) -> f64 {
         match self {
@@ -51,6 +54,7 @@ impl Integrand<'_> {
         }
     }
 
+    /// The scene's name, or `map WxH <parametrization>`.
     pub fn name(&self) -> String {
         match self {
             Integrand::Scene(s) => s.name(),
@@ -67,7 +71,9 @@ impl Integrand<'_> {
 /// One sampler of a comparison: its short name (for labels and streams) and the sampler.
 #[derive(Clone, Copy)]
 pub struct Contestant<'a> {
+    /// The label of its figures; also seeds its random stream.
     pub short: &'a str,
+    /// The sampler.
     pub sampler: &'a dyn EnvSampler,
 }
 
@@ -82,16 +88,23 @@ pub(crate) struct Known<'a> {
 /// The figures of one sampler on one integral: R estimates of N samples each.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ErrorVsTime {
+    /// The sampler's name.
     pub sampler: String,
+    /// [`Integrand::name`].
     pub integrand: String,
+    /// The integral's label (`power`, `irradiance+z`, ...).
     pub integral: String,
     /// N, the samples of one estimate.
     pub samples: u64,
+    /// R, the independent estimates.
     pub repeats: u64,
+    /// The known value of the integral.
     pub exact: f64,
+    /// The mean of the R estimates.
     pub mean: f64,
     /// `mean - exact`.
     pub bias: f64,
+    /// `sqrt(MSE)`, the root mean square of `estimate - exact` over the repeats.
     pub rmse: f64,
     /// `rmse / |exact|`.
     pub(crate) rel_rmse: f64,
@@ -314,7 +327,7 @@ pub fn error_vs_time_curve(
 }
 
 /// The RMSE-against-time curve of the total power for every contestant, timed side by side
-/// at each of `sample_counts` (`repeats` estimates at each, streams of [`side_by_side`]
+/// at each of `sample_counts` (`repeats` estimates at each, streams of `side_by_side`
 /// under `stream`): per contestant, `(log10 seconds per estimate, relative RMSE)` at each
 /// count where both are positive. `None` when the power has no known value.
 pub(crate) fn power_curves(
@@ -407,7 +420,7 @@ pub(crate) fn sun_position_study(
 pub enum EfficiencyOver {
     /// One integral, by its label (`power`, `irradiance+z`, ...), at the scene's own sun.
     Integral(String),
-    /// The geometric mean over sun positions ([`SunPositionStudy`]).
+    /// The geometric mean over sun positions (`SunPositionStudy`).
     SunPositions,
 }
 
@@ -416,14 +429,19 @@ pub enum EfficiencyOver {
 /// `None` (as results.json shows it: null), and a comparison passes it by.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EfficiencyEvidence {
+    /// The sampler.
     pub sampler: EnvSamplerKind,
     /// The scene's catalog name.
     pub scene: String,
     /// The sampler's map, width x height.
     pub(crate) map_size: (usize, usize),
+    /// What the figures were taken over.
     pub over: EfficiencyOver,
+    /// `1 / (MSE seconds)` ([`ErrorVsTime::efficiency`]).
     pub efficiency: Option<f64>,
+    /// `1 / (MSE samples)` ([`ErrorVsTime::inverse_variance_per_sample`]).
     pub inverse_variance_per_sample: Option<f64>,
+    /// Nanoseconds per sample ([`ErrorVsTime::ns_per_sample`]).
     pub ns_per_sample: Option<f64>,
 }
 
@@ -472,8 +490,11 @@ impl EfficiencyEvidence {
 /// The variance of one sample's estimate, by quadrature rather than by repeats.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct QuadratureVariance {
+    /// The sampler's name.
     pub sampler: String,
+    /// The integral's label.
     pub integral: String,
+    /// The known value of the integral, `int f w dOmega`.
     pub exact: f64,
     /// `int (f w)^2 / pdf dOmega`.
     pub(crate) second_moment: f64,

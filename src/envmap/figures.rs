@@ -13,9 +13,13 @@ use std::time::Instant;
 /// What building a sampler's table cost.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct BuildFigures {
+    /// The sampler's name.
     pub sampler: &'static str,
+    /// How its table is searched.
     pub method: SamplingMethod,
+    /// The map's width, texels.
     pub width: usize,
+    /// The map's height, texels.
     pub height: usize,
     /// Validation plus table build, wall time.
     pub seconds: f64,
@@ -23,7 +27,7 @@ pub struct BuildFigures {
     pub map_bytes: usize,
     /// Bytes of the weights and tables.
     pub table_bytes: usize,
-    /// The process's peak resident set since [`reset_peak_rss`] (Linux `VmHWM`), if known.
+    /// The process's peak resident set since `reset_peak_rss` (Linux `VmHWM`), if known.
     pub peak_rss_bytes: Option<u64>,
 }
 
@@ -135,8 +139,11 @@ pub fn efficiency_study(
 /// One sampler and integral over the scenes of a study.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct EfficiencySummary {
+    /// The sampler's name.
     pub sampler: String,
+    /// The integral's label.
     pub integral: String,
+    /// Scenes the means are over.
     pub scenes: usize,
     /// Geometric mean over scenes of `1 / (MSE seconds)`.
     pub efficiency: f64,

@@ -217,7 +217,7 @@ pub(crate) fn tone_map(map: &EnvMap, exposure: Option<f64>) -> Vec<u8> {
     out
 }
 
-/// Writes a tone-mapped 8-bit PNG preview (see [`tone_map`]), atomically as [`save`] does.
+/// Writes a tone-mapped 8-bit PNG preview (see `tone_map`), atomically as [`save`] does.
 pub fn write_png_preview(
     map: &EnvMap,
     path: &Path,

@@ -17,13 +17,18 @@ pub(crate) const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
 /// computed (procedural scenes and resampling keep f64 so that power is preserved to 1e-9).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Texels {
+    /// One f32 channel, as loaded.
     LuminanceF32(Vec<f32>),
+    /// Linear RGB in f32, as loaded.
     RgbF32(Vec<[f32; 3]>),
+    /// One f64 channel, as computed.
     LuminanceF64(Vec<f64>),
+    /// Linear RGB in f64, as computed.
     RgbF64(Vec<[f64; 3]>),
 }
 
 impl Texels {
+    /// The number of texels, `W H`.
     pub fn len(&self) -> usize {
         match self {
             Texels::LuminanceF32(v) => v.len(),
@@ -32,9 +37,11 @@ impl Texels {
             Texels::RgbF64(v) => v.len(),
         }
     }
+    /// Whether there are no texels.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+    /// 1 for luminance, 3 for RGB.
     pub fn channels(&self) -> usize {
         match self {
             Texels::LuminanceF32(_) | Texels::LuminanceF64(_) => 1,
@@ -46,10 +53,13 @@ impl Texels {
 /// A texel that is not a finite, non-negative radiance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BadTexel {
+    /// The texel's column.
     pub i: usize,
+    /// The texel's row.
     pub j: usize,
     /// 0 for luminance maps; 0, 1, 2 for R, G, B.
     pub channel: usize,
+    /// The value found there.
     pub value: f64,
 }
 
@@ -127,15 +137,19 @@ impl EnvMap {
         EnvMap::new(param, width, height, Texels::LuminanceF64(v))
     }
 
+    /// W, texels a row.
     pub fn width(&self) -> usize {
         self.width
     }
+    /// H, rows.
     pub fn height(&self) -> usize {
         self.height
     }
+    /// The square-to-sphere map its texels are laid out by.
     pub fn parametrization(&self) -> Parametrization {
         self.param
     }
+    /// The texel values.
     pub fn texels(&self) -> &Texels {
         &self.texels
     }

@@ -13,7 +13,7 @@
 //! - [`EnvSampler`]: importance samplers that return the pdf with each sample;
 //! - [`checks`] and [`efficiency`]: what the `envmap` check kind measures, returned as data;
 //!   [`figures`]: the large-map build and the efficiency study behind the report's figures;
-//! - [`zone`] and [`octahedral_cells`]: exact overlaps of zone sectors (phi x z ranges) with
+//! - [`zone`] and `octahedral_cells`: exact overlaps of zone sectors (phi x z ranges) with
 //!   texels, for known integrals and exact chi-square cell probabilities; [`quadrature`]: the
 //!   midpoint rules where no closed form exists; [`catalog`]: names for lists and suites.
 //!
@@ -21,6 +21,8 @@
 //! parametrization (`crate::maps`): lat-long has v = 0 at the north pole z = 1, the
 //! equal-area cylindrical map has v = 0 at z = -1, the octahedral map has the north pole at
 //! the centre of the square.
+
+#![warn(missing_docs)]
 
 pub mod alias;
 pub mod catalog;

@@ -23,6 +23,7 @@ pub enum Parametrization {
 }
 
 impl Parametrization {
+    /// The three, lat-long first.
     pub const ALL: [Parametrization; 3] = [
         Parametrization::LatLong,
         Parametrization::EqualAreaCylindrical,
@@ -74,6 +75,7 @@ impl Parametrization {
     // forward and inverse dispatch statically to the generic formulas, so that the
     // importance samplers' inner loops inline them in f32 and f64 alike; everything else
     // goes through `map()`.
+    /// The direction of (u, v): the map's own `forward`.
     #[inline(always)]
     pub fn forward<F: Real>(self, u: F, v: F) -> Vec3<F> {
         match self {
@@ -83,6 +85,7 @@ impl Parametrization {
         }
     }
 
+    /// The point (u, v) of a unit direction: the map's own `inverse`.
     #[inline(always)]
     pub fn inverse<F: Real>(self, omega: Vec3<F>) -> [F; 2] {
         match self {
@@ -162,7 +165,9 @@ pub(crate) fn lat_long_row_z(h: usize, k: usize) -> f64 {
 /// `(phi1 - phi0)(z1 - z0)` (Archimedes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ZoneSector {
+    /// `[phi0, phi1]`, radians, within [0, 2 pi].
     pub phi: [f64; 2],
+    /// `[z0, z1]`, within [-1, 1].
     pub z: [f64; 2],
 }
 

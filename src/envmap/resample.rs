@@ -27,9 +27,13 @@ use std::path::Path;
 /// How a resampling was done and how good it is.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ResampleReport {
+    /// The source map's parametrization.
     pub from: Parametrization,
+    /// The result's parametrization.
     pub to: Parametrization,
+    /// The result's width, texels.
     pub width: usize,
+    /// The result's height, texels.
     pub height: usize,
     /// `"exact zone-sector overlap"` or `"midpoint quadrature k x k, rescaled to the source power"`.
     pub method: String,
@@ -40,9 +44,9 @@ pub struct ResampleReport {
     /// Luminance power of the result.
     pub power_out: f64,
     /// `|P_quadrature / P_src - 1|` before the rescale (0 when exact).
-    pub(crate) quadrature_power_error: f64,
+    pub quadrature_power_error: f64,
     /// `max |texel(k) - texel(2k)| / mean texel`, when asked for.
-    pub(crate) texel_error_estimate: Option<f64>,
+    pub texel_error_estimate: Option<f64>,
 }
 
 /// Options for [`resample`].

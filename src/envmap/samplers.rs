@@ -45,15 +45,21 @@ const TWO_PI2: f64 = 2.0 * PI * PI;
 /// The envmap samplers hatbox knows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum EnvSamplerKind {
+    /// Texel weights `Y_ij` on the equal-area cylindrical map, `pdf = pdf_uv / (4 pi)`.
     EqualAreaCylindrical,
+    /// Texel weights `Y_ij sin(theta_j)` on the lat-long map,
+    /// `pdf = pdf_uv / (2 pi^2 sin theta)` (pbrt-v3's infinite area light).
     LatLongSin,
+    /// Texel weights `Y_ij` on the equal-area octahedral map, `pdf = pdf_uv / (4 pi)`.
     EqualAreaOctahedral,
     /// Known defect: lat-long without the sin(theta) weight.
     LatLongNoSin,
+    /// The baseline: uniform directions, `pdf = 1 / (4 pi)`, no table.
     UniformSphere,
 }
 
 impl EnvSamplerKind {
+    /// Every kind, the baseline and the defect last.
     pub const ALL: [EnvSamplerKind; 5] = [
         EnvSamplerKind::EqualAreaCylindrical,
         EnvSamplerKind::LatLongSin,
@@ -62,6 +68,7 @@ impl EnvSamplerKind {
         EnvSamplerKind::LatLongNoSin,
     ];
 
+    /// The registry name (`envmap:...`, or `mutant:envmap-...` for the defect).
     pub fn name(self) -> &'static str {
         match self {
             EnvSamplerKind::EqualAreaCylindrical => "envmap:equal-area-cylindrical",
@@ -72,6 +79,7 @@ impl EnvSamplerKind {
         }
     }
 
+    /// The kind named `name`; an unknown name is an error listing the valid ones.
     pub fn parse(name: &str) -> Result<EnvSamplerKind, HatboxError> {
         Self::ALL
             .into_iter()
@@ -94,6 +102,7 @@ impl EnvSamplerKind {
         }
     }
 
+    /// For the known defect, the bug it models.
     pub fn defect(self) -> Option<&'static str> {
         match self {
             EnvSamplerKind::LatLongNoSin => Some(
@@ -121,21 +130,29 @@ impl EnvSamplerKind {
 /// What an envmap sampler is, for reports.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct EnvSamplerInfo {
+    /// [`EnvSamplerKind::name`], with the method for texel samplers.
     pub name: &'static str,
+    /// Which sampler.
     pub kind: EnvSamplerKind,
+    /// The map's parametrization (`None` for the baseline).
     pub parametrization: Option<Parametrization>,
+    /// How its texel table is searched (`None` for the baseline).
     pub method: Option<SamplingMethod>,
     /// The density it claims: the map's own, `Y(omega) / P` (the baseline claims uniform).
     pub claims: &'static str,
     /// Its true density where that differs from the claim, in words.
     pub true_density: Option<&'static str>,
+    /// For the known defect, the bug it models.
     pub defect: Option<&'static str>,
+    /// Uniforms per sample.
     pub uniforms: Uniforms,
+    /// [`EnvSamplerKind::warp_ops`].
     pub warp_ops: &'static str,
 }
 
 /// An importance sampler of directions that returns its pdf with each sample.
 pub trait EnvSampler: Send + Sync {
+    /// What it is, for reports.
     fn info(&self) -> &EnvSamplerInfo;
     /// A direction and its density with respect to solid angle (f64 throughout).
     fn sample_with_pdf(&self, rng: &mut HatRng) -> (Vec3<f64>, f64);
@@ -149,6 +166,7 @@ pub trait EnvSampler: Send + Sync {
     fn probability_of_zone_sector(&self, s: &ZoneSector) -> Option<f64>;
     /// The texel distribution, for texel samplers.
     fn distribution(&self) -> Option<&PiecewiseConstant2D>;
+    /// A direction without its pdf.
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
         self.sample_with_pdf(rng).0
     }

@@ -42,7 +42,10 @@ pub enum Integral {
     /// `int L dOmega`.
     TotalPower,
     /// `int L max(0, n . omega) dOmega` for a unit normal n.
-    Irradiance { normal: Vec3<f64> },
+    Irradiance {
+        /// The unit normal n.
+        normal: Vec3<f64>,
+    },
 }
 
 impl Integral {
@@ -96,6 +99,7 @@ pub enum LitTexelAt {
     /// Mid-map: (W/2, H/2) for the cylindrical maps, (W/4, H/2) (mid-latitude north) for the
     /// octahedral one.
     Middle,
+    /// Texel (i, j), clamped into the grid.
     At(usize, usize),
 }
 
@@ -118,30 +122,45 @@ impl LitTexelAt {
 /// A procedural scene (luminance).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Scene {
+    /// `L = radiance` everywhere.
     Constant {
+        /// The radiance.
         radiance: f64,
     },
     /// `L = a + b z`, `|b| <= a`.
     GradientSky {
+        /// The mean radiance.
         a: f64,
+        /// The gradient towards +z.
         b: f64,
     },
     /// The gradient sky with a sun disk of half-angle `half_angle` about `sun` whose radiance
     /// replaces the sky's.
     SunAndSky {
+        /// The sky's mean radiance.
         a: f64,
+        /// The sky's gradient towards +z.
         b: f64,
+        /// The direction of the sun's centre (unit).
         sun: Vec3<f64>,
+        /// The sun disk's angular radius, radians.
         half_angle: f64,
+        /// The radiance inside the disk.
         sun_radiance: f64,
     },
     /// Texel (i, j) of a W x H grid of `param` at `radiance`, the rest 0.
     LitTexel {
+        /// The grid's parametrization.
         param: Parametrization,
+        /// W.
         width: usize,
+        /// H.
         height: usize,
+        /// The lit texel's column.
         i: usize,
+        /// The lit texel's row.
         j: usize,
+        /// Its radiance.
         radiance: f64,
     },
     /// `L = 1 + cos(phi)`: smooth and brightest across the seam phi = 0.
@@ -149,17 +168,25 @@ pub enum Scene {
     /// The top and bottom rows of a lat-long grid of `rows` rows (polar caps of half-angle
     /// `pi / rows`) at `top` and `bottom`, the rest at `middle`.
     PolarRows {
+        /// Rows of the lat-long grid.
         rows: usize,
+        /// The radiance of the top (north) row.
         top: f64,
+        /// The radiance between.
         middle: f64,
+        /// The radiance of the bottom (south) row.
         bottom: f64,
     },
     /// `cells_phi x cells_theta` cells in (phi, theta), `bright` where the cell indices sum to
     /// an even number, `dark` elsewhere.
     Checkerboard {
+        /// Cells in azimuth.
         cells_phi: usize,
+        /// Cells in polar angle.
         cells_theta: usize,
+        /// The radiance of the even cells.
         bright: f64,
+        /// The radiance of the odd cells.
         dark: f64,
     },
 }

@@ -5,10 +5,10 @@
 //! quadruples, four numbers a line), read by [`DirectionReader::take_reported_pdfs`]. Every error names the file and the byte offset or line.
 //!
 //! Memory is bounded by what the file really holds and by stated limits, checked before
-//! anything is allocated: an `.npy` header of at most [`NPY_MAX_HEADER_LEN`] bytes, a text
-//! line of at most [`MAX_TEXT_LINE`] bytes, a Fortran-order `.npy` read from a pipe or
-//! standard input of at most [`MAX_STREAM_FORTRAN_BYTES`] bytes of data (a regular file of any
-//! size is read in place), and [`TEXT_PRECISION_LOOKAHEAD`] bytes of text read ahead from a
+//! anything is allocated: an `.npy` header of at most `NPY_MAX_HEADER_LEN` bytes, a text
+//! line of at most `MAX_TEXT_LINE` bytes, a Fortran-order `.npy` read from a pipe or
+//! standard input of at most `MAX_STREAM_FORTRAN_BYTES` bytes of data (a regular file of any
+//! size is read in place), and `TEXT_PRECISION_LOOKAHEAD` bytes of text read ahead from a
 //! pipe to tell its precision. Otherwise the readers hold one chunk of directions at a time.
 
 mod npy;

@@ -11,7 +11,7 @@ use crate::targets::{Lobe, Z_AXIS};
 /// The smallest cone half-angle a cone sampler accepts, radians. Below it even the versine
 /// form's `2 sin^2(theta_max / 2)` (about 5e-17) is far under the resolution any check has,
 /// and f32 outputs cannot place a direction that close to a non-coordinate axis anyway.
-pub(crate) const THETA_MAX_MIN: f64 = 1e-8;
+pub const THETA_MAX_MIN: f64 = 1e-8;
 
 /// `theta_max` for a sampler that takes one: the given value, else `default`; an error when
 /// neither exists or the value is outside [`THETA_MAX_MIN`, pi].

@@ -19,7 +19,7 @@
 //! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
 //! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
 //! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 and the
-//! baseline and chosen at run time ([`super::dispatch`]); without FMA contraction (Rust
+//! baseline and chosen at run time (`samplers::dispatch`); without FMA contraction (Rust
 //! never contracts `a * b + c`) every variant computes the same IEEE operations with the
 //! same roundings, so the results do not depend on the CPU.
 

@@ -29,7 +29,7 @@ mod rejection_blocks;
 mod through_map;
 mod warp;
 
-pub(crate) use axis::THETA_MAX_MIN;
+pub use axis::THETA_MAX_MIN;
 pub use catalog::*;
 pub(crate) use cone::{ConeNaive, ConeVersine};
 pub use cosine_hemisphere::CosineHemisphere;
@@ -116,7 +116,7 @@ pub trait Sampler: Send + Sync {
     fn warp_f64(&self, _u: &[f64]) -> Option<Vec3<f64>> {
         None
     }
-    /// For a rejection sampler ([`SamplerFacts::acceptance`]): draws one sample in
+    /// For a rejection sampler ([`SamplerFacts::rejection`]): draws one sample in
     /// `precision`, by the same loop as `sample_f64` / `sample_f32`, and returns the trials it
     /// took (>= 1); `None` for a sampler that does not reject.
     fn sample_trials(&self, _precision: crate::real::Precision, _rng: &mut HatRng) -> Option<u32> {

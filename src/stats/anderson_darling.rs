@@ -180,9 +180,9 @@ fn g3_about_one() -> [f64; 6] {
     })
 }
 
-/// `P(A_inf^2 > z)`, the limiting law's survival function: `1 - `[`ad_limit_cdf`] below
+/// `P(A_inf^2 > z)`, the limiting law's survival function: `1 - ad_limit_cdf` below
 /// `z = 12` (where `p > 1.7e-6`), the tail expansion of the module documentation above.
-pub(crate) fn ad_limit_sf(z: f64) -> f64 {
+pub fn ad_limit_sf(z: f64) -> f64 {
     if z.is_nan() {
         return f64::NAN;
     }

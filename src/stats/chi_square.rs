@@ -44,7 +44,7 @@ const PROB_SUM_TOLERANCE: f64 = 1e-6;
 
 /// Cells grouped so that every group has expected count `n p >= min_expected`.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Pooling {
+pub struct Pooling {
     /// The group of each cell, or [`Pooling::OUTSIDE_SUPPORT`] for cells of probability 0.
     pub(crate) group_of_cell: Vec<u32>,
     /// The probability of each group (the sum of its cells').
@@ -68,10 +68,12 @@ impl Pooling {
     /// Marks a cell of probability 0: it belongs to no group.
     pub(crate) const OUTSIDE_SUPPORT: u32 = u32::MAX;
 
+    /// The number of groups, the chi-square's `k` (its degrees of freedom are `k - 1`).
     pub fn groups(&self) -> usize {
         self.group_prob.len()
     }
 
+    /// The number of cells pooled, those outside the support included.
     pub fn cells(&self) -> usize {
         self.group_of_cell.len()
     }
@@ -130,7 +132,7 @@ impl Pooling {
 /// maps stay readable. Either way the grouping is a function of the expected counts alone
 /// (`n` and `probs`), never of the observed counts, so the statistic keeps its chi-square
 /// null distribution.
-pub(crate) fn pool_by_expected(probs: &[f64], n: u64, min_expected: f64) -> Pooling {
+pub fn pool_by_expected(probs: &[f64], n: u64, min_expected: f64) -> Pooling {
     let nf = n as f64;
     let mut group_of_cell = Vec::with_capacity(probs.len());
     let mut group_prob: Vec<f64> = Vec::new();
@@ -198,7 +200,7 @@ pub(crate) fn pearson_residuals(counts: &[u64], probs: &[f64]) -> Vec<f64> {
 /// `probs`, pooling cells to `min_expected` ([`pool_by_expected`]).
 ///
 /// Returns [`TestOutcome::Skipped`] when there are no samples or when pooling leaves fewer
-/// than `min(MIN_GROUPS, cells of positive probability)` groups (see [`MIN_GROUPS`]), unless
+/// than `min(MIN_GROUPS, cells of positive probability)` groups (see `MIN_GROUPS`), unless
 /// observations fall outside the support, which is decisive at any sample size. Errors when
 /// the vectors differ in length, a probability is negative or not finite, or they do not sum
 /// to 1 within 1e-6.

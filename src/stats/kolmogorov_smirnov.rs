@@ -8,13 +8,13 @@
 //! |---|---|---|
 //! | `n <= 140`, `p >= 1e-3` | `1 - F_n(d)`, `F_n` exact by the Durbin matrix (Marsaglia, Tsang and Wang, "Evaluating Kolmogorov's distribution", JSS 8(18), 2003) | about 1e-13 absolute, so 1e-10 relative at the switch |
 //! | `n <= 140`, `p < 1e-3`; `n > 140`, `n d^2 >= 2.2` (`p < 0.024`), `n <= 1e6`; any `d >= 1/2` | `2 P(D+ >= d)`, the one-sided tail exact by the Birnbaum-Tingey sum (Birnbaum and Tingey, Ann. Math. Statist. 22(4), 1951), O(n) terms | exact for `d >= 1/2` (the two one-sided events are disjoint); otherwise the neglected `P(D+ >= d, D- >= d)` is about `p^3 / 8` relative (Brownian-bridge limit): under 1e-10 at `p = 1e-3` (tested), 2e-6 at `p = 0.024` |
-//! | `n > 140`, `n d^2 < 2.2` | `1 - F_n(d)`, `F_n` by the Pelz-Good expansion to order `n^-3/2` ([`pelz_good_cdf`]) | under 3.1e-6 absolute at `n = 141`, 6.4e-8 at `n = 1000` (measured against the exact law; tested) |
+//! | `n > 140`, `n d^2 < 2.2` | `1 - F_n(d)`, `F_n` by the Pelz-Good expansion to order `n^-3/2` (`pelz_good_cdf`) | under 3.1e-6 absolute at `n = 141`, 6.4e-8 at `n = 1000` (measured against the exact law; tested) |
 //! | `n > 1e6`, `n d^2 >= 2.2` | `2 exp(-(6 n d + 1)^2 / (18 n))`, i.e. `2 exp(-2 n d^2 - 2d/3 - 1/(18 n))`, the one-sided tail with its first finite-n corrections | relative error under 4e-4 at `n = 1e5` down to `p = 1e-8` (measured against the exact sum; tested), shrinking with `n` |
 //!
 //! This is the split of Simard and L'Ecuyer, "Computing the two-sided Kolmogorov-Smirnov
 //! distribution", JSS 39(11), 2011, simplified (no Pomeranz recursion). Kolmogorov's limit
 //! law with Stephens' correction `lambda = d (sqrt n + 0.12 + 0.11 / sqrt n)` (Stephens,
-//! JRSS B 32(1), 1970), the usual large-n shortcut, is kept as [`kolmogorov_sf`] but not used
+//! JRSS B 32(1), 1970), the usual large-n shortcut, is kept as `kolmogorov_sf` but not used
 //! for p-values: measured against the exact law it is off by up to 1.0e-2 absolute at
 //! `n = 141` and 4.2e-3 at `n = 1000`, and by 2 to 5% relative in the tail.
 //!

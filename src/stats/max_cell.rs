@@ -16,7 +16,7 @@
 //! outside the target's support and gives the bound `< 1e-300`.
 //!
 //! Only the cells most extreme by their standardised residual `(O - E) / sqrt(E)` have their
-//! exact tails evaluated ([`CANDIDATES`] on each side): the smallest exact tail is among them
+//! exact tails evaluated (`CANDIDATES` on each side): the smallest exact tail is among them
 //! unless the expected counts differ by orders of magnitude between cells.
 
 use super::chi_square::pearson_residuals;

@@ -22,7 +22,7 @@ pub mod kolmogorov_smirnov;
 pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
-pub(crate) mod spherical_harmonics;
+pub mod spherical_harmonics;
 #[warn(missing_docs)]
 pub mod two_sample;
 pub mod vectors;

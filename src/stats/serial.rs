@@ -410,7 +410,7 @@ fn margins(table: &[u64], k: usize) -> (Vec<u64>, Vec<u64>) {
 
 /// The cube size `M` of the default pair partition for `n` directions: the largest of
 /// 1, 2, 4 whose `36 M^4` pair cells expect about 40 pairs or more from `n / 2` pairs.
-pub(crate) fn default_pair_cube(n: u64) -> u32 {
+pub fn default_pair_cube(n: u64) -> u32 {
     let pairs = n as f64 / 2.0;
     [4u32, 2]
         .into_iter()

@@ -111,7 +111,7 @@ impl SobolevAccumulator {
 
     /// Adds another accumulator's directions. Merge chunks in a fixed order for
     /// bit-identical results.
-    pub(crate) fn merge(&mut self, other: &SobolevAccumulator) {
+    pub fn merge(&mut self, other: &SobolevAccumulator) {
         for (s, v) in self.sums.iter_mut().zip(&other.sums) {
             *s += v;
         }

@@ -9,9 +9,9 @@
 //!
 //! Each `Y_lm = c_lm P_lm(x, y, z)` with `P_lm` a polynomial with small integer coefficients
 //! (written for `x^2 + y^2 + z^2 = 1`, e.g. `3 z^2 - 1` for `3 z^2 - r^2`) and `c_lm` the
-//! normalisation; [`polynomials`] evaluates the `P_lm` only, so that a streaming sum pays
-//! for the constants once at the end ([`normalization`]). Ordering: degree 1 to 4, and within a
-//! degree `m = -l ..= l`; the index of `(l, m)` is `l^2 - 1 + l + m` ([`index`]).
+//! normalisation; `polynomials` evaluates the `P_lm` only, so that a streaming sum pays
+//! for the constants once at the end (`normalization`). Ordering: degree 1 to 4, and within a
+//! degree `m = -l ..= l`; the index of `(l, m)` is `l^2 - 1 + l + m` (`index`).
 
 use crate::geometry::Vec3;
 use std::f64::consts::PI;

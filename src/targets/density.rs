@@ -96,7 +96,7 @@ impl Density {
     }
 
     /// The pdf at a unit direction (world coordinates for a target's own density; local
-    /// coordinates for the density [`Density::in_frame_of`] returns).
+    /// coordinates for the density `Density::in_frame_of` returns).
     pub fn pdf(&self, omega: Vec3<f64>) -> f64 {
         (self.pdf)(omega)
     }

@@ -33,7 +33,7 @@ enum FittedTo {
 
 /// `R` equal-mass rings of `S` sectors about +z, fitted to one target.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct FittedRings {
+pub struct FittedRings {
     fitted_to: FittedTo,
     rings: usize,
     sectors: usize,

@@ -26,7 +26,7 @@ mod rotated;
 
 pub use cube_face::CubeFacePartition;
 pub use fitted_rings::versine_about_z;
-pub(crate) use fitted_rings::FittedRings;
+pub use fitted_rings::FittedRings;
 pub(crate) use healpix::Healpix;
 pub use lat_long_cells::LatLongCells;
 pub(crate) use rotated::Rotated;
@@ -38,7 +38,7 @@ use crate::targets::{Target, Z_AXIS};
 use std::f64::consts::{FRAC_1_PI, PI};
 
 /// The most cells a partition may have (2^26, 512 MiB of f64 probabilities).
-pub(crate) const MAX_CELLS: usize = 1 << 26;
+pub const MAX_CELLS: usize = 1 << 26;
 
 /// The spec forms [`parse_partition`] accepts.
 pub(crate) const PARTITION_FORMS: [&str; 3] = ["cube:M", "healpix:NSIDE", "lat-long:NPHIxNTHETA"];
@@ -211,7 +211,7 @@ pub(crate) fn check_size(what: &str, cells: Option<usize>) -> Result<usize, Hatb
 
 /// Builds a partition from its spec: `cube:M`, `healpix:NSIDE` or `lat-long:NPHIxNTHETA`,
 /// optionally followed by `@rot:K` for the K-th fixed random rotation derived from
-/// `rotation_seed` (see [`Rotated::new`]).
+/// `rotation_seed` (see `Rotated::new`).
 pub fn parse_partition(spec: &str, rotation_seed: u64) -> Result<Box<dyn Partition>, HatboxError> {
     let (base, rot) = match spec.split_once('@') {
         Some((b, r)) => (b, Some(r)),

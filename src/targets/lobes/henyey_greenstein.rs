@@ -51,6 +51,7 @@ impl HenyeyGreenstein {
         })
     }
 
+    /// The mean cosine `g`.
     pub fn g(&self) -> f64 {
         self.g
     }
@@ -77,7 +78,7 @@ impl HenyeyGreenstein {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
+    pub fn cdf_versine(&self, h: f64) -> f64 {
         let h = h.clamp(0.0, 2.0);
         let s = self.bracket(h).max(0.0).sqrt();
         let d = s * (s + self.one_minus_g);

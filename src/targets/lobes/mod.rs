@@ -6,7 +6,7 @@
 //! lobes live (`|omega - axis|^2 / 2`, see [`crate::geometry::versine_to_axis`]).
 //!
 //! The pdf is the claim a check tests against: cell probabilities are integrals of the pdf by
-//! cubature ([`crate::stats::density_cells`]), never values of the CDF. The CDF and its inverse
+//! cubature (`crate::stats::density_cells`), never values of the CDF. The CDF and its inverse
 //! fit the cells to the lobe, make the probability integral transform of the PIT tests, and are
 //! the samplers' warps; tests check them against the cubature of the pdf.
 
@@ -126,7 +126,7 @@ impl Lobe {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
+    pub fn cdf_versine(&self, h: f64) -> f64 {
         each_lobe!(self, l => l.cdf_versine(h))
     }
 

@@ -56,7 +56,7 @@ impl Phong {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
+    pub fn cdf_versine(&self, h: f64) -> f64 {
         if h >= 1.0 {
             return 1.0;
         }

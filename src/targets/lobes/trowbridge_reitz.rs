@@ -43,6 +43,7 @@ impl TrowbridgeReitz {
         Ok(TrowbridgeReitz { alpha })
     }
 
+    /// The roughness `alpha`.
     pub fn alpha(&self) -> f64 {
         self.alpha
     }
@@ -65,7 +66,7 @@ impl TrowbridgeReitz {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
+    pub fn cdf_versine(&self, h: f64) -> f64 {
         if h >= 1.0 {
             return 1.0;
         }

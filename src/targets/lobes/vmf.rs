@@ -50,6 +50,7 @@ impl VonMisesFisher {
         })
     }
 
+    /// The concentration `kappa`.
     pub fn kappa(&self) -> f64 {
         self.kappa
     }
@@ -66,7 +67,7 @@ impl VonMisesFisher {
     }
 
     /// The probability of `1 - cos theta <= h`.
-    pub(crate) fn cdf_versine(&self, h: f64) -> f64 {
+    pub fn cdf_versine(&self, h: f64) -> f64 {
         let h = h.clamp(0.0, 2.0);
         if self.kappa == 0.0 {
             return 0.5 * h;
