@@ -1,13 +1,37 @@
 //! hatbox: puts sphere-direction samplers side by side and tells, with statistics and
 //! timings, whether each does what it claims.
 //!
-//! Layers, in the order data flows: [`maps`] and [`samplers`] make directions; [`targets`] say
-//! what they should be; [`stats`] turns directions into test statistics; [`checks`] run a kind
-//! of check and return typed results; [`api`] is the checking interface for a renderer's own
-//! tests. With the default `cli` feature: [`envmap`] (environment maps, their files and
-//! importance sampling), [`suite`] (suite files, planning, the runner, the claims), [`report`]
-//! (results.json, junit.xml, index.html and plots) and [`progress`] (the only layer that
-//! prints, to stderr). Data flows one way: suite -> plan -> checks -> results -> report.
+//! # Layers
+//!
+//! In the order data flows:
+//!
+//! - [`maps`]: square-to-sphere maps, each with its inverse, area element and texel solid
+//!   angle.
+//! - [`samplers`]: direction samplers in f32 and f64, each stating the density it really has,
+//!   and the known-defect samplers (`mutant:*`) that the checks must catch.
+//! - [`targets`]: the distributions a sampler claims (uniform sphere, hemispheres, caps, lobes,
+//!   any density), with their pdfs and probability integral transforms.
+//! - [`stats`]: partitions with exact cell probabilities, goodness-of-fit, serial and
+//!   two-sample tests and their null distributions, and the Holm correction.
+//! - [`checks`]: one function a kind of check (uniformity, Jacobian, precision, timing,
+//!   reported pdf, compare ...), each returning typed results.
+//! - [`results`]: the rows checks return, as `results.json` stores them.
+//! - [`api`]: the checking interface for a renderer's own tests.
+//!
+//! With the default `cli` feature also:
+//!
+//! - [`envmap`]: environment maps, their files, and importance sampling of them.
+//! - [`suite`]: suite files, planning, the runner and the claims.
+//! - [`report`]: `results.json`, `junit.xml`, `index.html` and plots.
+//! - [`progress`]: progress on stderr, the only place library code prints.
+//!
+//! The command-line tool (`src/cli`) is the binary's, not the library's.
+//! Data flows one way: suite -> plan -> checks -> results -> report.
+//!
+//! Below the layers: [`geometry`] (vectors and frames), [`real`] (the f32/f64 abstraction),
+//! [`rng`] (the generator, uniforms and stream seeding), [`fastmath`] (sincos with a proven
+//! bound), [`sample_files`] (reading directions other programs wrote), [`figures`] (the data
+//! of a plot, drawn by the report) and [`error`].
 //!
 //! `default-features = false` builds the layers up to `api` only: no clap, plotters, image,
 //! indicatif or toml (README, *Using it from another program or language*).

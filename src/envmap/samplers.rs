@@ -274,8 +274,7 @@ impl EnvSampler for TexelSampler {
                 ([st * cp, st * sp, ct], pdf)
             }
             // One arm a map, each calling its map's forward directly: through the shared
-            // `Parametrization::forward` dispatch the cylindrical warp measured 75 ns a
-            // sample against 59 ns here (rustc 1.85, x86-64), slower than lat-long's.
+            // `Parametrization::forward` dispatch the cylindrical warp is slower.
             Parametrization::EqualAreaCylindrical => {
                 (EqualAreaCylindrical::forward(s.u, s.v), s.pdf_uv * INV_4PI)
             }

@@ -51,7 +51,7 @@
 //! The reduction is exact and periodic for `|u| < 2^20` (f32) and `|u| < 2^49` (f64), so
 //! there the functions return `(sin 2 pi u, cos 2 pi u)` of the (exact) float `u` with the
 //! same bounds, negative `u` included. For larger `|u|` the result is not meaningful (the
-//! round-to-integer trick no longer rounds); NaN and infinities give NaN.
+//! round-to-integer trick does not round there); NaN and infinities give NaN.
 
 use super::coefficients::{COS_F32, COS_F64, SIN_F32, SIN_F64};
 

@@ -34,11 +34,10 @@ use crate::rng::{f32_from_bits, uniform_f32, uniform_f64, uniform_pair_f32, HatR
 use rand::RngCore;
 use std::f64::consts::PI;
 
-/// Trials per block of the f64 batch form: measured best of 8, 16, 32, 64 (9.7 ns a sample
-/// against 10.1-10.8 on the project's 2-core Xeon, AVX-512 variant).
+/// Trials per block of the f64 batch form: the fastest of 8, 16, 32, 64 in
+/// `cargo bench --bench sampling`.
 const BLOCK_F64: usize = 32;
-/// Trials per block of the f32 batch form: measured best of 8, 16, 32, 64, 128 (6.7 ns against
-/// 7.0-7.6).
+/// Trials per block of the f32 batch form: the fastest of 8, 16, 32, 64, 128.
 const BLOCK_F32: usize = 16;
 
 /// `r^2` below which a cube point is rejected: `r < 2^-10`.

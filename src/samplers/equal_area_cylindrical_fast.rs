@@ -32,10 +32,10 @@ use crate::targets::Target;
 use rand::RngCore;
 
 /// Samples per block of the f64 batch form: small, so that the out-of-order core overlaps one
-/// block's generator chain with the previous block's vector arithmetic (measured best of
-/// 4, 8, 16, 32, 64 on a Sapphire-Rapids-class Xeon: 8 and 16).
+/// block's generator chain with the previous block's vector arithmetic (8 and 16 the fastest
+/// of 4 to 64).
 pub(crate) const BLOCK_F64: usize = 16;
-/// Samples per block of the f32 batch form (measured best: 64, four 16-lane vectors).
+/// Samples per block of the f32 batch form: four 16-lane vectors, the fastest size.
 pub(crate) const BLOCK_F32: usize = 64;
 
 /// The note's map with the polynomial sincos; registry name `equal-area-cylindrical-fast`.

@@ -28,11 +28,10 @@ use crate::rng::{f32_from_bits, uniform_f64, uniform_pair_f32, HatRng};
 use rand::RngCore;
 use std::f64::consts::PI;
 
-/// Trials per block of the f64 batch form: measured best of 8, 16, 32, 64 (4.2 ns a sample
-/// against 4.5-5.3 on the project's 2-core Xeon, AVX-512 variant).
+/// Trials per block of the f64 batch form: the fastest of 8, 16, 32, 64 in
+/// `cargo bench --bench sampling`.
 const BLOCK_F64: usize = 32;
-/// Trials per block of the f32 batch form: measured best of 16, 32, 64, 128 (2.6 ns; 128 the
-/// same, 16 and 32 3.2-3.4).
+/// Trials per block of the f32 batch form: the fastest of 16, 32, 64, 128.
 const BLOCK_F32: usize = 64;
 
 pub(crate) struct Marsaglia {

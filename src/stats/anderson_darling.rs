@@ -13,11 +13,8 @@
 //!
 //! - `z < 12`: `1 - ADinf(z)`, with the paper's series for the cdf ("about 15 digit
 //!   accuracy"; in f64 here it matches 40-digit values to 3e-11 absolute, 5e-9 relative at
-//!   `z = 10`). (The
-//!   paper's short `adinf` fit is not used: measured against the same values it is off by up
-//!   to 2e-5 near `z = 1`, not the 2e-6 its comment states, and its exponential form for
-//!   `z > 2`, a quintic in the exponent, is off by a factor 2 at `z = 10` and by 1e12 at
-//!   `z = 15`.)
+//!   `z = 10`). The paper's short `adinf` fit is not used: it is off by up to 2e-5 near
+//!   `z = 1` and by a factor 2 at `z = 10`.
 //! - `z >= 12`: an expansion of the exact law. `A_inf^2 = sum_j X_j / (j (j+1))` with `X_j`
 //!   iid chi2(1) (Anderson and Darling 1952), so with `R` the terms `j >= 2`,
 //!   `s(z) = E[erfc(sqrt(z - R))]`. Tilting `R` by `e^R` (whose mean is

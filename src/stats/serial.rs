@@ -20,11 +20,9 @@
 //! The chi-square limits are asymptotic, and the sizes below ([`MIN_PAIRS`], the pair table's
 //! pooling) were calibrated on laws near the uniform one. For an iid law far from uniform,
 //! concentrated in a small spike with a thin spread elsewhere, the whitened harmonic features
-//! are heavy-tailed and the moment tests converge slowly: in a review simulation, 98% of the
-//! mass in a cap of versine 1e-4 and 2% uniform gave rejection rates at 0.01 of 0.076 at 250
-//! pairs, 0.145 at 1000, 0.016 at 1e5 and 0.007 at 1e6. Such a stream is rejected by the
-//! one-at-a-time tests at any of these sizes, so the verdict stands; only the attribution
-//! (dependence) can then be wrong.
+//! are heavy-tailed and the moment tests converge slowly, so they can reject more often than
+//! their level up to about 1e5 pairs. Such a stream is rejected by the one-at-a-time tests
+//! too, so the verdict stands; only the attribution (dependence) can then be wrong.
 //!
 //! - `serial-sh-1` and `serial-sh-1..2`: the lag-1 multivariate portmanteau statistic of the
 //!   real spherical harmonics of degree 1 (`k = 3` features) and of degrees 1 and 2 (`k = 8`),

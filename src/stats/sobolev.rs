@@ -70,8 +70,7 @@ impl SobolevAccumulator {
 
     /// Adds one unit direction (the caller's vector checks enforce unit length; a norm off by
     /// `e` perturbs each term by about `4 e` relative). About 30 multiplications and 24
-    /// additions: 14 ns on this 2-core x86-64 (baseline SSE2), 11 ns a direction with
-    /// [`SobolevAccumulator::push_all`].
+    /// additions.
     #[inline(always)]
     pub fn push(&mut self, omega: Vec3<f64>) {
         self.push_polynomials(&sh::polynomials(omega));

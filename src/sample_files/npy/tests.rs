@@ -80,7 +80,7 @@ fn npy_errors_name_the_problem() {
 #[test]
 fn npy_header_is_parsed_as_a_dict() {
     let rows = [[0.0, 0.0, 1.0]; 10];
-    // A key inside a string value no longer fools the reader; the unknown key is refused.
+    // A key inside a string value does not fool the reader; the unknown key is refused.
     let h = "{'note': \"'shape': (1000, 3)\", 'descr': '<f8', 'fortran_order': False, 'shape': (10, 3)}";
     let e = err_of("note.npy", &npy_with_header(h, &le8(&rows)));
     assert!(

@@ -260,8 +260,7 @@ impl Partition for CubeFacePartition {
 
     /// Branch-light: argmax |component| by two compares (selects, not jumps, once compiled),
     /// one division, two truncations and clamps. (A fully branch-free form, the face table's
-    /// entries picked by bit masks, measured slower in `cargo bench --bench binning`: 147
-    /// against 189 million cells a second on 2 threads.)
+    /// entries picked by bit masks, is slower in `cargo bench --bench binning`.)
     #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         let [ax, ay, az] = omega.map(f64::abs);
