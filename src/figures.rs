@@ -109,7 +109,8 @@ pub struct SphereField {
     pub centre: f64,
     /// The departure from `centre` at the ends of the scale; `None`: the largest one.
     pub range: Option<f64>,
-    pub(crate) log: bool,
+    /// A logarithmic scale, for ratios.
+    pub log: bool,
 }
 
 impl SphereField {
@@ -126,11 +127,7 @@ impl SphereField {
         }
     }
     /// Pearson residual (O - E) / sqrt(E) per cell; centre 0.
-    pub(crate) fn residual(
-        title: impl Into<String>,
-        cells: CellGrid,
-        values: Vec<f64>,
-    ) -> SphereField {
+    pub fn residual(title: impl Into<String>, cells: CellGrid, values: Vec<f64>) -> SphereField {
         SphereField {
             title: title.into(),
             label: "(O - E) / sqrt(E)".into(),
@@ -197,11 +194,15 @@ pub struct LinePlot {
 /// One bar: `value`, with a whisker from `low` to `high` when given (e.g. the quartiles of
 /// the timed batches).
 #[derive(Clone, Debug)]
-pub(crate) struct Bar {
+pub struct Bar {
+    /// Under the bar.
     pub label: String,
+    /// Its height.
     pub value: f64,
+    /// The whisker's lower end.
     pub low: Option<f64>,
-    pub(crate) high: Option<f64>,
+    /// The whisker's upper end.
+    pub high: Option<f64>,
 }
 
 /// Labelled bars with optional whiskers.
@@ -211,7 +212,8 @@ pub struct BarChart {
     pub title: String,
     /// The value axis.
     pub y_label: String,
-    pub(crate) bars: Vec<Bar>,
+    /// The bars, left to right.
+    pub bars: Vec<Bar>,
 }
 
 /// One defect: the smallest power-of-two sample count at which the family rejected it
@@ -220,8 +222,10 @@ pub struct BarChart {
 pub struct RejectRow {
     /// The defect's name.
     pub label: String,
-    pub(crate) log2_samples: Option<f64>,
-    pub(crate) log2_max_tried: f64,
+    /// log2 of the smallest sample count that rejected it; `None`: not rejected.
+    pub log2_samples: Option<f64>,
+    /// log2 of the largest sample count tried.
+    pub log2_max_tried: f64,
 }
 
 /// For each defect, how many samples the tests needed to reject it.
