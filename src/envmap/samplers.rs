@@ -130,7 +130,7 @@ impl EnvSamplerKind {
 /// What an envmap sampler is, for reports.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct EnvSamplerInfo {
-    /// [`EnvSamplerKind::name`], with the method for texel samplers.
+    /// [`EnvSamplerKind::name`].
     pub name: &'static str,
     /// Which sampler.
     pub kind: EnvSamplerKind,
