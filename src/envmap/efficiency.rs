@@ -9,11 +9,11 @@
 //! efficiency `1 / (MSE t)` (Veach's thesis, 1997, sec. 2.4.2 "efficiency": the inverse of
 //! variance times cost), which does not depend on N for an unbiased estimator.
 //!
-//! [`side_by_side`] times several samplers together, the repeats interleaved (repeat r of
+//! `side_by_side` times several samplers together, the repeats interleaved (repeat r of
 //! every integral and sampler before repeat r + 1) so that a change of a shared machine's load
 //! hits every sampler alike; [`error_vs_time`] is one sampler and one integral.
 //! [`variance_by_quadrature`] gives the variance of one sample without repeats, and
-//! [`sun_position_study`] its geometric mean over sun positions. What claim C7 compares of
+//! `sun_position_study` its geometric mean over sun positions. What claim C7 compares of
 //! each is an [`EfficiencyEvidence`].
 
 use super::map::EnvMap;
@@ -28,11 +28,14 @@ use std::time::Instant;
 /// What is integrated: a procedural scene's continuous radiance, or a map's texel lookup.
 #[derive(Clone, Copy, Debug)]
 pub enum Integrand<'a> {
+    /// A procedural scene's radiance, evaluated at the direction.
     Scene(&'a Scene),
+    /// A map's piecewise-constant luminance.
     Map(&'a EnvMap),
 }
 
 impl Integrand<'_> {
+    /// The radiance `L(omega)` (luminance for a map).
     #[inline]
     pub fn radiance(&self, omega: Vec3<f64>) -> f64 {
         match self {
@@ -51,6 +54,7 @@ impl Integrand<'_> {
         }
     }
 
+    /// The scene's name, or `map WxH <parametrization>`.
     pub fn name(&self) -> String {
         match self {
             Integrand::Scene(s) => s.name(),
@@ -67,13 +71,15 @@ impl Integrand<'_> {
 /// One sampler of a comparison: its short name (for labels and streams) and the sampler.
 #[derive(Clone, Copy)]
 pub struct Contestant<'a> {
+    /// The label of its figures; also seeds its random stream.
     pub short: &'a str,
+    /// The sampler.
     pub sampler: &'a dyn EnvSampler,
 }
 
 /// An integral with its known value, under the label its figures carry.
 #[derive(Clone, Copy, Debug)]
-pub struct Known<'a> {
+pub(crate) struct Known<'a> {
     pub label: &'a str,
     pub integral: Integral,
     pub exact: f64,
@@ -82,23 +88,30 @@ pub struct Known<'a> {
 /// The figures of one sampler on one integral: R estimates of N samples each.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ErrorVsTime {
+    /// The sampler's name.
     pub sampler: String,
+    /// [`Integrand::name`].
     pub integrand: String,
+    /// The integral's label (`power`, `irradiance+z`, ...).
     pub integral: String,
     /// N, the samples of one estimate.
     pub samples: u64,
+    /// R, the independent estimates.
     pub repeats: u64,
+    /// The known value of the integral.
     pub exact: f64,
+    /// The mean of the R estimates.
     pub mean: f64,
     /// `mean - exact`.
     pub bias: f64,
+    /// `sqrt(MSE)`, the root mean square of `estimate - exact` over the repeats.
     pub rmse: f64,
     /// `rmse / |exact|`.
-    pub rel_rmse: f64,
+    pub(crate) rel_rmse: f64,
     /// Median wall time of one estimate, seconds.
     pub seconds: f64,
     /// Wall time of all the repeats, seconds.
-    pub total_seconds: f64,
+    pub(crate) total_seconds: f64,
     /// `1 / (MSE seconds)`; infinite when the estimate was exact every time.
     pub efficiency: f64,
     /// `seconds / samples`, in ns: sampling, pdf and integrand together.
@@ -146,12 +159,12 @@ impl ErrorVsTime {
 
     /// The relative standard error of the MSE (and so of the efficiency) from R repeats,
     /// about `sqrt(2 / R)` for normal estimates.
-    pub fn efficiency_rel_se(&self) -> f64 {
+    pub(crate) fn efficiency_rel_se(&self) -> f64 {
         (2.0 / self.repeats as f64).sqrt()
     }
 
     /// `1 / (MSE seconds)` with the MSE of quadrature `q` in place of the repeats'.
-    pub fn efficiency_with(&self, q: &QuadratureVariance) -> f64 {
+    pub(crate) fn efficiency_with(&self, q: &QuadratureVariance) -> f64 {
         1.0 / (q.variance_per_sample * (self.seconds / self.samples as f64))
     }
 }
@@ -192,7 +205,7 @@ fn estimate(
 
 /// How many estimates of how many samples, under which seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Repeats {
+pub(crate) struct Repeats {
     /// N, the samples of one estimate.
     pub samples: u64,
     /// R, the estimates.
@@ -232,7 +245,7 @@ fn interleaved(
 /// Every contestant on every known integral, timed side by side (see the module doc):
 /// `out[k][c]` for integral k and contestant c. Repeat r of contestant c on integral k is
 /// chunk r of the stream `stream ^ stream_id("<short>/<label>/<samples>")`.
-pub fn side_by_side(
+pub(crate) fn side_by_side(
     contestants: &[Contestant<'_>],
     integrand: Integrand<'_>,
     known: &[Known<'_>],
@@ -314,10 +327,10 @@ pub fn error_vs_time_curve(
 }
 
 /// The RMSE-against-time curve of the total power for every contestant, timed side by side
-/// at each of `sample_counts` (`repeats` estimates at each, streams of [`side_by_side`]
+/// at each of `sample_counts` (`repeats` estimates at each, streams of `side_by_side`
 /// under `stream`): per contestant, `(log10 seconds per estimate, relative RMSE)` at each
 /// count where both are positive. `None` when the power has no known value.
-pub fn power_curves(
+pub(crate) fn power_curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
     sample_counts: &[u64],
@@ -349,9 +362,9 @@ pub fn power_curves(
 /// One sampler's variance by quadrature over sun positions: geometric means over the
 /// (position, integral) pairs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct SunPositionStudy {
+pub(crate) struct SunPositionStudy {
     /// `rel_variance` of each (position, integral) pair, positions outer.
-    pub rel_variance_each: Vec<f64>,
+    pub(crate) rel_variance_each: Vec<f64>,
     /// Geometric mean of `1 / variance_per_sample`.
     pub inverse_variance_per_sample: f64,
     /// The ns per sample the efficiency is taken at (measured elsewhere).
@@ -364,12 +377,13 @@ pub struct SunPositionStudy {
 }
 
 /// Builds the sampler of a scene: `None` for a sampler without a table.
-pub type Rebuild<'a> = dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
+pub(crate) type Rebuild<'a> =
+    dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
 
 /// [`variance_by_quadrature`] of the sampler `rebuild` makes for each of `scenes` (`None`:
 /// a sampler without a table, and the study stops there), on each of `integrals`; the
 /// efficiency at `ns_per_sample`. `None` when no pair had a variance.
-pub fn sun_position_study(
+pub(crate) fn sun_position_study(
     scenes: &[Scene],
     integrals: &[Integral],
     ns_per_sample: f64,
@@ -406,7 +420,7 @@ pub fn sun_position_study(
 pub enum EfficiencyOver {
     /// One integral, by its label (`power`, `irradiance+z`, ...), at the scene's own sun.
     Integral(String),
-    /// The geometric mean over sun positions ([`SunPositionStudy`]).
+    /// The geometric mean over sun positions (`SunPositionStudy`).
     SunPositions,
 }
 
@@ -415,14 +429,19 @@ pub enum EfficiencyOver {
 /// `None` (as results.json shows it: null), and a comparison passes it by.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EfficiencyEvidence {
+    /// The sampler.
     pub sampler: EnvSamplerKind,
     /// The scene's catalog name.
     pub scene: String,
     /// The sampler's map, width x height.
-    pub map_size: (usize, usize),
+    pub(crate) map_size: (usize, usize),
+    /// What the figures were taken over.
     pub over: EfficiencyOver,
+    /// `1 / (MSE seconds)` ([`ErrorVsTime::efficiency`]).
     pub efficiency: Option<f64>,
+    /// `1 / (MSE samples)` ([`ErrorVsTime::inverse_variance_per_sample`]).
     pub inverse_variance_per_sample: Option<f64>,
+    /// Nanoseconds per sample ([`ErrorVsTime::ns_per_sample`]).
     pub ns_per_sample: Option<f64>,
 }
 
@@ -432,7 +451,7 @@ fn finite(x: f64) -> Option<f64> {
 
 impl EfficiencyEvidence {
     /// The evidence of one integral's figures.
-    pub fn of_integral(
+    pub(crate) fn of_integral(
         sampler: EnvSamplerKind,
         scene: &str,
         map_size: (usize, usize),
@@ -450,7 +469,7 @@ impl EfficiencyEvidence {
     }
 
     /// The evidence of a sun-position study.
-    pub fn of_sun_positions(
+    pub(crate) fn of_sun_positions(
         sampler: EnvSamplerKind,
         scene: &str,
         map_size: (usize, usize),
@@ -471,11 +490,14 @@ impl EfficiencyEvidence {
 /// The variance of one sample's estimate, by quadrature rather than by repeats.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct QuadratureVariance {
+    /// The sampler's name.
     pub sampler: String,
+    /// The integral's label.
     pub integral: String,
+    /// The known value of the integral, `int f w dOmega`.
     pub exact: f64,
     /// `int (f w)^2 / pdf dOmega`.
-    pub second_moment: f64,
+    pub(crate) second_moment: f64,
     /// `second_moment - exact^2`.
     pub variance_per_sample: f64,
     /// `variance_per_sample / exact^2`.

@@ -27,9 +27,13 @@ use std::path::Path;
 /// How a resampling was done and how good it is.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ResampleReport {
+    /// The source map's parametrization.
     pub from: Parametrization,
+    /// The result's parametrization.
     pub to: Parametrization,
+    /// The result's width, texels.
     pub width: usize,
+    /// The result's height, texels.
     pub height: usize,
     /// `"exact zone-sector overlap"` or `"midpoint quadrature k x k, rescaled to the source power"`.
     pub method: String,

@@ -7,13 +7,15 @@
 //! 2.25e-16 absolute in f64 (proof in the `sincos_2pi` module docs; coefficients and bounds
 //! computed by `tools/sincos_remez.py`).
 
+#![warn(missing_docs)]
+
 mod coefficients;
 mod sincos_2pi;
 
 pub use sincos_2pi::{
-    sincos_2pi_f32, sincos_2pi_f64, sincos_quarter_turns_f32, sincos_quarter_turns_f64,
-    SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,
+    sincos_2pi_f32, sincos_2pi_f64, SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,
 };
+pub(crate) use sincos_2pi::{sincos_quarter_turns_f32, sincos_quarter_turns_f64};
 
 #[cfg(test)]
 mod tests;

@@ -5,11 +5,13 @@
 //! quadruples, four numbers a line), read by [`DirectionReader::take_reported_pdfs`]. Every error names the file and the byte offset or line.
 //!
 //! Memory is bounded by what the file really holds and by stated limits, checked before
-//! anything is allocated: an `.npy` header of at most [`NPY_MAX_HEADER_LEN`] bytes, a text
-//! line of at most [`MAX_TEXT_LINE`] bytes, a Fortran-order `.npy` read from a pipe or
-//! standard input of at most [`MAX_STREAM_FORTRAN_BYTES`] bytes of data (a regular file of any
-//! size is read in place), and [`TEXT_PRECISION_LOOKAHEAD`] bytes of text read ahead from a
+//! anything is allocated: an `.npy` header of at most `NPY_MAX_HEADER_LEN` bytes, a text
+//! line of at most `MAX_TEXT_LINE` bytes, a Fortran-order `.npy` read from a pipe or
+//! standard input of at most `MAX_STREAM_FORTRAN_BYTES` bytes of data (a regular file of any
+//! size is read in place), and `TEXT_PRECISION_LOOKAHEAD` bytes of text read ahead from a
 //! pipe to tell its precision. Otherwise the readers hold one chunk of directions at a time.
+
+#![warn(missing_docs)]
 
 mod npy;
 mod raw;
@@ -21,15 +23,12 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-pub use npy::{NpyHeader, NPY_MAX_HEADER_LEN};
-pub use text::{significant_digits, F32_TEXT_DIGITS, MAX_TEXT_LINE, TEXT_PRECISION_LOOKAHEAD};
-
 /// The most data bytes of a Fortran-order `.npy` read from a pipe, FIFO or standard input
 /// (1 GiB). Such an array is stored column by column, so its first direction needs bytes from
 /// all three thirds of the data, and a stream that cannot seek is held in memory whole; a
 /// larger one is refused before anything is allocated. A regular file of any size is read in
 /// place, with positioned reads.
-pub const MAX_STREAM_FORTRAN_BYTES: u64 = 1 << 30;
+pub(crate) const MAX_STREAM_FORTRAN_BYTES: u64 = 1 << 30;
 
 /// How a sample file is laid out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,16 +45,18 @@ pub enum SampleFormat {
     /// Raw little-endian f64, x y z and the reported pdf, 32 bytes each.
     F64WithPdf,
     /// Three numbers a line, separated by spaces, tabs or commas; blank lines and lines
-    /// starting with `#` are skipped. Lines are at most [`MAX_TEXT_LINE`] bytes. The precision
-    /// is told from the digits: when every number has at most [`F32_TEXT_DIGITS`] (9)
+    /// starting with `#` are skipped. Lines are at most 4096 bytes. The precision
+    /// is told from the digits: when every number has at most 9
     /// significant digits (as `%.9g` or f32's shortest form prints), the file is judged as
     /// f32 data (unit-norm tolerance 1e-5), otherwise as f64 (1e-10).
     Text,
 }
 
 impl SampleFormat {
+    /// The format names `--format` accepts (`txt` is also taken for `text`).
     pub const NAMES: [&'static str; 6] = ["npy", "f32", "f64", "f32x4", "f64x4", "text"];
 
+    /// The format named `s`; an unknown name is an error listing [`SampleFormat::NAMES`].
     pub fn parse(s: &str) -> Result<SampleFormat, HatboxError> {
         match s {
             "npy" => Ok(SampleFormat::Npy),
@@ -86,10 +87,12 @@ impl SampleFormat {
 /// judged in (the unit-norm tolerance of [`crate::stats::vectors::norm_tolerance`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StoredPrecision {
+    /// f32 data: unit-norm tolerance 1e-5.
     F32,
+    /// f64 data: unit-norm tolerance 1e-10.
     F64,
-    /// Decimal text of unknown precision, treated as f64. [`open_samples`] no longer returns
-    /// it: text is judged F32 or F64 by its digits (see [`SampleFormat::Text`]).
+    /// Decimal text of unknown precision, treated as f64. [`open_samples`] does not return
+    /// it: it judges text F32 or F64 by its digits (see [`SampleFormat::Text`]).
     Decimal,
 }
 
@@ -195,7 +198,7 @@ pub(crate) mod test_support {
     use crate::geometry::Vec3;
     use std::io::Write;
 
-    pub fn read_all(path: &Path, f: SampleFormat) -> Result<Vec<Vec3<f64>>, HatboxError> {
+    pub(crate) fn read_all(path: &Path, f: SampleFormat) -> Result<Vec<Vec3<f64>>, HatboxError> {
         let (mut r, _) = open_samples(path, f)?;
         let mut out = Vec::new();
         while r.read(&mut out, 7)? > 0 {}
@@ -203,7 +206,7 @@ pub(crate) mod test_support {
     }
 
     /// A `.npy` file with the given header dict text, padded as NumPy pads it.
-    pub fn npy_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
+    pub(crate) fn npy_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
         let mut h = dict.to_string();
         while (10 + h.len() + 1) % 64 != 0 {
             h.push(' ');

@@ -5,12 +5,15 @@ use super::*;
 
 /// A registry entry: a name, one line of description, and a constructor.
 pub struct SamplerEntry {
+    /// The registry name (`"cone-versine"`, `"mutant:pole-bias"` ...).
     pub name: &'static str,
+    /// One line for `hatbox list`: the method and its source.
     pub summary: &'static str,
     /// The scalar parameter it takes, if any; a sampler refuses every other one.
     pub param: Option<EntryParam>,
     /// What the checks and claims need to know of it beyond its pdf.
     pub facts: SamplerFacts,
+    /// Builds the sampler from its parameters; refuses a parameter it does not take.
     pub build: fn(&SamplerParams) -> Result<Box<dyn Sampler>, HatboxError>,
 }
 
@@ -136,13 +139,13 @@ pub const LISTING_THETA_MAX: f64 = 0.5;
 /// a visible point mass on the axis in f32: `vmf-naive` at `kappa = 1e3` fails
 /// `pit:lat-long-128x64-max` at 2^20 samples). The unit tests and `tests/lobe_histograms.rs`
 /// take the extremes.
-pub const LISTING_KAPPA: f64 = 30.0;
-pub const LISTING_G: f64 = 0.9;
-pub const LISTING_ALPHA: f64 = 0.3;
-pub const LISTING_EXPONENT: f64 = 20.0;
+pub(crate) const LISTING_KAPPA: f64 = 30.0;
+pub(crate) const LISTING_G: f64 = 0.9;
+pub(crate) const LISTING_ALPHA: f64 = 0.3;
+pub(crate) const LISTING_EXPONENT: f64 = 20.0;
 /// The incident angle the catalog lists, sweeps, times and pins the samplers of GGX visible
 /// normals at (with [`LISTING_ALPHA`]), radians.
-pub const LISTING_THETA_I: f64 = 1.0;
+pub(crate) const LISTING_THETA_I: f64 = 1.0;
 
 /// The precision role of a naive lobe form: measured and shown, not gated (its f32 form
 /// collapses below [`NAIVE_F32_COLLAPSE_BELOW`] rad of median polar angle).

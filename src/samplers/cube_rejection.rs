@@ -34,18 +34,17 @@ use crate::rng::{f32_from_bits, uniform_f32, uniform_f64, uniform_pair_f32, HatR
 use rand::RngCore;
 use std::f64::consts::PI;
 
-/// Trials per block of the f64 batch form: measured best of 8, 16, 32, 64 (9.7 ns a sample
-/// against 10.1-10.8 on the project's 2-core Xeon, AVX-512 variant).
+/// Trials per block of the f64 batch form: the fastest of 8, 16, 32, 64 in
+/// `cargo bench --bench sampling`.
 const BLOCK_F64: usize = 32;
-/// Trials per block of the f32 batch form: measured best of 8, 16, 32, 64, 128 (6.7 ns against
-/// 7.0-7.6).
+/// Trials per block of the f32 batch form: the fastest of 8, 16, 32, 64, 128.
 const BLOCK_F32: usize = 16;
 
 /// `r^2` below which a cube point is rejected: `r < 2^-10`.
 pub(crate) const R2_MIN: f64 = 1.0 / (1u64 << 20) as f64;
 
 /// Cube rejection, counting trials.
-pub struct CubeRejection {
+pub(crate) struct CubeRejection {
     info: SamplerInfo,
 }
 
@@ -135,7 +134,7 @@ dispatched_fills!(fill_f64_body, fill_f32_body);
 
 impl CubeRejection {
     /// The exact probability that one trial is accepted: the ball's share of the cube, (4/3 pi) / 8.
-    pub const ACCEPTANCE: f64 = PI / 6.0;
+    pub(crate) const ACCEPTANCE: f64 = PI / 6.0;
 
     pub fn new(params: &SamplerParams) -> Result<CubeRejection, HatboxError> {
         // 3 uniforms a trial, trials geometric with success pi/6 (the near-origin cut changes

@@ -15,11 +15,11 @@
 //! # Batch form
 //!
 //! The generator is sequential, the map is not: [`fill_f64`](Sampler::fill_f64) first draws a
-//! block of [`BLOCK_F64`] samples' raw words into arrays (a scalar loop), then maps the block
+//! block of `BLOCK_F64` (16) samples' raw words into arrays (a scalar loop), then maps the block
 //! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
 //! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
 //! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 and the
-//! baseline and chosen at run time ([`super::dispatch`]); without FMA contraction (Rust
+//! baseline and chosen at run time (`samplers::dispatch`); without FMA contraction (Rust
 //! never contracts `a * b + c`) every variant computes the same IEEE operations with the
 //! same roundings, so the results do not depend on the CPU.
 
@@ -32,11 +32,11 @@ use crate::targets::Target;
 use rand::RngCore;
 
 /// Samples per block of the f64 batch form: small, so that the out-of-order core overlaps one
-/// block's generator chain with the previous block's vector arithmetic (measured best of
-/// 4, 8, 16, 32, 64 on a Sapphire-Rapids-class Xeon: 8 and 16).
-pub const BLOCK_F64: usize = 16;
-/// Samples per block of the f32 batch form (measured best: 64, four 16-lane vectors).
-pub const BLOCK_F32: usize = 64;
+/// block's generator chain with the previous block's vector arithmetic (8 and 16 the fastest
+/// of 4 to 64).
+pub(crate) const BLOCK_F64: usize = 16;
+/// Samples per block of the f32 batch form: four 16-lane vectors, the fastest size.
+pub(crate) const BLOCK_F32: usize = 64;
 
 /// The note's map with the polynomial sincos; registry name `equal-area-cylindrical-fast`.
 #[derive(Clone, Debug)]
@@ -45,8 +45,10 @@ pub struct EqualAreaCylindricalFast {
 }
 
 impl EqualAreaCylindricalFast {
+    /// The registry name.
     pub const NAME: &'static str = "equal-area-cylindrical-fast";
 
+    /// The sampler; it takes no parameters.
     pub fn new() -> Self {
         EqualAreaCylindricalFast {
             info: SamplerInfo {

@@ -9,6 +9,8 @@
 //! smallest float, 1 - ulp, ...) and compare the f32 result with the f64 one for the very same
 //! uniforms.
 
+#![warn(missing_docs)]
+
 mod axis;
 mod catalog;
 mod cone;
@@ -29,20 +31,20 @@ mod warp;
 
 pub use axis::THETA_MAX_MIN;
 pub use catalog::*;
-pub use cone::{ConeNaive, ConeVersine};
+pub(crate) use cone::{ConeNaive, ConeVersine};
 pub use cosine_hemisphere::CosineHemisphere;
-pub use cube_rejection::CubeRejection;
+pub(crate) use cube_rejection::CubeRejection;
 pub use facts::{Rejection, SamplerFacts, SweepRole, TrialDomain};
-pub use gaussian::Gaussian;
-pub use hemisphere::Hemisphere;
-pub use lobes::{
+pub(crate) use gaussian::Gaussian;
+pub(crate) use hemisphere::Hemisphere;
+pub(crate) use lobes::{
     GgxNaive, GgxReflected, GgxStable, GgxVisible, GgxVisibleHeitz, HgNaive, HgStable, PhongNaive,
     PhongStable, VmfNaive, VmfStable, NAIVE_F32_COLLAPSE_BELOW,
 };
-pub use marsaglia::Marsaglia;
+pub(crate) use marsaglia::Marsaglia;
 pub use params::{EntryParam, Param, SamplerParams};
-pub use rand_distr_unit_sphere::RandDistrUnitSphere;
-pub use through_map::ThroughMap;
+pub(crate) use rand_distr_unit_sphere::RandDistrUnitSphere;
+pub(crate) use through_map::ThroughMap;
 
 pub mod equal_area_cylindrical_fast;
 
@@ -72,6 +74,7 @@ pub struct SamplerInfo {
     pub true_density: Option<String>,
     /// For a known defect: the real bug it models.
     pub defect: Option<&'static str>,
+    /// How many uniforms one sample consumes.
     pub uniforms: Uniforms,
     /// For a sampler that pushes uniform (u, v) through a square-to-sphere map: the map's
     /// registry name (its pdf must then be `1 / area_element`).
@@ -80,8 +83,11 @@ pub struct SamplerInfo {
 
 /// A direction sampler in both float types, with its true density.
 pub trait Sampler: Send + Sync {
+    /// Its name, the distribution it claims, and what it really does.
     fn info(&self) -> &SamplerInfo;
+    /// One direction, computed in f64.
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64>;
+    /// One direction by the same formula computed in f32.
     fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32>;
     /// The density the sampler really has, with respect to solid angle, at a unit direction;
     /// `None` when it has none (all mass on a curve or a point, as for `mutant:shared-uniform`).
@@ -92,6 +98,7 @@ pub trait Sampler: Send + Sync {
             *o = self.sample_f64(rng);
         }
     }
+    /// Fills `out` with f32 samples; the same stream as repeated [`Sampler::sample_f32`].
     fn fill_f32(&self, rng: &mut HatRng, out: &mut [Vec3<f32>]) {
         for o in out {
             *o = self.sample_f32(rng);
@@ -109,7 +116,7 @@ pub trait Sampler: Send + Sync {
     fn warp_f64(&self, _u: &[f64]) -> Option<Vec3<f64>> {
         None
     }
-    /// For a rejection sampler ([`SamplerFacts::acceptance`]): draws one sample in
+    /// For a rejection sampler ([`SamplerFacts::rejection`]): draws one sample in
     /// `precision`, by the same loop as `sample_f64` / `sample_f32`, and returns the trials it
     /// took (>= 1); `None` for a sampler that does not reject.
     fn sample_trials(&self, _precision: crate::real::Precision, _rng: &mut HatRng) -> Option<u32> {

@@ -20,11 +20,9 @@
 //! The chi-square limits are asymptotic, and the sizes below ([`MIN_PAIRS`], the pair table's
 //! pooling) were calibrated on laws near the uniform one. For an iid law far from uniform,
 //! concentrated in a small spike with a thin spread elsewhere, the whitened harmonic features
-//! are heavy-tailed and the moment tests converge slowly: in a review simulation, 98% of the
-//! mass in a cap of versine 1e-4 and 2% uniform gave rejection rates at 0.01 of 0.076 at 250
-//! pairs, 0.145 at 1000, 0.016 at 1e5 and 0.007 at 1e6. Such a stream is rejected by the
-//! one-at-a-time tests at any of these sizes, so the verdict stands; only the attribution
-//! (dependence) can then be wrong.
+//! are heavy-tailed and the moment tests converge slowly, so they can reject more often than
+//! their level up to about 1e5 pairs. Such a stream is rejected by the one-at-a-time tests
+//! too, so the verdict stands; only the attribution (dependence) can then be wrong.
 //!
 //! - `serial-sh-1` and `serial-sh-1..2`: the lag-1 multivariate portmanteau statistic of the
 //!   real spherical harmonics of degree 1 (`k = 3` features) and of degrees 1 and 2 (`k = 8`),
@@ -98,6 +96,7 @@ pub struct SerialMoments {
 }
 
 impl SerialMoments {
+    /// No directions seen yet.
     pub fn new() -> SerialMoments {
         SerialMoments::default()
     }
@@ -110,7 +109,7 @@ impl SerialMoments {
 
     /// [`SerialMoments::push`] for a direction whose [`sh::polynomials`] the caller has.
     #[inline]
-    pub fn push_polynomials(&mut self, p: &[f64; sh::COUNT]) {
+    pub(crate) fn push_polynomials(&mut self, p: &[f64; sh::COUNT]) {
         let f: [f64; DIM] = std::array::from_fn(|i| p[i]);
         self.n += 1;
         for a in 0..DIM {
@@ -134,7 +133,7 @@ impl SerialMoments {
 
     /// Adds the directions and pairs of another stretch (no pair is formed across the join).
     /// Merge in a fixed order for bit-identical sums.
-    pub fn merge(&mut self, other: &SerialMoments) {
+    pub(crate) fn merge(&mut self, other: &SerialMoments) {
         fn add<const K: usize>(a: &mut [f64; K], b: &[f64; K]) {
             a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
         }
@@ -209,7 +208,7 @@ impl SerialMoments {
     /// features (`ω` itself, centred by its mean): the figure to read when `serial-sh-1`
     /// rejects; near 0 for iid directions of any law, -1 for `ω, -ω, ...`, near 1 for a slow
     /// random walk.
-    pub fn successive_correlation(&self) -> f64 {
+    pub(crate) fn successive_correlation(&self) -> f64 {
         if self.pairs == 0 || self.n == 0 {
             return 0.0;
         }

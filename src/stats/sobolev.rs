@@ -63,14 +63,14 @@ pub struct SobolevAccumulator {
 }
 
 impl SobolevAccumulator {
+    /// No directions seen yet.
     pub fn new() -> SobolevAccumulator {
         SobolevAccumulator::default()
     }
 
     /// Adds one unit direction (the caller's vector checks enforce unit length; a norm off by
     /// `e` perturbs each term by about `4 e` relative). About 30 multiplications and 24
-    /// additions: 14 ns on this 2-core x86-64 (baseline SSE2), 11 ns a direction with
-    /// [`SobolevAccumulator::push_all`].
+    /// additions.
     #[inline(always)]
     pub fn push(&mut self, omega: Vec3<f64>) {
         self.push_polynomials(&sh::polynomials(omega));
@@ -79,7 +79,7 @@ impl SobolevAccumulator {
     /// [`SobolevAccumulator::push`] for a direction whose [`sh::polynomials`] the caller has
     /// (the family shares them with the serial tests).
     #[inline(always)]
-    pub fn push_polynomials(&mut self, p: &[f64; COUNT]) {
+    pub(crate) fn push_polynomials(&mut self, p: &[f64; COUNT]) {
         for (s, v) in self.sums.iter_mut().zip(p) {
             *s += v;
         }
@@ -123,7 +123,7 @@ impl SobolevAccumulator {
     }
 
     /// `sum_i Y_lm(ω_i)`, normalised, in the index order of [`super::spherical_harmonics`].
-    pub fn harmonic_sums(&self) -> [f64; COUNT] {
+    pub(crate) fn harmonic_sums(&self) -> [f64; COUNT] {
         let c = sh::normalization();
         std::array::from_fn(|i| c[i] * self.sums[i])
     }

@@ -6,6 +6,8 @@
 //! about its axis, computed from the direction in f64. The exact probabilities of partition
 //! cells live with the partitions (`stats`).
 
+#![warn(missing_docs)]
+
 use crate::geometry::{frame_from_axis, to_frame, versine_to_axis, Vec3};
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
@@ -13,7 +15,7 @@ mod density;
 pub mod lobes;
 mod reflected;
 mod visible_normals;
-pub use density::{Density, PdfFn};
+pub use density::Density;
 pub use lobes::Lobe;
 pub use reflected::ggx_reflected;
 pub use visible_normals::ggx_visible_normals;
@@ -24,20 +26,42 @@ pub enum Target {
     /// Uniform on the sphere, pdf `1 / (4 pi)`.
     UniformSphere,
     /// Uniform on the hemisphere `dot(omega, axis) >= 0`, pdf `1 / (2 pi)`.
-    UniformHemisphere { axis: Vec3<f64> },
+    UniformHemisphere {
+        /// The pole of the hemisphere (unit).
+        axis: Vec3<f64>,
+    },
     /// Cosine-weighted on the hemisphere about `axis`, pdf `cos(theta) / pi`.
-    CosineHemisphere { axis: Vec3<f64> },
+    CosineHemisphere {
+        /// The normal (unit): `cos theta = dot(omega, axis)`.
+        axis: Vec3<f64>,
+    },
     /// Uniform on the cap `theta <= theta_max` about `axis`,
     /// pdf `1 / (2 pi (1 - cos theta_max))`.
-    Cap { axis: Vec3<f64>, theta_max: f64 },
+    Cap {
+        /// The cap's centre (unit).
+        axis: Vec3<f64>,
+        /// The half-angle, radians, in (0, pi].
+        theta_max: f64,
+    },
     /// An axis-symmetric lobe (von Mises-Fisher, Henyey-Greenstein, GGX normals, Phong) about
     /// `axis`, with the pdf of [`Lobe::pdf_versine`].
-    Lobe { axis: Vec3<f64>, lobe: Lobe },
+    Lobe {
+        /// The lobe's mode (unit).
+        axis: Vec3<f64>,
+        /// The lobe, about +z in its own frame.
+        lobe: Lobe,
+    },
     /// Any density, given by its pdf (world coordinates), with `axis` pointing at its mode:
     /// the fitted cells are rings about it. It has no probability integral transform.
-    Density { axis: Vec3<f64>, density: Density },
+    Density {
+        /// Where the density peaks (unit).
+        axis: Vec3<f64>,
+        /// The pdf and its support.
+        density: Density,
+    },
 }
 
+/// The +z axis, `[0, 0, 1]`: the default axis of every axis-symmetric target and sampler.
 pub const Z_AXIS: Vec3<f64> = [0.0, 0.0, 1.0];
 
 /// `1 - cos(t)` without cancellation: `2 sin^2(t / 2)`.
@@ -51,7 +75,7 @@ pub fn one_minus_cos(t: f64) -> f64 {
 /// into [0, 1] (values outside come only from directions outside the support, which the
 /// vector checks count).
 #[inline]
-pub fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
+pub(crate) fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
     let w = w.clamp(0.0, 1.0);
     let z = 1.0 - 2.0 * w;
     let r = 2.0 * (w * (1.0 - w)).sqrt();
@@ -96,7 +120,7 @@ impl Target {
     /// Whether the target has a probability integral transform ([`Target::to_uniform`]), on
     /// which the PIT-space binnings, the Sobolev, serial and marginal tests run. Every target
     /// but a [`Density`] given by its pdf alone has one.
-    pub fn has_pit(&self) -> bool {
+    pub(crate) fn has_pit(&self) -> bool {
         !matches!(self, Target::Density { .. })
     }
 
@@ -334,7 +358,7 @@ impl Target {
     /// z = 0, probability 2^-24 a sample) would otherwise fall in a cell of probability 0 and
     /// reject a correct sampler. Moving it by at most the tolerance cannot hide a defect: the
     /// vector checks count every direction outside the support before this.
-    pub fn nudge_into_support(&self, local: Vec3<f64>) -> Vec3<f64> {
+    pub(crate) fn nudge_into_support(&self, local: Vec3<f64>) -> Vec3<f64> {
         if matches!(self, Target::UniformSphere) {
             return local;
         }

@@ -214,7 +214,7 @@ impl CubeFacePartition {
     }
 
     /// `(face, [s0, s1], [t0, t1])` of a cell index (`< len()`).
-    pub fn cell_bounds(&self, cell: usize) -> (usize, [f64; 2], [f64; 2]) {
+    pub(crate) fn cell_bounds(&self, cell: usize) -> (usize, [f64; 2], [f64; 2]) {
         let face = cell / self.m2;
         let r = cell % self.m2;
         (face, self.edges(r % self.m), self.edges(r / self.m))
@@ -260,8 +260,7 @@ impl Partition for CubeFacePartition {
 
     /// Branch-light: argmax |component| by two compares (selects, not jumps, once compiled),
     /// one division, two truncations and clamps. (A fully branch-free form, the face table's
-    /// entries picked by bit masks, measured slower in `cargo bench --bench binning`: 147
-    /// against 189 million cells a second on 2 threads.)
+    /// entries picked by bit masks, is slower in `cargo bench --bench binning`.)
     #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         let [ax, ay, az] = omega.map(f64::abs);

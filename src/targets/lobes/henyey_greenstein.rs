@@ -51,6 +51,7 @@ impl HenyeyGreenstein {
         })
     }
 
+    /// The mean cosine `g`.
     pub fn g(&self) -> f64 {
         self.g
     }

@@ -6,7 +6,7 @@
 //! lobes live (`|omega - axis|^2 / 2`, see [`crate::geometry::versine_to_axis`]).
 //!
 //! The pdf is the claim a check tests against: cell probabilities are integrals of the pdf by
-//! cubature ([`crate::stats::density_cells`]), never values of the CDF. The CDF and its inverse
+//! cubature (`crate::stats::density_cells`), never values of the CDF. The CDF and its inverse
 //! fit the cells to the lobe, make the probability integral transform of the PIT tests, and are
 //! the samplers' warps; tests check them against the cubature of the pdf.
 
@@ -26,14 +26,18 @@ use crate::real::Real;
 /// An axis-symmetric lobe about +z in its own frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Lobe {
+    /// von Mises-Fisher, `--expect vmf:KAPPA`.
     VonMisesFisher(VonMisesFisher),
+    /// Henyey-Greenstein, `--expect hg:G`.
     HenyeyGreenstein(HenyeyGreenstein),
+    /// Trowbridge-Reitz (GGX) normals, `D(h) cos theta_h`, `--expect ggx:ALPHA`.
     TrowbridgeReitz(TrowbridgeReitz),
+    /// Normalized Phong, `--expect phong:EXPONENT`.
     Phong(Phong),
 }
 
 /// The `--expect` forms of the lobes, for help and error messages.
-pub const LOBE_FORMS: [&str; 4] = ["vmf:KAPPA", "hg:G", "ggx:ALPHA", "phong:EXPONENT"];
+pub(crate) const LOBE_FORMS: [&str; 4] = ["vmf:KAPPA", "hg:G", "ggx:ALPHA", "phong:EXPONENT"];
 
 macro_rules! each_lobe {
     ($self:expr, $l:ident => $body:expr) => {
@@ -152,7 +156,7 @@ impl Lobe {
     }
 
     /// The versine holding half the lobe's mass: its scale.
-    pub fn median_versine(&self) -> f64 {
+    pub(crate) fn median_versine(&self) -> f64 {
         self.versine_of(0.5f64)
     }
 }

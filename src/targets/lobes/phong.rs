@@ -25,7 +25,7 @@ impl Phong {
     /// The family's name in `--expect phong:EXPONENT`.
     pub const NAME: &'static str = "phong";
     /// The largest exponent hatbox accepts (a lobe about 1.4e-4 rad wide).
-    pub const EXPONENT_MAX: f64 = 1e8;
+    pub(crate) const EXPONENT_MAX: f64 = 1e8;
 
     /// The lobe with exponent in [0, 1e8]; an error naming the range otherwise.
     pub fn new(exponent: f64) -> Result<Phong, HatboxError> {
@@ -38,6 +38,7 @@ impl Phong {
         Ok(Phong { exponent })
     }
 
+    /// The exponent `n` of `(n + 1) / (2 pi) cos^n theta`.
     pub fn exponent(&self) -> f64 {
         self.exponent
     }
