@@ -382,5 +382,7 @@ pub fn acceptance(
     }))
 }
 
+pub mod versus;
+
 #[cfg(test)]
 mod tests;

@@ -2,10 +2,10 @@
 //! timing rows' same-run ratios.
 
 use super::precision;
+use crate::checks::timing::versus::against_fastest_baseline;
 use crate::checks::timing::TimingData;
 use crate::results::{CheckResult, ClaimVerdict};
 use crate::suite::evidence::TypedEvidence;
-use std::collections::BTreeMap;
 
 /// A correct sampler that rejects from the cube (its catalog facts), the baseline C5
 /// compares the equal-area samplers with: the rejection method CLAIMS.md names. A known
@@ -27,67 +27,49 @@ fn is_rejection_baseline(subject: &str) -> bool {
 /// Reproduced when every equal-area row is faster, qualified when some are (e.g. only with a
 /// fast sincos), refuted when none is. The rejection samplers' measured acceptance is quoted.
 pub(super) fn timing(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdict, String) {
-    let timing = |r: &CheckResult| -> Option<&TimingData> { typed.timing(&r.id) };
-    let timed: Vec<&CheckResult> = ev.iter().copied().filter(|r| timing(r).is_some()).collect();
+    let timed: Vec<(&CheckResult, &TimingData)> = ev
+        .iter()
+        .filter_map(|r| typed.timing(&r.id).map(|t| (*r, t)))
+        .collect();
     if timed.is_empty() {
         return (
             ClaimVerdict::Pending,
             "no timing figures (ns per sample): the suite times no sampler".into(),
         );
     }
-    let mut groups: BTreeMap<(String, String), Vec<&CheckResult>> = BTreeMap::new();
-    for r in &timed {
-        let p = timing(r).map_or("", |t| t.precision).to_string();
-        groups.entry((p, r.test.clone())).or_default().push(r);
-    }
-    let ns = |r: &CheckResult| timing(r).map_or(f64::NAN, |t| t.ns_per_sample.median);
-    let ratio = |r: &CheckResult| timing(r).map_or(f64::NAN, |t| t.ratio_to_rng.median);
+    let timings: Vec<&TimingData> = timed.iter().map(|(_, t)| *t).collect();
+    let groups = against_fastest_baseline(&timings, is_rejection_baseline, |s| {
+        crate::samplers::facts(s).equal_area
+    });
     let mut parts = Vec::new();
     let (mut compared, mut faster) = (0usize, 0usize);
-    for ((prec, test), rows) in &groups {
-        let Some(rejection) = rows
+    for g in &groups {
+        compared += g.candidates.len();
+        faster += g.candidates.iter().filter(|v| v.faster()).count();
+        let figures: Vec<String> = g
+            .candidates
             .iter()
-            .filter(|r| is_rejection_baseline(&r.subject))
-            .min_by(|a, b| ns(a).total_cmp(&ns(b)))
-        else {
-            continue;
-        };
-        let ea: Vec<&&CheckResult> = rows
-            .iter()
-            .filter(|r| crate::samplers::facts(&r.subject).equal_area)
+            .map(|v| {
+                format!(
+                    "{} {:.2} ns ({:.2}x, {})",
+                    v.timing.sampler,
+                    v.timing.ns_per_sample.median,
+                    v.ratio,
+                    if v.faster() { "faster" } else { "slower" }
+                )
+            })
             .collect();
-        if ea.is_empty() {
-            continue;
-        }
-        let mut figures = Vec::new();
-        for r in &ea {
-            let (mine, theirs) = (ratio(r), ratio(rejection));
-            compared += 1;
-            let wins = mine < theirs;
-            faster += wins as usize;
-            figures.push(format!(
-                "{} {:.2} ns ({:.2}x, {})",
-                r.subject,
-                ns(r),
-                mine / theirs,
-                if wins { "faster" } else { "slower" }
-            ));
-        }
-        let others: Vec<String> = rows
+        let others: Vec<String> = g
+            .others
             .iter()
-            .filter(|r| !crate::samplers::facts(&r.subject).equal_area && r.id != rejection.id)
-            .map(|r| format!("{} {:.2} ns", r.subject, ns(r)))
+            .map(|t| format!("{} {:.2} ns", t.sampler, t.ns_per_sample.median))
             .collect();
-        let label = [prec.as_str(), test.as_str()]
-            .iter()
-            .filter(|s| !s.is_empty())
-            .copied()
-            .collect::<Vec<_>>()
-            .join(" ");
         parts.push(format!(
-            "{label}: {} {:.2} ns; {}{}",
-            rejection.subject,
-            ns(rejection),
+            "{} {}: {} {:.2} ns; {}{}",
+            g.precision,
+            g.form,
+            g.baseline.sampler,
+            g.baseline.ns_per_sample.median,
             figures.join(", "),
             if others.is_empty() {
                 String::new()
@@ -112,7 +94,14 @@ pub(super) fn timing(ev: &[&CheckResult], typed: &TypedEvidence) -> (ClaimVerdic
     if compared == 0 {
         let have: Vec<String> = timed
             .iter()
-            .map(|r| format!("{}{} {:.2} ns", r.subject, precision(r, typed), ns(r)))
+            .map(|(r, t)| {
+                format!(
+                    "{}{} {:.2} ns",
+                    r.subject,
+                    precision(r, typed),
+                    t.ns_per_sample.median
+                )
+            })
             .collect();
         return (
             ClaimVerdict::Pending,
