@@ -67,38 +67,7 @@ pub fn apply(results: &mut [CheckResult], alpha: f64) {
             Outcome::Accept
         };
     }
-    // Holm is monotone in every p-value, so running it at the low and at the high ends of the
-    // cubature ranges bounds every decision the true cell probabilities could give. A row
-    // decided differently at the two ends is undecided, and is held as a test that did not
-    // run: the cubature never decides a verdict.
-    if gates.iter().any(|&i| cubature_range(&results[i]).is_some()) {
-        let end = |pick: fn((f64, f64)) -> f64| -> Vec<bool> {
-            let p: Vec<PValue> = gates
-                .iter()
-                .zip(&p)
-                .map(|(&i, &q)| match cubature_range(&results[i]) {
-                    Some(r) => PValue {
-                        value: pick(r),
-                        is_upper_bound: false,
-                    },
-                    None => q,
-                })
-                .collect();
-            holm_thresholds(&p, alpha)
-                .iter()
-                .map(|d| d.reject)
-                .collect()
-        };
-        let (low, high) = (end(|r| r.0), end(|r| r.1));
-        for (k, &i) in gates.iter().enumerate() {
-            if low[k] != high[k] {
-                results[i].skip(
-                    "the cubature error of the cell probabilities could change this test's \
-                     decision (see cubature_p_range)",
-                );
-            }
-        }
-    }
+    skip_undecided_by_cubature(results, &gates, &p, alpha);
     for r in results.iter_mut() {
         if counts(r) && r.p_value.is_some_and(f64::is_nan) {
             r.outcome = Outcome::Reject;
@@ -106,6 +75,53 @@ pub fn apply(results: &mut [CheckResult], alpha: f64) {
                 .insert("error".into(), "the p-value is NaN".into());
         }
     }
+    decide_families(results);
+}
+
+/// Holm is monotone in every p-value, so running it at the low and at the high ends of the
+/// cubature ranges bounds every decision the true cell probabilities could give. A row
+/// decided differently at the two ends is undecided, and is held as a test that did not run:
+/// the cubature never decides a verdict.
+fn skip_undecided_by_cubature(
+    results: &mut [CheckResult],
+    gates: &[usize],
+    p: &[PValue],
+    alpha: f64,
+) {
+    if !gates.iter().any(|&i| cubature_range(&results[i]).is_some()) {
+        return;
+    }
+    let end = |pick: fn((f64, f64)) -> f64| -> Vec<bool> {
+        let p: Vec<PValue> = gates
+            .iter()
+            .zip(p)
+            .map(|(&i, &q)| match cubature_range(&results[i]) {
+                Some(r) => PValue {
+                    value: pick(r),
+                    is_upper_bound: false,
+                },
+                None => q,
+            })
+            .collect();
+        holm_thresholds(&p, alpha)
+            .iter()
+            .map(|d| d.reject)
+            .collect()
+    };
+    let (low, high) = (end(|r| r.0), end(|r| r.1));
+    for (k, &i) in gates.iter().enumerate() {
+        if low[k] != high[k] {
+            results[i].skip(
+                "the cubature error of the cell probabilities could change this test's \
+                 decision (see cubature_p_range)",
+            );
+        }
+    }
+}
+
+/// `passed` of every row: an accept row passes when it accepted; a row of a family that
+/// expects a rejection passes when any counted row of its family rejected, and lists them.
+fn decide_families(results: &mut [CheckResult]) {
     let mut rejected_by: BTreeMap<String, Vec<String>> = BTreeMap::new();
     for r in results.iter() {
         if counts(r) && r.expect == Expect::Reject {
