@@ -35,4 +35,7 @@ pub mod progress;
 #[cfg(feature = "cli")]
 pub mod report;
 #[cfg(feature = "cli")]
+#[warn(missing_docs)]
+pub mod scene;
+#[cfg(feature = "cli")]
 pub mod suite;

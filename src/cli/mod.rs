@@ -13,6 +13,7 @@ mod list;
 mod power;
 mod precision;
 mod run;
+mod scene;
 
 use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
@@ -60,6 +61,8 @@ pub enum Command {
     /// Environment-map files: convert between parametrizations (power preserved), preview.
     Envmap(envmap::EnvmapArgs),
     Diff(diff::DiffArgs),
+    /// Test exactly the samplers a pbrt-v4 or Mitsuba 3 scene uses, at its parameters.
+    Scene(scene::SceneArgs),
 }
 
 /// clap parser of a family-wise level: a number strictly between 0 and 1.
@@ -96,6 +99,12 @@ fn run(command: Command) -> anyhow::Result<Outcome> {
             let refs: Vec<&dyn hatbox::suite::CheckKind> =
                 kinds.iter().map(|k| k.as_ref()).collect();
             run::run(&args, &refs)
+        }
+        Command::Scene(args) => {
+            let kinds = hatbox::suite::kinds::all();
+            let refs: Vec<&dyn hatbox::suite::CheckKind> =
+                kinds.iter().map(|k| k.as_ref()).collect();
+            scene::run(&args, &refs)
         }
         Command::Check(args) => check::run(&args),
         Command::Compare(args) => compare::run(&args),

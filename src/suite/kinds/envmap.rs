@@ -35,6 +35,11 @@
 //!   `sample_with_pdf` alone (median of 9 batches of 2^16); informational.
 //!
 //! The envmap checks run in f64; an f32 unit gives skipped rows.
+//!
+//! A scene named `file:PATH` is an image file (`.exr`, `.hdr`, `.png`; PATH as given, from
+//! the current directory) read in the unit's map, which it must name (`file:sky.exr@lat-long`),
+//! at the file's own size (the check's `size` does not apply). It has no closed-form
+//! integrals, so its `efficiency` rows are skipped (not applicable), and no lit texel.
 
 mod chi2;
 mod efficiency;
@@ -122,7 +127,8 @@ fn size_of(unit: &PlannedUnit, p: Parametrization) -> (usize, usize) {
 /// One sampler of a unit with what it was built from.
 struct Built {
     kind: EnvSamplerKind,
-    scene: Scene,
+    /// `None` for a `file:` scene.
+    scene: Option<Scene>,
     map: Arc<EnvMap>,
     sampler: Arc<Box<dyn EnvSampler>>,
     build_seconds: f64,
@@ -150,7 +156,40 @@ fn build(
     )?;
     Ok(Built {
         kind,
-        scene: scene.clone(),
+        scene: Some(scene.clone()),
+        map,
+        sampler: timed.0.clone(),
+        build_seconds: timed.1,
+    })
+}
+
+/// The prefix of a scene that is an image file.
+pub const FILE_SCENE: &str = "file:";
+
+/// `kind`'s sampler of the image `path` read as a map in `p`, shared through the run's cache.
+fn build_from_file(
+    ctx: &RunContext,
+    kind: EnvSamplerKind,
+    path: &str,
+    p: Parametrization,
+    method: SamplingMethod,
+) -> Result<Built, HatboxError> {
+    let map_key = format!("envmap-file:{path}:{}", p.name());
+    let map: Arc<EnvMap> = ctx.cached(&map_key, || {
+        crate::envmap::io::load(std::path::Path::new(path), Some(p))
+    })?;
+    let timed: Arc<(Arc<Box<dyn EnvSampler>>, f64)> = ctx.cached(
+        &format!("envmap-sampler:{}:{}:{map_key}", kind.name(), method.name()),
+        || {
+            let t0 = Instant::now();
+            let s = build_sampler(kind, &map, method)
+                .map_err(|e| HatboxError::input(path, "texels", e.to_string()))?;
+            Ok((Arc::new(s), t0.elapsed().as_secs_f64()))
+        },
+    )?;
+    Ok(Built {
+        kind,
+        scene: None,
         map,
         sampler: timed.0.clone(),
         build_seconds: timed.1,
@@ -204,8 +243,19 @@ impl CheckKind for EnvmapKind {
         let kinds = samplers_of(unit)?;
         let seed = splitmix64(ctx.seed() ^ unit.stream);
         let mut built = Vec::with_capacity(kinds.len());
+        let file = scene_name.strip_prefix(FILE_SCENE);
+        if file.is_some() && unit.subject.map().is_none() {
+            return Err(HatboxError::Invalid(format!(
+                "unit {}: the file scene {scene_name} needs the map it is in (maps = [\"lat-long\"] or another)",
+                unit.id
+            )));
+        }
         for &k in &kinds {
             let p = k.parametrization().unwrap_or(Parametrization::LatLong);
+            if let Some(path) = file {
+                built.push(build_from_file(ctx, k, path, p, unit.envmap.method)?);
+                continue;
+            }
             let size = size_of(unit, p);
             let scene = scene_by_name(scene_name, p, size.0, size.1)?;
             built.push(build(ctx, k, &scene, p, size, unit.envmap.method)?);
@@ -233,7 +283,13 @@ impl CheckKind for EnvmapKind {
                 rows.push(row);
             }
         }
-        if unit.tests.contains(&TestSpec::Named("efficiency")) {
+        if file.is_some() && unit.tests.contains(&TestSpec::Named("efficiency")) {
+            let mut row = new_row(unit, "efficiency", &built[0], scene_name);
+            row.skip("an image file has no closed-form integrals to measure the error against");
+            row.metrics
+                .insert(crate::suite::gate::GATE.into(), json!(false));
+            rows.push(row);
+        } else if unit.tests.contains(&TestSpec::Named("efficiency")) {
             let ((eff_rows, typed), artifact) =
                 self.efficiency(unit, ctx, scene_name, &kinds, seed)?;
             rows.extend(eff_rows);
@@ -327,15 +383,24 @@ impl UnitRun<'_, '_> {
             "chi2" => {
                 let reference = if b.kind.defect().is_some() {
                     let p = b.map.parametrization();
-                    build(
-                        ctx,
-                        correct_sampler(p),
-                        &b.scene,
-                        p,
-                        size_of(unit, p),
-                        unit.envmap.method,
-                    )?
-                    .sampler
+                    match &b.scene {
+                        Some(scene) => {
+                            build(
+                                ctx,
+                                correct_sampler(p),
+                                scene,
+                                p,
+                                size_of(unit, p),
+                                unit.envmap.method,
+                            )?
+                            .sampler
+                        }
+                        None => Arc::new(build_sampler(
+                            correct_sampler(p),
+                            &b.map,
+                            unit.envmap.method,
+                        )?),
+                    }
                 } else {
                     b.sampler.clone()
                 };
@@ -344,7 +409,7 @@ impl UnitRun<'_, '_> {
                 chi2::fill_row(&mut row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
             }
             "lit-texel" => match b.scene {
-                Scene::LitTexel { i, j, .. } => {
+                Some(Scene::LitTexel { i, j, .. }) => {
                     let c = lit_texel(s, &b.map, (i, j), n, seed);
                     row.samples = n;
                     bound(&mut row, c.outside == 0, 0.0);
@@ -424,7 +489,9 @@ impl EnvmapKind {
                 sampler: b.sampler.as_ref().as_ref(),
             })
             .collect();
-        let scene = built[0].scene.clone();
+        let scene = built[0].scene.clone().ok_or_else(|| {
+            HatboxError::Invalid(format!("unit {}: no scene function", unit.id))
+        })?;
         let new = |test: &str, si: usize| new_row(unit, test, &built[si], scene_name);
         let kinds: Vec<EnvSamplerKind> = built.iter().map(|b| b.kind).collect();
         let map_sizes: Vec<(usize, usize)> = built
