@@ -45,7 +45,10 @@ fn checks_of(plan: &Value) -> Vec<(String, serde_json::Map<String, Value>)> {
         assert!(c["source"]["line"].as_u64().unwrap() >= 1, "{c}");
     }
     for n in plan["not_tested"].as_array().expect("not_tested is a list") {
-        assert!(n["reason"].is_string() && n["source"]["line"].is_u64(), "{n}");
+        assert!(
+            n["reason"].is_string() && n["source"]["line"].is_u64(),
+            "{n}"
+        );
     }
     checks
         .iter()
@@ -90,7 +93,10 @@ fn pbrt_scene_plans_its_own_parameters_with_the_roughness_remap() {
     let d = (1.0f64 + 1600.0 + 25.0).sqrt();
     let cones = param(&checks, "cone", "theta_max");
     assert_eq!(cones.len(), 2, "{cones:?}");
-    assert!(((cones[0] - (0.25 / d).asin()) / cones[0]).abs() < 1e-12, "{cones:?}");
+    assert!(
+        ((cones[0] - (0.25 / d).asin()) / cones[0]).abs() < 1e-12,
+        "{cones:?}"
+    );
     assert!((cones[1] - 15f64.to_radians()).abs() < 1e-15);
     assert_eq!(param(&checks, "hg", "g"), vec![0.7]);
     // Both diffuse surfaces merge into one check that cites both.
@@ -103,7 +109,10 @@ fn pbrt_scene_plans_its_own_parameters_with_the_roughness_remap() {
     assert_eq!(diffuse.len(), 1);
     assert_eq!(diffuse[0]["sources"].as_array().unwrap().len(), 2);
     let r = reasons(&plan);
-    assert!(r.contains("image missing") && r.contains("textures/sky.exr"), "{r}");
+    assert!(
+        r.contains("image missing") && r.contains("textures/sky.exr"),
+        "{r}"
+    );
     assert!(r.contains("LightSource \\\"point\\\""), "{r}");
     assert!(r.contains("perfect specular"), "{r}");
     // An included file's needs cite the included file.
@@ -118,7 +127,10 @@ fn mitsuba_scene_plans_ggx_spot_sphere_light_and_hg() {
     assert_eq!(param(&checks, "hg", "g"), vec![0.7]);
     let cones = param(&checks, "cone", "theta_max");
     let d = (9.0f64 + 1600.0 + 25.0).sqrt();
-    assert!(((cones[0] - (0.25 / d).asin()) / cones[0]).abs() < 1e-12, "{cones:?}");
+    assert!(
+        ((cones[0] - (0.25 / d).asin()) / cones[0]).abs() < 1e-12,
+        "{cones:?}"
+    );
     assert!((cones[1] - 15f64.to_radians()).abs() < 1e-15);
     assert!(checks.iter().any(|(f, _)| f == "cosine-hemisphere"));
     let r = reasons(&plan);
@@ -190,7 +202,10 @@ fn a_scene_with_a_sphere_light_two_rough_materials_and_a_sky_runs_and_passes() {
         .map(|r| r["id"].as_str().unwrap())
         .collect();
     let has = |prefix: &str| ids.iter().any(|id| id.starts_with(prefix));
-    let sky = format!("envmap/file:{}@equal-area-octahedral/f64/chi2", dir.join("sky.exr").display());
+    let sky = format!(
+        "envmap/file:{}@equal-area-octahedral/f64/chi2",
+        dir.join("sky.exr").display()
+    );
     assert!(has(&sky), "{ids:?}");
     for unit in [
         "cone/cone-versine/f32/ks",

@@ -66,7 +66,8 @@ pub fn run(args: &SceneArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome
             Outcome::Fail
         });
     }
-    let virtual_file = Path::new(&format!("{} (planned suite)", args.scene.display())).to_path_buf();
+    let virtual_file =
+        Path::new(&format!("{} (planned suite)", args.scene.display())).to_path_buf();
     let suite = hatbox::suite::parse_str(&toml, &virtual_file)
         .context("the suite planned from the scene is refused (use --emit-suite to see it)")?;
     let suite_plan = hatbox::suite::plan(

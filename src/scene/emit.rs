@@ -125,7 +125,11 @@ fn check_toml(s: &mut String, c: &SceneCheck, id: &str) {
     }
     if !c.params.is_empty() {
         // `{:?}` is the shortest text that reads back as the same f64.
-        let p: Vec<String> = c.params.iter().map(|(k, v)| format!("{k} = {v:?}")).collect();
+        let p: Vec<String> = c
+            .params
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:?}"))
+            .collect();
         let _ = writeln!(s, "params = {{ {} }}", p.join(", "));
     }
 }
@@ -151,7 +155,11 @@ pub fn plan_json(plan: &ScenePlan) -> Value {
                 ]
                 .into_iter()
                 .collect(),
-                None => c.params.iter().map(|(k, v)| (k.to_string(), json!(v))).collect(),
+                None => c
+                    .params
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), json!(v)))
+                    .collect(),
             };
             json!({
                 "id": id,

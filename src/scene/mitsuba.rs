@@ -26,8 +26,23 @@ use std::path::Path;
 /// Tags of Mitsuba 3's scene format that the reader walks past (they sample no direction, or
 /// are values read by their parent).
 pub const PASSIVE_TAGS: [&str; 17] = [
-    "integrator", "film", "sampler", "rfilter", "texture", "spectrum", "rgb", "float", "integer",
-    "boolean", "string", "point", "vector", "transform", "ref", "volume", "default",
+    "integrator",
+    "film",
+    "sampler",
+    "rfilter",
+    "texture",
+    "spectrum",
+    "rgb",
+    "float",
+    "integer",
+    "boolean",
+    "string",
+    "point",
+    "vector",
+    "transform",
+    "ref",
+    "volume",
+    "default",
 ];
 
 /// Nesting of includes, at most.
@@ -69,7 +84,12 @@ impl At<'_, '_> {
 }
 
 impl Reader {
-    fn file(&mut self, path: &Path, from: Option<&Source>, depth: usize) -> Result<(), HatboxError> {
+    fn file(
+        &mut self,
+        path: &Path,
+        from: Option<&Source>,
+        depth: usize,
+    ) -> Result<(), HatboxError> {
         if depth > MAX_INCLUDE_DEPTH {
             return Err(from.cloned().unwrap_or_default().error(format!(
                 "includes nest deeper than {MAX_INCLUDE_DEPTH} (does a file include itself?)"
@@ -84,7 +104,10 @@ impl Reader {
                 format!("not well-formed XML: {e}"),
             )
         })?;
-        let at = At { doc: &doc, file: path };
+        let at = At {
+            doc: &doc,
+            file: path,
+        };
         let root = doc.root_element();
         if root.tag_name().name() != "scene" {
             return Err(at.of(root).error(format!(
@@ -162,7 +185,11 @@ impl Reader {
             .ok()
             .filter(|x| x.is_finite())
             .map(|x| Some((x, s.clone())))
-            .ok_or_else(|| s.error(format!("<float name=\"{name}\">: '{v}' is not a finite number")))
+            .ok_or_else(|| {
+                s.error(format!(
+                    "<float name=\"{name}\">: '{v}' is not a finite number"
+                ))
+            })
     }
 
     fn string(&self, n: Node, name: &str) -> Option<String> {
@@ -173,12 +200,20 @@ impl Reader {
     fn triple(&self, n: Node, at: &At, default: f64) -> Result<[f64; 3], HatboxError> {
         let bad = |v: &str| at.of(n).error(format!("'{v}' is not a number"));
         if let Some(v) = self.attr(n, "value") {
-            let parts: Vec<&str> = v.split(|c: char| c == ',' || c.is_whitespace()).filter(|s| !s.is_empty()).collect();
-            let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.parse::<f64>().map_err(|_| bad(p))).collect();
+            let parts: Vec<&str> = v
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|s| !s.is_empty())
+                .collect();
+            let nums: Result<Vec<f64>, _> = parts
+                .iter()
+                .map(|p| p.parse::<f64>().map_err(|_| bad(p)))
+                .collect();
             return match nums?.as_slice() {
                 [x] => Ok([*x; 3]),
                 [x, y, z] => Ok([*x, *y, *z]),
-                _ => Err(at.of(n).error(format!("expected 1 or 3 numbers, got '{v}'"))),
+                _ => Err(at
+                    .of(n)
+                    .error(format!("expected 1 or 3 numbers, got '{v}'"))),
             };
         }
         let mut out = [default; 3];
@@ -241,7 +276,9 @@ impl Reader {
         let construct = format!("<emitter type=\"{ty}\">");
         match ty {
             "envmap" => {
-                let name = self.string(n, "filename").ok_or_else(|| here.error("<emitter type=\"envmap\"> has no filename"))?;
+                let name = self
+                    .string(n, "filename")
+                    .ok_or_else(|| here.error("<emitter type=\"envmap\"> has no filename"))?;
                 let s = child(n, "string", "filename").map_or(here.clone(), |c| at.of(c));
                 self.facts.need(
                     NeedKind::Envmap {
@@ -257,14 +294,28 @@ impl Reader {
                 if theta_max > 0.0 && theta_max <= std::f64::consts::PI {
                     self.facts.need(NeedKind::Spot { theta_max }, &s);
                 } else {
-                    self.facts.skip(construct, format!("cutoff_angle {deg} is not in (0, 180] degrees"), &s);
+                    self.facts.skip(
+                        construct,
+                        format!("cutoff_angle {deg} is not in (0, 180] degrees"),
+                        &s,
+                    );
                 }
             }
-            "area" => self.facts.skip(construct, "an area emitter outside a shape emits nothing", &here),
-            "point" | "directional" | "projector" | "spot_delta" => {
-                self.facts.skip(construct, "a delta light: sampling it draws no direction from a distribution", &here)
-            }
-            _ => self.facts.skip(construct, "hatbox has no check of this emitter's sampling", &here),
+            "area" => self.facts.skip(
+                construct,
+                "an area emitter outside a shape emits nothing",
+                &here,
+            ),
+            "point" | "directional" | "projector" | "spot_delta" => self.facts.skip(
+                construct,
+                "a delta light: sampling it draws no direction from a distribution",
+                &here,
+            ),
+            _ => self.facts.skip(
+                construct,
+                "hatbox has no check of this emitter's sampling",
+                &here,
+            ),
         }
         Ok(())
     }
@@ -285,7 +336,11 @@ impl Reader {
                 "emitter" if self.attr(c, "type").as_deref() == Some("area") => {
                     let s = at.of(c);
                     if ty != "sphere" {
-                        self.facts.skip(format!("area emitter on <shape type=\"{ty}\">"), "only a sphere's subtended cone is tested", &s);
+                        self.facts.skip(
+                            format!("area emitter on <shape type=\"{ty}\">"),
+                            "only a sphere's subtended cone is tested",
+                            &s,
+                        );
                         continue;
                     }
                     match m.uniform_scale() {
@@ -301,7 +356,12 @@ impl Reader {
             }
         }
         if matches!(ty, "sphere" | "rectangle" | "disk" | "cube" | "cylinder") {
-            self.facts.viewpoints.push(Viewpoint { point: m.point([0.0; 3]), what: ty.to_string(), light, source: here });
+            self.facts.viewpoints.push(Viewpoint {
+                point: m.point([0.0; 3]),
+                what: ty.to_string(),
+                light,
+                source: here,
+            });
         }
         Ok(())
     }
@@ -318,15 +378,23 @@ impl Reader {
                 }
             }
             "twosided" | "mask" | "bumpmap" | "normalmap" | "blendbsdf" => {
-                for c in n.children().filter(|c| c.is_element() && c.tag_name().name() == "bsdf") {
+                for c in n
+                    .children()
+                    .filter(|c| c.is_element() && c.tag_name().name() == "bsdf")
+                {
                     let t = self.attr(c, "type").unwrap_or_default();
                     self.bsdf(c, &t, at)?;
                 }
             }
             "conductor" | "dielectric" | "thindielectric" | "plastic" => {
-                self.facts.skip(construct, "a smooth (specular) BSDF samples no lobe", &here)
+                self.facts
+                    .skip(construct, "a smooth (specular) BSDF samples no lobe", &here)
             }
-            _ => self.facts.skip(construct, "hatbox has no sampler of this BSDF's lobes", &here),
+            _ => self.facts.skip(
+                construct,
+                "hatbox has no sampler of this BSDF's lobes",
+                &here,
+            ),
         }
         Ok(())
     }
@@ -336,14 +404,26 @@ impl Reader {
     fn rough(&mut self, n: Node, ty: &str, at: &At) -> Result<(), HatboxError> {
         let here = at.of(n);
         let construct = format!("<bsdf type=\"{ty}\">");
-        let dist = self.string(n, "distribution").unwrap_or_else(|| "beckmann".into());
+        let dist = self
+            .string(n, "distribution")
+            .unwrap_or_else(|| "beckmann".into());
         if dist != "ggx" {
-            self.facts.skip(construct, format!("the {dist} microfacet distribution: hatbox samples GGX only"), &here);
+            self.facts.skip(
+                construct,
+                format!("the {dist} microfacet distribution: hatbox samples GGX only"),
+                &here,
+            );
             return Ok(());
         }
         for k in ["alpha", "alpha_u", "alpha_v"] {
-            if let Some(t) = n.children().find(|c| c.is_element() && c.tag_name().name() == "texture" && c.attribute("name") == Some(k)) {
-                self.facts.skip(construct, "the roughness is a texture: the planner tests numbers only", &at.of(t));
+            if let Some(t) = n.children().find(|c| {
+                c.is_element() && c.tag_name().name() == "texture" && c.attribute("name") == Some(k)
+            }) {
+                self.facts.skip(
+                    construct,
+                    "the roughness is a texture: the planner tests numbers only",
+                    &at.of(t),
+                );
                 return Ok(());
             }
         }
@@ -355,7 +435,11 @@ impl Reader {
         if au != av {
             self.facts.skip(construct, format!("anisotropic GGX (alpha_u = {au}, alpha_v = {av}): hatbox's GGX samplers are isotropic"), &cite);
         } else if !(1e-6..=100.0).contains(&au) {
-            self.facts.skip(construct, format!("alpha = {au} is outside [1e-6, 100], the GGX samplers' range"), &cite);
+            self.facts.skip(
+                construct,
+                format!("alpha = {au} is outside [1e-6, 100], the GGX samplers' range"),
+                &cite,
+            );
         } else {
             self.facts.need(NeedKind::Ggx { alpha: au }, &cite);
         }
@@ -363,7 +447,10 @@ impl Reader {
     }
 
     fn medium(&mut self, n: Node, at: &At) -> Result<(), HatboxError> {
-        match n.children().find(|c| c.is_element() && c.tag_name().name() == "phase") {
+        match n
+            .children()
+            .find(|c| c.is_element() && c.tag_name().name() == "phase")
+        {
             Some(p) => {
                 let t = self.attr(p, "type").unwrap_or_default();
                 self.phase(p, &t, at)
@@ -378,14 +465,22 @@ impl Reader {
     fn phase(&mut self, n: Node, ty: &str, at: &At) -> Result<(), HatboxError> {
         let here = at.of(n);
         if ty != "hg" {
-            self.facts.skip(format!("<phase type=\"{ty}\">"), "only the Henyey-Greenstein phase function is tested", &here);
+            self.facts.skip(
+                format!("<phase type=\"{ty}\">"),
+                "only the Henyey-Greenstein phase function is tested",
+                &here,
+            );
             return Ok(());
         }
         let (g, s) = self.float(n, "g", at)?.unwrap_or((0.8, here));
         if g.abs() < 1.0 {
             self.facts.need(NeedKind::HenyeyGreenstein { g }, &s);
         } else {
-            self.facts.skip("<phase type=\"hg\">", format!("g = {g} is outside (-1, 1)"), &s);
+            self.facts.skip(
+                "<phase type=\"hg\">",
+                format!("g = {g} is outside (-1, 1)"),
+                &s,
+            );
         }
         Ok(())
     }

@@ -160,9 +160,10 @@ impl<'a> Cursor<'a> {
         if bracket {
             let t = self.next(directive, "']'")?;
             if t.kind != TokenKind::Close {
-                return Err(t
-                    .source(self.file)
-                    .error(format!("expected ']' after {N} numbers, got {}", t.describe())));
+                return Err(t.source(self.file).error(format!(
+                    "expected ']' after {N} numbers, got {}",
+                    t.describe()
+                )));
             }
         }
         Ok(out)
@@ -172,9 +173,10 @@ impl<'a> Cursor<'a> {
         let t = self.next(directive, what)?;
         match &t.kind {
             TokenKind::Str(s) => Ok((s.clone(), t.source(self.file))),
-            _ => Err(t
-                .source(self.file)
-                .error(format!("expected {what} (a quoted string), got {}", t.describe()))),
+            _ => Err(t.source(self.file).error(format!(
+                "expected {what} (a quoted string), got {}",
+                t.describe()
+            ))),
         }
     }
 
@@ -236,9 +238,10 @@ impl Reader {
                 self.stack.push(saved);
             }
             "AttributeEnd" | "TransformEnd" => {
-                let saved = self.stack.pop().ok_or_else(|| {
-                    at.error(format!("{name} without a matching AttributeBegin"))
-                })?;
+                let saved = self
+                    .stack
+                    .pop()
+                    .ok_or_else(|| at.error(format!("{name} without a matching AttributeBegin")))?;
                 if name == "TransformEnd" {
                     self.state.ctm = saved.ctm;
                 } else {
@@ -281,12 +284,15 @@ impl Reader {
             "CoordSysTransform" => {
                 let (n, s) = c.string(t, "the coordinate system's name")?;
                 self.state.ctm = *self.coordinate_systems.get(&n).ok_or_else(|| {
-                    s.error(format!("no coordinate system named \"{n}\" is defined before this"))
+                    s.error(format!(
+                        "no coordinate system named \"{n}\" is defined before this"
+                    ))
                 })?;
             }
             "ActiveTransform" => {
                 let w = c.next(t, "All, StartTime or EndTime")?;
-                if !matches!(&w.kind, TokenKind::Word(x) if ["All", "StartTime", "EndTime"].contains(&x.as_str())) {
+                if !matches!(&w.kind, TokenKind::Word(x) if ["All", "StartTime", "EndTime"].contains(&x.as_str()))
+                {
                     return Err(c.here(w).error(format!(
                         "expected All, StartTime or EndTime, got {}",
                         w.describe()
@@ -348,9 +354,9 @@ impl Reader {
             "MakeNamedMaterial" => {
                 let (n, _) = c.string(t, "the material's name")?;
                 let p = c.params()?;
-                let (ty, s) = p
-                    .string("type")?
-                    .ok_or_else(|| at.error(format!("MakeNamedMaterial \"{n}\" has no \"string type\"")))?;
+                let (ty, s) = p.string("type")?.ok_or_else(|| {
+                    at.error(format!("MakeNamedMaterial \"{n}\" has no \"string type\""))
+                })?;
                 let needs = material_needs(&ty, &p, &s, &self.materials)?;
                 self.materials.insert(n, needs);
             }
@@ -424,22 +430,21 @@ impl Reader {
     /// A shape: the material it is drawn with, the area light it carries, and its centre as
     /// a viewpoint.
     fn shape(&mut self, ty: &str, p: &Params, at: &Source) -> Result<(), HatboxError> {
-        match self.state.material.clone() {
-            Some(key) => {
-                if self.used_materials.insert(key.clone()) {
-                    self.materials[&key].record(&mut self.facts);
-                }
+        if let Some(key) = self.state.material.clone() {
+            if self.used_materials.insert(key.clone()) {
+                self.materials[&key].record(&mut self.facts);
             }
-            None if !self.default_diffuse_used => {
-                self.default_diffuse_used = true;
-                self.facts.need(NeedKind::Diffuse, at);
-            }
-            None => {}
+        } else if !self.default_diffuse_used {
+            self.default_diffuse_used = true;
+            self.facts.need(NeedKind::Diffuse, at);
         }
         let ctm = self.state.ctm;
         let center = match ty {
             "sphere" | "disk" | "cylinder" => Some(ctm.point([0.0; 3])),
-            _ => p.numbers("P").and_then(|(v, _)| centroid(&v)).map(|c| ctm.point(c)),
+            _ => p
+                .numbers("P")
+                .and_then(|(v, _)| centroid(&v))
+                .map(|c| ctm.point(c)),
         };
         let mut light = None;
         if let Some(area) = self.state.area_light.clone() {

@@ -204,7 +204,10 @@ mod tests {
             Path::new("a.pbrt"),
         )
         .unwrap();
-        let kinds: Vec<_> = t.iter().map(|t| (t.kind.clone(), t.line, t.column)).collect();
+        let kinds: Vec<_> = t
+            .iter()
+            .map(|t| (t.kind.clone(), t.line, t.column))
+            .collect();
         assert_eq!(kinds[0], (TokenKind::Word("Shape".into()), 1, 1));
         assert_eq!(kinds[1], (TokenKind::Str("sphere".into()), 1, 7));
         assert_eq!(kinds[2], (TokenKind::Str("float radius".into()), 2, 3));
@@ -216,7 +219,10 @@ mod tests {
     #[test]
     fn an_open_string_is_an_error_at_its_start() {
         let e = tokenize("Shape\n  \"sphere", Path::new("a.pbrt")).unwrap_err();
-        assert!(e.to_string().starts_with("a.pbrt: line 2, column 3:"), "{e}");
+        assert!(
+            e.to_string().starts_with("a.pbrt: line 2, column 3:"),
+            "{e}"
+        );
         let e = tokenize("Scale 1 2 3x", Path::new("a.pbrt")).unwrap_err();
         assert!(e.to_string().contains("line 1, column 11"), "{e}");
     }

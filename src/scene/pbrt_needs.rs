@@ -114,7 +114,9 @@ pub fn material_needs(
                 .unwrap_or_default();
             for n in &names {
                 let inner = named.get(n).ok_or_else(|| {
-                    at.error(format!("mix: no material named \"{n}\" is made before this"))
+                    at.error(format!(
+                        "mix: no material named \"{n}\" is made before this"
+                    ))
                 })?;
                 m.needs.extend(inner.needs.iter().cloned());
                 m.skips.extend(inner.skips.iter().cloned());
@@ -180,14 +182,18 @@ fn ggx(
             format!("anisotropic GGX (alpha_x = {au}, alpha_y = {av}): hatbox's GGX samplers are isotropic"),
             &cite,
         );
-    } else if !(au >= SMOOTH_ALPHA) {
+    } else if au < SMOOTH_ALPHA {
         m.skip(
             construct,
             format!("alpha = {au} < {SMOOTH_ALPHA}: pbrt-v4 samples it as a perfect specular, not a GGX lobe"),
             &cite,
         );
     } else if au > 100.0 {
-        m.skip(construct, format!("alpha = {au} > 100, beyond the GGX samplers' range"), &cite);
+        m.skip(
+            construct,
+            format!("alpha = {au} > 100, beyond the GGX samplers' range"),
+            &cite,
+        );
     } else {
         m.need(NeedKind::Ggx { alpha: au }, &cite);
     }

@@ -9,8 +9,20 @@ use std::path::Path;
 
 /// The types a pbrt-v4 parameter may declare.
 pub const TYPES: [&str; 14] = [
-    "integer", "float", "point2", "vector2", "point3", "vector3", "normal3", "normal", "point",
-    "vector", "spectrum", "rgb", "blackbody", "string",
+    "integer",
+    "float",
+    "point2",
+    "vector2",
+    "point3",
+    "vector3",
+    "normal3",
+    "normal",
+    "point",
+    "vector",
+    "spectrum",
+    "rgb",
+    "blackbody",
+    "string",
 ];
 
 /// One value of a parameter.
@@ -87,9 +99,9 @@ impl Params {
         };
         match p.values.as_slice() {
             [Value::Str(s)] => Ok(Some((s.clone(), p.source.clone()))),
-            _ => Err(p.source.error(format!(
-                "expected \"string {name}\" with one quoted string"
-            ))),
+            _ => Err(p
+                .source
+                .error(format!("expected \"string {name}\" with one quoted string"))),
         }
     }
 
@@ -201,10 +213,9 @@ fn values(
         match one(t) {
             Some(v) => out.push(v),
             None => {
-                return Err(t.source(file).error(format!(
-                    "expected a value or ']', got {}",
-                    t.describe()
-                )))
+                return Err(t
+                    .source(file)
+                    .error(format!("expected a value or ']', got {}", t.describe())))
             }
         }
     }

@@ -211,7 +211,8 @@ fn envmap_check(
         Ok(_) => {
             out.not_tested.push(NotTested {
                 construct,
-                reason: "the image is black everywhere: there is nothing to importance-sample".into(),
+                reason: "the image is black everywhere: there is nothing to importance-sample"
+                    .into(),
                 source: at.clone(),
             });
             Vec::new()
@@ -276,10 +277,18 @@ fn cone(theta_max: f64, why: String, at: &Source, out: &mut ScenePlan) -> Vec<Sc
     if theta_max < MIN_THETA_MAX {
         out.not_tested.push(NotTested {
             construct: "cone".into(),
-            reason: format!("{why}: below {MIN_THETA_MAX} rad, the smallest cone the cone samplers take"),
+            reason: format!(
+                "{why}: below {MIN_THETA_MAX} rad, the smallest cone the cone samplers take"
+            ),
             source: at.clone(),
         });
         return Vec::new();
     }
-    vec![sampler_check(Kind::Uniformity, "cone", "cone-versine", &[("theta_max", theta_max)], why)]
+    vec![sampler_check(
+        Kind::Uniformity,
+        "cone",
+        "cone-versine",
+        &[("theta_max", theta_max)],
+        why,
+    )]
 }

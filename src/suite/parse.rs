@@ -252,8 +252,11 @@ impl Source<'_> {
         };
         let samplers = self.samplers(kind, raw)?;
         let maps = self.names("map", &raw.maps, &crate::maps::names())?;
-        let scene_names: Vec<&str> = crate::envmap::catalog::SCENES.iter().map(|s| s.0).collect();
-        let scenes = self.scene_names(&raw.scenes, &scene_names)?;
+        let given: Vec<&str> = raw.scenes.iter().map(|n| n.get_ref().as_str()).collect();
+        let valid = super::kinds::envmap::valid_scene_names(&given)
+            .map_err(|(i, m)| self.err(&raw.scenes[i].span(), m))?;
+        let valid: Vec<&str> = valid.iter().map(String::as_str).collect();
+        let scenes = self.names("scene", &raw.scenes, &valid)?;
         let envmap = self.envmap_options(kind, raw)?;
         self.subjects_fit_kind(kind, raw)?;
         let mut precision = Vec::new();
@@ -357,28 +360,6 @@ impl Source<'_> {
             out.push(n.get_ref().clone());
         }
         Ok(out)
-    }
-
-    /// Catalog scenes, and image files `file:PATH` (PATH from the current directory), which
-    /// must exist.
-    fn scene_names(
-        &self,
-        given: &[Spanned<String>],
-        catalog: &[&str],
-    ) -> Result<Vec<String>, HatboxError> {
-        let prefix = super::kinds::envmap::FILE_SCENE;
-        let (files, named): (Vec<_>, Vec<_>) = given
-            .iter()
-            .cloned()
-            .partition(|n| n.get_ref().starts_with(prefix));
-        for f in &files {
-            let path = &f.get_ref()[prefix.len()..];
-            if !std::path::Path::new(path).is_file() {
-                return Err(self.err(&f.span(), format!("scene image '{path}' is not a file")));
-            }
-        }
-        self.names("scene", &named, catalog)?;
-        self.names("scene", given, &given.iter().map(|n| n.get_ref().as_str()).collect::<Vec<_>>())
     }
 
     fn samplers(&self, _kind: Kind, raw: &RawCheck) -> Result<Vec<String>, HatboxError> {

@@ -166,6 +166,24 @@ fn build(
 /// The prefix of a scene that is an image file.
 pub const FILE_SCENE: &str = "file:";
 
+/// The scene names a suite may give: the catalog's, and each `file:PATH` of `given` whose
+/// PATH is a file; `Err((i, message))` for the i-th name of `given` when it names no file.
+pub(crate) fn valid_scene_names(given: &[&str]) -> Result<Vec<String>, (usize, String)> {
+    let mut valid: Vec<String> = crate::envmap::catalog::SCENES
+        .iter()
+        .map(|s| s.0.to_string())
+        .collect();
+    for (i, name) in given.iter().enumerate() {
+        if let Some(path) = name.strip_prefix(FILE_SCENE) {
+            if !std::path::Path::new(path).is_file() {
+                return Err((i, format!("scene image '{path}' is not a file")));
+            }
+            valid.push(name.to_string());
+        }
+    }
+    Ok(valid)
+}
+
 /// `kind`'s sampler of the image `path` read as a map in `p`, shared through the run's cache.
 fn build_from_file(
     ctx: &RunContext,
@@ -489,9 +507,10 @@ impl EnvmapKind {
                 sampler: b.sampler.as_ref().as_ref(),
             })
             .collect();
-        let scene = built[0].scene.clone().ok_or_else(|| {
-            HatboxError::Invalid(format!("unit {}: no scene function", unit.id))
-        })?;
+        let scene = built[0]
+            .scene
+            .clone()
+            .ok_or_else(|| HatboxError::Invalid(format!("unit {}: no scene function", unit.id)))?;
         let new = |test: &str, si: usize| new_row(unit, test, &built[si], scene_name);
         let kinds: Vec<EnvSamplerKind> = built.iter().map(|b| b.kind).collect();
         let map_sizes: Vec<(usize, usize)> = built
