@@ -85,12 +85,12 @@ fn pbrt_scene_plans_its_own_parameters_with_the_roughness_remap() {
     let plan = dry_run_json("tests/scenes/living-room.pbrt");
     let checks = checks_of(&plan);
     // roughness 0.0625 (materials.pbrt, used) and 0.01 remap to alpha = sqrt: 0.25 and 0.1;
-    // the unused named material (0.3) is not planned.
-    assert_eq!(param(&checks, "ggx", "alpha"), vec![0.1, 0.25]);
-    assert_eq!(param(&checks, "ggx-visible", "alpha"), vec![0.1, 0.25]);
+    // 0.2 with remaproughness false stays 0.2; the unused named material (0.3) is not planned.
+    assert_eq!(param(&checks, "ggx", "alpha"), vec![0.1, 0.2, 0.25]);
+    assert_eq!(param(&checks, "ggx-visible", "alpha"), vec![0.1, 0.2, 0.25]);
     // Cones: the spot's 15 degrees, and the sphere light of radius 0.25 at (3, 40, 5) seen
-    // from its nearest viewpoint, the sphere at (2, 0, 0).
-    let d = (1.0f64 + 1600.0 + 25.0).sqrt();
+    // from its nearest viewpoint, the disk at (0, 3, 0).
+    let d = (9.0f64 + 37.0 * 37.0 + 25.0).sqrt();
     let cones = param(&checks, "cone", "theta_max");
     assert_eq!(cones.len(), 2, "{cones:?}");
     assert!(
@@ -99,7 +99,6 @@ fn pbrt_scene_plans_its_own_parameters_with_the_roughness_remap() {
     );
     assert!((cones[1] - 15f64.to_radians()).abs() < 1e-15);
     assert_eq!(param(&checks, "hg", "g"), vec![0.7]);
-    // Both diffuse surfaces merge into one check that cites both.
     let diffuse: Vec<&Value> = plan["checks"]
         .as_array()
         .unwrap()
@@ -107,7 +106,8 @@ fn pbrt_scene_plans_its_own_parameters_with_the_roughness_remap() {
         .filter(|c| c["family"] == "cosine-hemisphere")
         .collect();
     assert_eq!(diffuse.len(), 1);
-    assert_eq!(diffuse[0]["sources"].as_array().unwrap().len(), 2);
+    // Both diffuse surfaces and the coated diffuse base merge into one check citing all three.
+    assert_eq!(diffuse[0]["sources"].as_array().unwrap().len(), 3);
     let r = reasons(&plan);
     assert!(
         r.contains("image missing") && r.contains("textures/sky.exr"),
@@ -145,6 +145,8 @@ fn bad_scene_input_exits_2_naming_file_line_and_column() {
         ("tests/scenes/unknown-directive.pbrt", "unknown-directive.pbrt: line 4, column 3: unknown directive 'Shpae' (did you mean 'Shape'?)"),
         ("tests/scenes/missing-include.pbrt", "missing-include.pbrt: line 2, column 9: tests/scenes/no-such-file.pbrt"),
         ("tests/scenes/bad.xml", "bad.xml: line 4, column 3:"),
+        ("tests/scenes/unknown-tag.xml", "unknown-tag.xml: line 2, column 3: unknown tag <emiter>"),
+        ("tests/scenes/self-include.pbrt", "self-include.pbrt: line 2, column 9: includes nest deeper than 32"),
     ] {
         let (code, out, err) = hatbox(&["scene", scene, "--dry-run"]);
         assert_eq!(code, 2, "{scene}: {out}{err}");

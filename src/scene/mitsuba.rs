@@ -45,16 +45,10 @@ pub const PASSIVE_TAGS: [&str; 17] = [
     "default",
 ];
 
-/// Nesting of includes, at most.
-const MAX_INCLUDE_DEPTH: usize = 32;
-
 /// Reads a Mitsuba 3 scene.
 pub fn load(path: &Path) -> Result<SceneFacts, HatboxError> {
     let mut r = Reader {
-        facts: SceneFacts {
-            file: path.to_path_buf(),
-            ..SceneFacts::default()
-        },
+        facts: SceneFacts::new(path),
         defaults: BTreeMap::new(),
     };
     r.file(path, None, 0)?;
@@ -90,11 +84,7 @@ impl Reader {
         from: Option<&Source>,
         depth: usize,
     ) -> Result<(), HatboxError> {
-        if depth > MAX_INCLUDE_DEPTH {
-            return Err(from.cloned().unwrap_or_default().error(format!(
-                "includes nest deeper than {MAX_INCLUDE_DEPTH} (does a file include itself?)"
-            )));
-        }
+        super::check_include_depth(depth, from)?;
         let text = read_text(path, from)?;
         let doc = Document::parse(&text).map_err(|e| {
             let p = e.pos();

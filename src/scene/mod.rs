@@ -151,7 +151,28 @@ pub struct SceneFacts {
     pub not_tested: Vec<NotTested>,
 }
 
+/// Includes nested deeper than this are refused (a file that includes itself).
+pub const MAX_INCLUDE_DEPTH: usize = 32;
+
+/// An error at `at` (the include directive) when an include at `depth` nests too deep.
+pub fn check_include_depth(depth: usize, at: Option<&Source>) -> Result<(), HatboxError> {
+    if depth <= MAX_INCLUDE_DEPTH {
+        return Ok(());
+    }
+    Err(at.cloned().unwrap_or_default().error(format!(
+        "includes nest deeper than {MAX_INCLUDE_DEPTH} (does a file include itself?)"
+    )))
+}
+
 impl SceneFacts {
+    /// No facts yet about the scene `file`.
+    pub fn new(file: &Path) -> SceneFacts {
+        SceneFacts {
+            file: file.to_path_buf(),
+            ..SceneFacts::default()
+        }
+    }
+
     /// Records a construct as not tested.
     pub fn skip(&mut self, construct: impl Into<String>, reason: impl Into<String>, at: &Source) {
         self.not_tested.push(NotTested {

@@ -64,16 +64,10 @@ pub const DIRECTIVES: [&str; 40] = [
     "WorldBegin",
 ];
 
-/// Includes nested deeper than this are refused (a file that includes itself).
-const MAX_INCLUDE_DEPTH: usize = 32;
-
 /// Reads a pbrt-v4 scene.
 pub fn load(path: &Path) -> Result<SceneFacts, HatboxError> {
     let mut r = Reader {
-        facts: SceneFacts {
-            file: path.to_path_buf(),
-            ..SceneFacts::default()
-        },
+        facts: SceneFacts::new(path),
         ..Reader::default()
     };
     r.file(path, None, 0)?;
@@ -192,12 +186,7 @@ impl<'a> Cursor<'a> {
 
 impl Reader {
     fn file(&mut self, path: &Path, at: Option<&Source>, depth: usize) -> Result<(), HatboxError> {
-        if depth > MAX_INCLUDE_DEPTH {
-            let at = at.cloned().unwrap_or_default();
-            return Err(at.error(format!(
-                "includes nest deeper than {MAX_INCLUDE_DEPTH} (does a file include itself?)"
-            )));
-        }
+        super::check_include_depth(depth, at)?;
         let text = read_text(path, at)?;
         let tokens = tokenize(&text, path)?;
         let mut c = Cursor {
