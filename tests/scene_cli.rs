@@ -226,3 +226,24 @@ fn a_scene_with_a_sphere_light_two_rough_materials_and_a_sky_runs_and_passes() {
     assert!(plan.contains("ggx-visible-2/ggx-visible/f64"), "{plan}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_mitsuba_envmap_that_is_present_is_planned_in_lat_long() {
+    let dir = temp_dir("mitsuba-sky");
+    let map = EnvMap::from_fn(Parametrization::LatLong, 16, 8, |i, _| 1.0 + i as f64).unwrap();
+    io::save(&map, &dir.join("sky.exr")).unwrap();
+    let scene = dir.join("sky.xml");
+    std::fs::write(
+        &scene,
+        "<scene version=\"3.0.0\">\n  <emitter type=\"envmap\">\n    <string name=\"filename\" value=\"sky.exr\"/>\n  </emitter>\n</scene>\n",
+    )
+    .unwrap();
+    let plan = dry_run_json(scene.to_str().unwrap());
+    let checks = checks_of(&plan);
+    assert_eq!(checks.len(), 1, "{plan}");
+    assert_eq!(checks[0].0, "envmap");
+    assert_eq!(checks[0].1["map"], "lat-long");
+    assert!(checks[0].1["image"].as_str().unwrap().ends_with("sky.exr"));
+    assert_eq!(plan["checks"][0]["source"]["line"], 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}
