@@ -247,3 +247,42 @@ fn a_mitsuba_envmap_that_is_present_is_planned_in_lat_long() {
     assert_eq!(plan["checks"][0]["source"]["line"], 3);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_suite_file_scene_must_exist_and_name_its_map() {
+    let dir = temp_dir("file-scene");
+    let missing = dir.join("missing.toml");
+    std::fs::write(
+        &missing,
+        "name = \"x\"\n[[check]]\nkind = \"envmap\"\nscenes = [\"file:no-such-sky.exr\"]\nmaps = [\"lat-long\"]\n",
+    )
+    .unwrap();
+    let (code, _, err) = hatbox(&["run", missing.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("line 4, column 11: scene image 'no-such-sky.exr' is not a file"),
+        "{err}"
+    );
+    let sky = dir.join("sky.exr");
+    let map = EnvMap::from_fn(Parametrization::LatLong, 16, 8, |_, j| 1.0 + j as f64).unwrap();
+    io::save(&map, &sky).unwrap();
+    let no_map = dir.join("no-map.toml");
+    std::fs::write(
+        &no_map,
+        format!(
+            "name = \"x\"\n[[check]]\nkind = \"envmap\"\nscenes = [\"file:{}\"]\nsamples = 64\n",
+            sky.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("report");
+    let (code, _, err) = hatbox(&[
+        "run",
+        no_map.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("needs the map it is in"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

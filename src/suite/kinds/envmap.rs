@@ -92,6 +92,13 @@ pub fn short_name(k: EnvSamplerKind) -> &'static str {
 
 /// The samplers a unit runs (see the module doc).
 pub(crate) fn samplers_of(unit: &PlannedUnit) -> Result<Vec<EnvSamplerKind>, HatboxError> {
+    let scene = unit.subject.scene().unwrap_or_default();
+    if scene.starts_with(FILE_SCENE) && unit.subject.map().is_none() {
+        return Err(HatboxError::Invalid(format!(
+            "unit {}: the file scene {scene} needs the map it is in (maps = [\"lat-long\"] or another)",
+            unit.id
+        )));
+    }
     let param = unit.subject.map().map(Parametrization::parse).transpose()?;
     Ok(match (unit.expect, param) {
         (Expect::Accept, Some(p)) => vec![correct_sampler(p)],
@@ -262,12 +269,6 @@ impl CheckKind for EnvmapKind {
         let seed = splitmix64(ctx.seed() ^ unit.stream);
         let mut built = Vec::with_capacity(kinds.len());
         let file = scene_name.strip_prefix(FILE_SCENE);
-        if file.is_some() && unit.subject.map().is_none() {
-            return Err(HatboxError::Invalid(format!(
-                "unit {}: the file scene {scene_name} needs the map it is in (maps = [\"lat-long\"] or another)",
-                unit.id
-            )));
-        }
         for &k in &kinds {
             let p = k.parametrization().unwrap_or(Parametrization::LatLong);
             if let Some(path) = file {
