@@ -231,11 +231,9 @@ impl Reader {
                     .stack
                     .pop()
                     .ok_or_else(|| at.error(format!("{name} without a matching AttributeBegin")))?;
-                if name == "TransformEnd" {
-                    self.state.ctm = saved.ctm;
-                } else {
-                    self.state = saved;
-                }
+                // pbrt-v4 reads the deprecated TransformBegin / TransformEnd as AttributeBegin /
+                // AttributeEnd (src/pbrt/parser.cpp).
+                self.state = saved;
             }
             "Identity" => self.state.ctm = Transform::identity(),
             "Translate" => {
