@@ -252,8 +252,11 @@ impl Source<'_> {
         };
         let samplers = self.samplers(kind, raw)?;
         let maps = self.names("map", &raw.maps, &crate::maps::names())?;
-        let scene_names: Vec<&str> = crate::envmap::catalog::SCENES.iter().map(|s| s.0).collect();
-        let scenes = self.names("scene", &raw.scenes, &scene_names)?;
+        let given: Vec<&str> = raw.scenes.iter().map(|n| n.get_ref().as_str()).collect();
+        let valid = super::kinds::envmap::valid_scene_names(&given)
+            .map_err(|(i, m)| self.err(&raw.scenes[i].span(), m))?;
+        let valid: Vec<&str> = valid.iter().map(String::as_str).collect();
+        let scenes = self.names("scene", &raw.scenes, &valid)?;
         let envmap = self.envmap_options(kind, raw)?;
         self.subjects_fit_kind(kind, raw)?;
         let mut precision = Vec::new();
