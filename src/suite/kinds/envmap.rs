@@ -305,8 +305,7 @@ impl CheckKind for EnvmapKind {
         if file.is_some() && unit.tests.contains(&TestSpec::Named("efficiency")) {
             let mut row = new_row(unit, "efficiency", &built[0], scene_name);
             row.skip("an image file has no closed-form integrals to measure the error against");
-            row.metrics
-                .insert(crate::suite::gate::GATE.into(), json!(false));
+            row.set_informational();
             rows.push(row);
         } else if unit.tests.contains(&TestSpec::Named("efficiency")) {
             let ((eff_rows, typed), artifact) =
