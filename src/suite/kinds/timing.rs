@@ -15,10 +15,10 @@
 //! Units run one after the other; the kind times on the calling thread only, so nothing else
 //! of the run competes with it.
 
-use crate::checks::timing::{acceptance, time_sampler, Form, TimingConfig, TimingData};
+use crate::checks::timing::{acceptance, time_sampler, Acceptance, Form, TimingConfig, TimingData};
 use crate::error::HatboxError;
 use crate::figures::{Artifact, Bar, BarChart, Plot};
-use crate::results::Outcome;
+use crate::results::{CheckResult, Outcome};
 use crate::samplers::build;
 use crate::suite::evidence::Figures;
 use crate::suite::plan::PlannedUnit;
@@ -47,7 +47,7 @@ fn bar(label: String, s: &crate::checks::timing::Spread) -> Bar {
     }
 }
 
-fn timing_row(unit: &PlannedUnit, d: &TimingData, seconds: f64) -> crate::results::CheckResult {
+fn timing_row(unit: &PlannedUnit, d: &TimingData, seconds: f64) -> CheckResult {
     let mut row = unit.result(d.form);
     row.seconds = seconds;
     row.samples = (d.batch_len * d.batches) as u64;
@@ -134,51 +134,63 @@ impl CheckKind for TimingKind {
         let start = Instant::now();
         let mut rng = ctx.chunk_rng(unit, 3 * forms.len() as u64);
         if let Some(a) = acceptance(sampler.as_ref(), unit.precision, unit.samples, &mut rng)? {
-            let mut row = unit.result("acceptance");
-            row.seconds = start.elapsed().as_secs_f64();
-            row.threshold = Some(1.0 - a.level);
-            row.outcome = if a.contains_exact() {
-                Outcome::Accept
-            } else {
-                Outcome::Reject
-            };
-            let m = &mut row.metrics;
-            m.insert("acceptance".into(), json!(a.rate));
-            m.insert("acceptance_lo".into(), json!(a.lo));
-            m.insert("acceptance_hi".into(), json!(a.hi));
-            m.insert("acceptance_exact".into(), json!(a.exact));
-            m.insert("acceptance_level".into(), json!(a.level));
-            m.insert("trials".into(), json!(a.trials));
-            m.insert(
-                "trials_per_sample".into(),
-                json!(a.trials as f64 / a.samples.max(1) as f64),
-            );
+            let row = acceptance_row(unit, &a, start.elapsed().as_secs_f64());
             figures.push((row.id.clone(), Figures::Acceptance(a)));
             rows.push(row);
         }
         let artifacts = if bars.is_empty() {
             Vec::new()
         } else {
-            vec![Artifact {
-                name: "timing".into(),
-                caption: format!(
-                    "{name} ({precision}): ns per sample, median of {} batches of {} with the \
-                     interquartile range, beside the two-uniform baseline and rand_distr's \
-                     UnitSphere timed in the same rounds",
-                    config.batches, config.batch_len
-                ),
-                plot: Plot::Bars(BarChart {
-                    title: format!("{name} ({precision}): time per sample"),
-                    y_label: "ns per sample".into(),
-                    bars,
-                }),
-            }]
+            vec![timing_chart(name, precision, &config, bars)]
         };
         Ok(UnitOutput {
             results: rows,
             artifacts,
             figures,
         })
+    }
+}
+
+/// The `acceptance` row of a rejection sampler: a statistical figure that gates, accepted
+/// when the exact rate lies in the measured Wilson interval.
+fn acceptance_row(unit: &PlannedUnit, a: &Acceptance, seconds: f64) -> CheckResult {
+    let mut row = unit.result("acceptance");
+    row.seconds = seconds;
+    row.threshold = Some(1.0 - a.level);
+    row.outcome = if a.contains_exact() {
+        Outcome::Accept
+    } else {
+        Outcome::Reject
+    };
+    let m = &mut row.metrics;
+    m.insert("acceptance".into(), json!(a.rate));
+    m.insert("acceptance_lo".into(), json!(a.lo));
+    m.insert("acceptance_hi".into(), json!(a.hi));
+    m.insert("acceptance_exact".into(), json!(a.exact));
+    m.insert("acceptance_level".into(), json!(a.level));
+    m.insert("trials".into(), json!(a.trials));
+    m.insert(
+        "trials_per_sample".into(),
+        json!(a.trials as f64 / a.samples.max(1) as f64),
+    );
+    row
+}
+
+/// The bar chart of ns per sample beside the two baselines of the same rounds.
+fn timing_chart(name: &str, precision: &str, config: &TimingConfig, bars: Vec<Bar>) -> Artifact {
+    Artifact {
+        name: "timing".into(),
+        caption: format!(
+            "{name} ({precision}): ns per sample, median of {} batches of {} with the \
+             interquartile range, beside the two-uniform baseline and rand_distr's \
+             UnitSphere timed in the same rounds",
+            config.batches, config.batch_len
+        ),
+        plot: Plot::Bars(BarChart {
+            title: format!("{name} ({precision}): time per sample"),
+            y_label: "ns per sample".into(),
+            bars,
+        }),
     }
 }
 
