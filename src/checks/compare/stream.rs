@@ -1,19 +1,31 @@
-//! One sample's summary for the two-sample family, gathered in one streaming pass: vector
-//! checks, cell counts on every partition, harmonic moments, serial moments, and the first
+//! One sample's summary for the two-sample family: vector checks, cell counts on every
+//! partition, harmonic moments, serial moments, and the first
 //! [`super::ComparisonSpec::marginal_cap`] marginal values.
+//!
+//! Directions go through the counting engine of [`crate::checks::binning`], as the uniformity
+//! family's do: chunks of [`CHUNK`] (a sampler's chunk `k` drawn from `chunk_rng(seed, stream,
+//! k)`), processed in parallel a wave at a time. Counts and vector checks are integers and
+//! merge in any order; each chunk's floating-point sums (harmonic and serial moments) and
+//! marginal values are kept apart and merged in chunk order. So a summary is bit-identical for
+//! any number of threads. As in the uniformity family, the serial tests pair successive
+//! directions within a chunk only (a chunk join forms no pair).
 
 use super::ComparisonFamily;
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
 use crate::checks::uniformity::{DirectionReader, CHUNK};
 use crate::error::HatboxError;
 use crate::geometry::{dot, to_f64, to_frame, Vec3};
-use crate::real::Precision;
-use crate::rng::chunk_rng;
+use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::serial::SerialMoments;
 use crate::stats::two_sample::HarmonicMoments;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::targets::Target;
 use std::f64::consts::TAU;
+
+/// Chunks processed per parallel wave: bounds the memory of read-ahead file chunks (16 x 1.5 MB)
+/// and of the per-chunk sums waiting to be merged in order.
+const WAVE: u64 = 16;
 
 /// What the family keeps of one sample.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,12 +53,63 @@ impl StreamSummary {
     }
 }
 
+/// The floating-point sums and marginal values of one chunk, merged in chunk order.
+struct ChunkSums {
+    k: u64,
+    harmonics: HarmonicMoments,
+    serial: SerialMoments,
+    marginal_w: Vec<f64>,
+    marginal_phi: Vec<f64>,
+}
+
+/// One worker's tally of a wave: exact quantities summed, chunk sums kept apart.
+struct Partial<'f> {
+    family: &'f ComparisonFamily,
+    precision: Precision,
+    vectors: VectorStats,
+    counts: Vec<Vec<u64>>,
+    chunks: Vec<ChunkSums>,
+}
+
+impl Tally for Partial<'_> {
+    fn add_chunk<F: Real>(&mut self, k: u64, dirs: &[Vec3<F>]) {
+        let sums = self.family.process_chunk(k, dirs, self);
+        self.chunks.push(sums);
+    }
+
+    fn merge(mut self, o: Self) -> Self {
+        self.vectors.merge(&o.vectors);
+        for (c, m) in self.counts.iter_mut().zip(&o.counts) {
+            add_counts(c, m);
+        }
+        self.chunks.extend(o.chunks);
+        self
+    }
+}
+
+/// A wave of chunks read ahead from a file: chunk `k0 + i` is `wave[i]`.
+struct ReadAhead {
+    k0: u64,
+    wave: Vec<Vec<Vec3<f64>>>,
+}
+
+impl ChunkSource for ReadAhead {
+    type Scratch = ();
+    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
+        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
+    }
+}
+
 impl ComparisonFamily {
+    fn empty_counts(&self) -> Vec<Vec<u64>> {
+        self.all_partitions().map(|p| vec![0u64; p.len()]).collect()
+    }
+
     fn empty_summary(&self, precision: Precision) -> StreamSummary {
         StreamSummary {
             precision,
             vectors: VectorStats::default(),
-            counts: self.all_partitions().map(|p| vec![0u64; p.len()]).collect(),
+            counts: self.empty_counts(),
             harmonics: HarmonicMoments::new(),
             serial: SerialMoments::new(),
             marginal_w: Vec::new(),
@@ -54,58 +117,112 @@ impl ComparisonFamily {
         }
     }
 
-    /// Adds directions `first..first + dirs.len()` of a sample to its summary.
-    fn push_chunk(&self, s: &mut StreamSummary, first: u64, dirs: &[Vec3<f64>]) {
-        let tol = norm_tolerance(s.precision);
+    /// Chunk `k` (directions `k CHUNK ..`): counts and vector checks into `acc`; returns the
+    /// chunk's moments and, for the directions below the marginal cap, their marginals.
+    fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
+        let first = k * CHUNK as u64;
+        let tol = norm_tolerance(acc.precision);
+        let keep = (self.spec.marginal_cap as u64)
+            .saturating_sub(first)
+            .min(dirs.len() as u64) as usize;
+        let mut sums = ChunkSums {
+            k,
+            harmonics: HarmonicMoments::new(),
+            serial: SerialMoments::new(),
+            marginal_w: Vec::with_capacity(keep),
+            marginal_phi: Vec::with_capacity(keep),
+        };
         for (i, &d) in dirs.iter().enumerate() {
-            let Some(unit) = s
-                .vectors
-                .record(first + i as u64, d, tol, &Target::UniformSphere)
+            let Some(unit) =
+                acc.vectors
+                    .record(first + i as u64, to_f64(d), tol, &Target::UniformSphere)
             else {
                 continue;
             };
-            for (p, counts) in self.all_partitions().zip(s.counts.iter_mut()) {
+            for (p, counts) in self.all_partitions().zip(acc.counts.iter_mut()) {
                 counts[p.cell(unit)] += 1;
             }
-            s.harmonics.push(unit);
+            sums.harmonics.push(unit);
             if self.spec.serial {
-                s.serial.push(unit);
+                sums.serial.push(unit);
             }
-            if s.marginal_w.len() < self.spec.marginal_cap {
+            if i < keep {
                 let local = to_frame(&self.frame, unit);
-                s.marginal_w.push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
+                sums.marginal_w
+                    .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
                 let phi = local[1].atan2(local[0]) / TAU;
                 let phi = if phi < 0.0 { phi + 1.0 } else { phi };
-                s.marginal_phi.push(if phi >= 1.0 { 0.0 } else { phi });
+                sums.marginal_phi.push(if phi >= 1.0 { 0.0 } else { phi });
             }
+        }
+        sums
+    }
+
+    /// Chunks `range` of `source` in parallel, merged into `s` (chunk sums in chunk order).
+    fn run_wave<S: ChunkSource>(
+        &self,
+        s: &mut StreamSummary,
+        source: &S,
+        range: std::ops::Range<u64>,
+    ) {
+        let precision = s.precision;
+        let merged = binning::run(source, range, || Partial {
+            family: self,
+            precision,
+            vectors: VectorStats::default(),
+            counts: self.empty_counts(),
+            chunks: Vec::new(),
+        });
+        s.vectors.merge(&merged.vectors);
+        for (c, m) in s.counts.iter_mut().zip(&merged.counts) {
+            add_counts(c, m);
+        }
+        let mut chunks = merged.chunks;
+        chunks.sort_by_key(|c| c.k);
+        for c in chunks {
+            s.harmonics.merge(&c.harmonics);
+            s.serial.merge(&c.serial);
+            s.marginal_w.extend(c.marginal_w);
+            s.marginal_phi.extend(c.marginal_phi);
         }
     }
 
-    /// Summarises every direction `reader` holds, one chunk in memory at a time; `precision`
-    /// is the precision they were stored in (it sets the unit-norm tolerance).
+    /// Summarises every direction `reader` holds, [`WAVE`] chunks in memory at a time;
+    /// `precision` is the precision they were stored in (it sets the unit-norm tolerance).
+    /// Reading is sequential, counting parallel. A reader's reported pdfs are dropped as they
+    /// come (the reported pdfs are compared in a pass of their own).
     pub fn summarize_reader(
         &self,
         reader: &mut dyn DirectionReader,
         precision: Precision,
     ) -> Result<StreamSummary, HatboxError> {
         let mut s = self.empty_summary(precision);
-        let mut buf = Vec::with_capacity(CHUNK);
-        // The reported pdfs of an N x 4 file are not compared (yet): drop them as they come,
-        // so that memory stays bounded.
         let mut pdfs = Vec::new();
-        let mut first = 0u64;
+        let mut k0 = 0u64;
         loop {
-            buf.clear();
-            let got = reader.read(&mut buf, CHUNK)?;
-            reader.take_reported_pdfs(&mut pdfs);
-            pdfs.clear();
-            if got == 0 {
-                break;
+            let mut wave: Vec<Vec<Vec3<f64>>> = Vec::with_capacity(WAVE as usize);
+            let mut ended = false;
+            while wave.len() < WAVE as usize {
+                let mut buf = Vec::with_capacity(CHUNK);
+                let got = reader.read(&mut buf, CHUNK)?;
+                reader.take_reported_pdfs(&mut pdfs);
+                pdfs.clear();
+                if got > 0 {
+                    wave.push(buf);
+                }
+                // A short read is the end: chunk k must start at direction k CHUNK.
+                if got < CHUNK {
+                    ended = true;
+                    break;
+                }
             }
-            self.push_chunk(&mut s, first, &buf);
-            first += got as u64;
+            let k1 = k0 + wave.len() as u64;
+            self.run_wave(&mut s, &ReadAhead { k0, wave }, k0..k1);
+            k0 = k1;
+            if ended {
+                return Ok(s);
+            }
         }
-        Ok(s)
     }
 
     /// Summarises `n` directions of `sampler` in `precision`, chunk `k` drawn from
@@ -119,26 +236,14 @@ impl ComparisonFamily {
         seed: u64,
         stream: u64,
     ) -> StreamSummary {
+        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
         let mut s = self.empty_summary(precision);
-        let mut buf: Vec<Vec3<f64>> = Vec::with_capacity(CHUNK);
-        let mut buf32: Vec<Vec3<f32>> = Vec::new();
-        for k in 0..n.div_ceil(CHUNK as u64) {
-            let len = (n - k * CHUNK as u64).min(CHUNK as u64) as usize;
-            let mut rng = chunk_rng(seed, stream, k);
-            buf.clear();
-            match precision {
-                Precision::F64 => {
-                    buf.resize(len, [0.0; 3]);
-                    sampler.fill_f64(&mut rng, &mut buf);
-                }
-                Precision::F32 => {
-                    buf32.clear();
-                    buf32.resize(len, [0.0; 3]);
-                    sampler.fill_f32(&mut rng, &mut buf32);
-                    buf.extend(buf32.iter().map(|v| to_f64(*v)));
-                }
-            }
-            self.push_chunk(&mut s, k * CHUNK as u64, &buf);
+        let chunks = source.chunks();
+        let mut k0 = 0;
+        while k0 < chunks {
+            let k1 = (k0 + WAVE).min(chunks);
+            self.run_wave(&mut s, &source, k0..k1);
+            k0 = k1;
         }
         s
     }

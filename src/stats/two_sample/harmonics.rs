@@ -109,6 +109,31 @@ impl HarmonicMoments {
         }
     }
 
+    /// Adds the sums of another stretch of directions, re-expressed about this one's shift:
+    /// with `delta = s_other - s_self`, features about `s_self` are `f' = f + delta`, so
+    /// `sum f' = sum f + n delta` and `sum f'_a f'_b = sum f_a f_b + delta_a sum f_b +
+    /// sum f_a delta_b + n delta_a delta_b`. For a concentrated law `delta` is small, so this
+    /// keeps the cancellation-free covariance of [`HarmonicMoments::push`]. Merge in a fixed
+    /// order for bit-identical sums.
+    pub fn merge(&mut self, other: &HarmonicMoments) {
+        let Some(theirs) = other.shift else {
+            return;
+        };
+        let ours = *self.shift.get_or_insert(theirs);
+        let delta: [f64; COUNT] = std::array::from_fn(|i| theirs[i] - ours[i]);
+        let m = other.n as f64;
+        for a in 0..COUNT {
+            self.sum[a] += other.sum[a] + m * delta[a];
+            for b in a..COUNT {
+                self.products[a][b] += other.products[a][b]
+                    + delta[a] * other.sum[b]
+                    + other.sum[a] * delta[b]
+                    + m * delta[a] * delta[b];
+            }
+        }
+        self.n += other.n;
+    }
+
     /// The mean features (unshifted).
     fn mean(&self) -> [f64; COUNT] {
         let n = self.n as f64;
@@ -221,6 +246,47 @@ mod tests {
         let mut m = HarmonicMoments::new();
         dirs.for_each(|d| m.push(d));
         m
+    }
+
+    #[test]
+    fn merged_stretches_give_the_statistics_of_one_stream() {
+        // A concentrated law (all directions near +z): the merge must re-centre the sums.
+        let mut rng = chunk_rng(22, 0, 0);
+        let near_z = |rng: &mut crate::rng::HatRng| {
+            normalize(crate::geometry::add(
+                crate::geometry::scale(uniform(rng), 0.3),
+                [0.0, 0.0, 1.0],
+            ))
+        };
+        let a: Vec<Vec3<f64>> = (0..3000).map(|_| near_z(&mut rng)).collect();
+        let b: Vec<Vec3<f64>> = (0..2000).map(|_| near_z(&mut rng)).collect();
+        let whole = moments(a.iter().copied());
+        let mut merged = HarmonicMoments::new();
+        for part in a.chunks(700) {
+            merged.merge(&moments(part.iter().copied()));
+        }
+        merged.merge(&HarmonicMoments::new());
+        assert_eq!(merged.n(), whole.n());
+        let other = moments(b.iter().copied());
+        let stats = |m: &HarmonicMoments| -> Vec<f64> {
+            hotelling_harmonics(m, &other)
+                .iter()
+                .map(|t| t.ran().map_or(f64::NAN, |t| t.statistic))
+                .collect()
+        };
+        let (got, want) = (stats(&merged), stats(&whole));
+        // A cap this narrow makes the high degrees' covariance singular (skipped, NaN here):
+        // the same tests must run, with the same statistics.
+        assert!(
+            want.iter().filter(|x| x.is_finite()).count() >= 1,
+            "{want:?}"
+        );
+        for (x, y) in got.iter().zip(&want) {
+            assert_eq!(x.is_finite(), y.is_finite(), "{got:?} vs {want:?}");
+            if y.is_finite() {
+                assert!((x - y).abs() <= 1e-6 * y.abs().max(1.0), "{x} vs {y}");
+            }
+        }
     }
 
     #[test]
