@@ -27,9 +27,11 @@
 //! [`ComparisonSpec::equivalence_partition`] at confidence `1 - alpha`.
 
 mod cost;
+pub mod pdfs;
 mod stream;
 
 pub use cost::{cost_side_by_side, Cost, CostSideBySide};
+pub use pdfs::{compare_reported_pdfs, PdfComparison};
 pub use stream::StreamSummary;
 
 use crate::checks::uniformity::{FamilySpec, FamilyVerdict, GateRow};
@@ -114,6 +116,9 @@ pub struct ComparisonResult {
     pub vectors_b: crate::stats::vectors::VectorStats,
     /// Upper bounds on how far apart the two laws are.
     pub equivalence: Equivalence,
+    /// The two files' reported pdfs compared ([`pdfs`]), when both hold 4 columns.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reported_pdfs: Option<PdfComparison>,
 }
 
 impl ComparisonFamily {
@@ -198,6 +203,7 @@ impl ComparisonFamily {
             vectors_a: a.vectors.clone(),
             vectors_b: b.vectors.clone(),
             equivalence,
+            reported_pdfs: None,
         })
     }
 }
@@ -244,6 +250,18 @@ fn serial_tests(label: &str, s: &SerialMoments) -> Vec<TestOutcome> {
 }
 
 impl ComparisonResult {
+    /// Adds the comparison of the two files' reported pdfs: where the directions do not
+    /// coincide its mass test joins the Holm family; its other failures (pdfs that are not
+    /// finite and positive, a difference above the tolerance at coincident directions) fail
+    /// the verdict as a vector failure does.
+    pub fn with_reported_pdfs(mut self, p: PdfComparison) -> ComparisonResult {
+        if !p.coincide {
+            self.tests.push(p.mass.clone());
+        }
+        self.reported_pdfs = Some(p);
+        self
+    }
+
     /// Holm's procedure at `alpha` over the tests that ran, decided as `check` decides.
     pub fn verdict(&self, alpha: f64) -> FamilyVerdict {
         let ran: Vec<&TestStat> = self.tests.iter().filter_map(|t| t.ran()).collect();
@@ -259,6 +277,9 @@ impl ComparisonResult {
         let mut vector_failures: Vec<String> = Vec::new();
         for (label, v) in [("A", &self.vectors_a), ("B", &self.vectors_b)] {
             vector_failures.extend(v.failures().into_iter().map(|f| format!("{label}: {f}")));
+        }
+        if let Some(p) = &self.reported_pdfs {
+            vector_failures.extend(p.failures());
         }
         FamilyVerdict::decide(alpha, rows, skipped, vector_failures, Vec::new())
     }

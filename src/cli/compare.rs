@@ -5,8 +5,8 @@ use super::check::parse_axis;
 use super::stdout::say;
 use super::Outcome;
 use hatbox::checks::compare::{
-    cost_side_by_side, ComparisonFamily, ComparisonResult, ComparisonSpec, CostSideBySide,
-    StreamSummary,
+    compare_reported_pdfs, cost_side_by_side, ComparisonFamily, ComparisonResult, ComparisonSpec,
+    CostSideBySide, PdfComparison, StreamSummary,
 };
 use hatbox::checks::uniformity::{with_threads, FamilyVerdict};
 use hatbox::real::Precision;
@@ -82,6 +82,10 @@ pub struct CompareArgs {
     /// marginals (at most 2^22 a sample).
     #[arg(long, value_name = "RINGSxSECTORS")]
     pub pooled_rings: Option<String>,
+    /// Largest relative difference of the reported pdfs of two N x 4 files at coincident
+    /// directions.
+    #[arg(long, value_parser = super::positive_arg, default_value_t = hatbox::checks::compare::pdfs::DEFAULT_PDF_TOLERANCE)]
+    pub pdf_tolerance: f64,
     /// Do not time two catalog samplers.
     #[arg(long)]
     pub no_timing: bool,
@@ -196,6 +200,34 @@ fn summarize(
     }
 }
 
+/// The two files' reported pdfs compared, when both are files of 4 columns (read again, in
+/// step); a note instead when only one holds pdfs or one is standard input.
+fn reported_pdfs(
+    sides: &Sides,
+    args: &CompareArgs,
+) -> Result<(Option<PdfComparison>, Option<String>), HatboxError> {
+    let [(Side::File(pa), sa), (Side::File(pb), sb)] = sides else {
+        return Ok((None, None));
+    };
+    match (sa.columns, sb.columns) {
+        (4, 4) if pa.as_os_str() == "-" || pb.as_os_str() == "-" => Ok((
+            None,
+            Some("reported pdfs not compared: standard input is read once, for the tests".into()),
+        )),
+        (4, 4) => {
+            let (mut ra, _) = open_samples(pa, format_of(pa, &args.format)?)?;
+            let (mut rb, _) = open_samples(pb, format_of(pb, &args.format)?)?;
+            let p = compare_reported_pdfs(ra.as_mut(), rb.as_mut(), args.pdf_tolerance)?;
+            Ok((Some(p), None))
+        }
+        (4, _) | (_, 4) => Ok((
+            None,
+            Some("reported pdfs not compared: only one file holds a pdf column".into()),
+        )),
+        _ => Ok((None, None)),
+    }
+}
+
 fn cost_of(
     args: &CompareArgs,
     precision: Precision,
@@ -243,7 +275,12 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<Outcome> {
         )
     })?;
     let (sa, sb) = (sa?, sb?);
-    let result = family.compare(&sa, &sb, args.alpha)?;
+    let mut result = family.compare(&sa, &sb, args.alpha)?;
+    let sides = [(&side_a, &sa), (&side_b, &sb)];
+    let (pdfs, pdf_note) = reported_pdfs(&sides, args)?;
+    if let Some(p) = pdfs {
+        result = result.with_reported_pdfs(p);
+    }
     let verdict = result.verdict(args.alpha);
     if verdict.rows.is_empty() && verdict.vector_failures.is_empty() {
         return Err(HatboxError::Invalid(format!(
@@ -258,11 +295,26 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<Outcome> {
     let cost = cost_of(args, precision)?;
     let certified = args.epsilon.is_none_or(|e| result.equivalence.certifies(e));
     let summary = summary_line(&verdict, &result, args.epsilon, certified);
-    let sides = [(&side_a, &sa), (&side_b, &sb)];
     if args.json {
-        print_json(args, &sides, &result, &verdict, cost.as_ref(), &summary)?;
+        print_json(
+            args,
+            &sides,
+            &result,
+            &verdict,
+            cost.as_ref(),
+            &summary,
+            &pdf_note,
+        )?;
     } else {
-        print_text(args, &sides, &result, &verdict, cost.as_ref(), &summary)?;
+        print_text(
+            args,
+            &sides,
+            &result,
+            &verdict,
+            cost.as_ref(),
+            &summary,
+            &pdf_note,
+        )?;
     }
     Ok(if verdict.passed && certified {
         Outcome::Pass
@@ -295,6 +347,7 @@ fn print_text(
     verdict: &FamilyVerdict,
     cost: Option<&CostSideBySide>,
     summary: &str,
+    pdf_note: &Option<String>,
 ) -> anyhow::Result<()> {
     for (label, (side, s)) in ["A", "B"].iter().zip(sides) {
         say!(
@@ -312,6 +365,12 @@ fn print_text(
         "equivalence on {} ({} cells) at {} confidence: total variation < {:.4} (observed {:.4}; these counts certify {:.4} at best); largest cell density ratio < {:.4} (observed {:.4})",
         e.partition, e.cells, e.confidence, e.tv_upper, e.tv_observed, e.tv_resolution, e.ratio_upper, e.ratio_observed
     );
+    if let Some(p) = &result.reported_pdfs {
+        say!("{}", p.one_line());
+    }
+    if let Some(note) = pdf_note {
+        say!("{note}");
+    }
     if let Some(c) = cost {
         say!("cost: {}", c.one_line());
     }
@@ -326,6 +385,7 @@ fn print_json(
     verdict: &FamilyVerdict,
     cost: Option<&CostSideBySide>,
     summary: &str,
+    pdf_note: &Option<String>,
 ) -> anyhow::Result<()> {
     let tests: Vec<serde_json::Value> = verdict
         .rows
@@ -363,6 +423,8 @@ fn print_json(
         "equivalence": result.equivalence,
         "epsilon": args.epsilon,
         "cost": cost,
+        "reported_pdfs": result.reported_pdfs,
+        "reported_pdfs_note": pdf_note,
     });
     say!("{}", serde_json::to_string_pretty(&out)?);
     Ok(())

@@ -44,6 +44,8 @@ pub struct StreamSummary {
     pub marginal_w: Vec<f64>,
     /// `phi / 2 pi` about the axis, in [0, 1).
     pub marginal_phi: Vec<f64>,
+    /// Numbers a record held: 4 for a file with a reported pdf column, else 3.
+    pub columns: usize,
 }
 
 impl StreamSummary {
@@ -114,6 +116,7 @@ impl ComparisonFamily {
             serial: SerialMoments::new(),
             marginal_w: Vec::new(),
             marginal_phi: Vec::new(),
+            columns: 3,
         }
     }
 
@@ -220,6 +223,7 @@ impl ComparisonFamily {
             self.run_wave(&mut s, &ReadAhead { k0, wave }, k0..k1);
             k0 = k1;
             if ended {
+                s.columns = reader.columns();
                 return Ok(s);
             }
         }
