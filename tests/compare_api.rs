@@ -48,3 +48,79 @@ fn closures_of_different_laws_are_told_apart_and_bad_alpha_is_an_error() {
         .run(a.as_ref(), a.as_ref())
         .is_err());
 }
+
+#[test]
+fn cosine_sampling_of_cos_theta_has_zero_variance_and_uniform_its_closed_form() {
+    // f = cos theta on the upper hemisphere. Uniform hemisphere, p = 1 / (2 pi): f / p =
+    // 2 pi U with U = cos theta ~ U(0, 1), mean pi, variance 4 pi^2 / 12 = pi^2 / 3, and the
+    // variance estimate's standard error (2 pi)^2 sqrt((1/80 - 1/144) / n) (U's fourth central
+    // moment is 1/80). Cosine hemisphere, p = cos theta / pi: f / p = pi exactly.
+    use std::f64::consts::PI;
+    let n: u64 = 1 << 20;
+    let a = build("hemisphere", &SamplerParams::default()).unwrap();
+    let b = build("cosine-hemisphere", &SamplerParams::default()).unwrap();
+    let report = Comparison::new()
+        .samples(n)
+        .timed(1 << 16)
+        .integrand(|d| d[2].max(0.0))
+        .run(a.as_ref(), b.as_ref())
+        .unwrap();
+    let e = report.efficiency.as_ref().expect("an integrand was given");
+    let nf = n as f64;
+    let se_var = (2.0 * PI).powi(2) * ((1.0 / 80.0 - 1.0 / 144.0) / nf).sqrt();
+    // 5 standard errors: a two-sided normal tail of 5.7e-7.
+    assert!((e.a.variance - PI * PI / 3.0).abs() < 5.0 * se_var, "{e:?}");
+    assert!(
+        (e.a.variance_standard_error / se_var - 1.0).abs() < 0.05,
+        "{e:?}"
+    );
+    assert!(
+        (e.a.mean - PI).abs() < 5.0 * (PI * PI / 3.0 / nf).sqrt(),
+        "{e:?}"
+    );
+    assert!(
+        e.b.variance < 1e-24 && (e.b.mean - PI).abs() < 1e-12,
+        "{e:?}"
+    );
+    let s = report.summary();
+    assert!(s.starts_with("B differs in distribution from A"), "{s}");
+    assert!(
+        s.contains("infinitely more efficient than A (zero variance)"),
+        "{s}"
+    );
+    // A sampler without a density is an error, not a number.
+    let none = build("mutant:shared-uniform", &SamplerParams::default()).unwrap();
+    let err = Comparison::new()
+        .samples(1 << 12)
+        .integrand(|d| d[2].max(0.0))
+        .run(a.as_ref(), none.as_ref());
+    assert!(err.is_err());
+}
+
+#[test]
+fn equal_samplers_with_an_integrand_say_so_in_one_line() {
+    let a = build("equal-area-cylindrical", &SamplerParams::default()).unwrap();
+    let b = build("equal-area-cylindrical-fast", &SamplerParams::default()).unwrap();
+    let report = Comparison::new()
+        .samples(1 << 18)
+        .integrand(|d| 1.0 + d[2])
+        .run(a.as_ref(), b.as_ref())
+        .unwrap();
+    let s = report.summary();
+    assert!(s.starts_with("B is equal in distribution to A"), "{s}");
+    assert!(
+        s.contains("more efficient than A") || s.contains("less efficient than A"),
+        "{s}"
+    );
+    let e = report.efficiency.unwrap();
+    // Uniform sphere, f = 1 + z: f / p = 4 pi (1 + z), variance 16 pi^2 / 3.
+    let v = 16.0 * std::f64::consts::PI.powi(2) / 3.0;
+    assert!(
+        (e.a.variance - v).abs() < 5.0 * e.a.variance_standard_error,
+        "{e:?}"
+    );
+    assert!(
+        (e.b.variance - v).abs() < 5.0 * e.b.variance_standard_error,
+        "{e:?}"
+    );
+}

@@ -14,7 +14,8 @@
 
 use super::ClosureSampler;
 use crate::checks::compare::{
-    cost_side_by_side, ComparisonFamily, ComparisonResult, ComparisonSpec, CostSideBySide,
+    cost_side_by_side, importance_estimate, ComparisonFamily, ComparisonResult, ComparisonSpec,
+    CostSideBySide, EfficiencySideBySide,
 };
 use crate::checks::uniformity::{with_threads, FamilyVerdict};
 use crate::error::HatboxError;
@@ -23,6 +24,7 @@ use crate::real::Precision;
 use crate::rng::{stream_id, HatRng};
 use crate::samplers::Sampler;
 use crate::targets::Target;
+use std::sync::Arc;
 
 /// A configured comparison of two samplers.
 #[derive(Clone, Debug)]
@@ -46,6 +48,19 @@ pub struct Comparison {
     pub threads: Option<usize>,
     /// Replaces the default family ([`ComparisonSpec::default_for`]).
     pub spec: Option<ComparisonSpec>,
+    /// An integrand `f`: each sampler's variance of `f / pdf` and efficiency are reported
+    /// ([`crate::checks::compare::integrand`]).
+    pub integrand: Option<IntegrandFn>,
+}
+
+/// An integrand on the sphere, shared by the clones of a [`Comparison`].
+#[derive(Clone)]
+pub struct IntegrandFn(pub Arc<dyn Fn(Vec3<f64>) -> f64 + Send + Sync>);
+
+impl std::fmt::Debug for IntegrandFn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("IntegrandFn(..)")
+    }
 }
 
 /// What a comparison found.
@@ -55,8 +70,12 @@ pub struct ComparisonReport {
     pub result: ComparisonResult,
     /// The Holm-corrected decision at `alpha`.
     pub verdict: FamilyVerdict,
-    /// Both samplers timed side by side, when asked for ([`Comparison::timed`]).
+    /// Both samplers timed side by side, when asked for ([`Comparison::timed`]) or needed
+    /// for the efficiencies.
     pub cost: Option<CostSideBySide>,
+    /// Variance of `f / pdf` and efficiency of each, with an integrand
+    /// ([`Comparison::integrand`]).
+    pub efficiency: Option<EfficiencySideBySide>,
 }
 
 impl ComparisonReport {
@@ -81,6 +100,24 @@ impl ComparisonReport {
         }
         s
     }
+    /// The verdict and the cost in one sentence, e.g. `B is equal in distribution to A and
+    /// 2.10x more efficient than A (...)`: "equal in distribution" when every test held,
+    /// "differs in distribution from A" when one rejected, "not decided" otherwise.
+    pub fn summary(&self) -> String {
+        let law = if self.verdict.passed {
+            "is equal in distribution to A (no test told them apart)"
+        } else if self.verdict.inconclusive {
+            "is not decided equal or different in distribution"
+        } else {
+            "differs in distribution from A"
+        };
+        match (&self.efficiency, &self.cost) {
+            (Some(e), _) => format!("B {law} and {}", e.one_line()),
+            (None, Some(c)) => format!("B {law}; {}", c.one_line()),
+            (None, None) => format!("B {law}"),
+        }
+    }
+
     /// The family held and the total variation bound on the equivalence partition is below
     /// `epsilon`: the claim "B differs from A by less than epsilon" a refactor needs.
     pub fn certifies(&self, epsilon: f64) -> bool {
@@ -107,7 +144,15 @@ impl Comparison {
             timing_samples: None,
             threads: None,
             spec: None,
+            integrand: None,
         }
+    }
+    /// Also report each sampler's variance of `f / pdf` and its efficiency `1 / (variance x
+    /// time)`; both samplers must have a density ([`Sampler::pdf`]), and they are timed
+    /// ([`Comparison::timed`], else with `min(samples, 2^20)` timed samples).
+    pub fn integrand(mut self, f: impl Fn(Vec3<f64>) -> f64 + Send + Sync + 'static) -> Self {
+        self.integrand = Some(IntegrandFn(Arc::new(f)));
+        self
     }
     /// `n` directions from each sampler.
     pub fn samples(mut self, n: u64) -> Self {
@@ -182,14 +227,46 @@ impl Comparison {
         })?;
         let result = family.compare(&sa, &sb, self.alpha)?;
         let verdict = result.verdict(self.alpha);
-        let cost = match self.timing_samples {
+        let timing = self.timing_samples.or_else(|| {
+            self.integrand
+                .as_ref()
+                .map(|_| self.samples_a.min(self.samples_b).min(1 << 20))
+        });
+        let cost = match timing {
             Some(n) => Some(cost_side_by_side(a, b, self.precision, n, self.seed)?),
             None => None,
+        };
+        let efficiency = match (&self.integrand, &cost) {
+            (Some(IntegrandFn(f)), Some(c)) => {
+                let f = f.as_ref();
+                let (ea, eb) = with_threads(self.threads, || {
+                    let ea = importance_estimate(
+                        a,
+                        f,
+                        self.precision,
+                        self.samples_a,
+                        self.seed,
+                        stream_a ^ 1,
+                    );
+                    let eb = importance_estimate(
+                        b,
+                        f,
+                        self.precision,
+                        self.samples_b,
+                        self.seed,
+                        stream_b ^ 1,
+                    );
+                    (ea, eb)
+                })?;
+                Some(EfficiencySideBySide::new(ea?, eb?, c))
+            }
+            _ => None,
         };
         Ok(ComparisonReport {
             result,
             verdict,
             cost,
+            efficiency,
         })
     }
 

@@ -27,10 +27,12 @@
 //! [`ComparisonSpec::equivalence_partition`] at confidence `1 - alpha`.
 
 mod cost;
+pub mod integrand;
 pub mod pdfs;
 mod stream;
 
 pub use cost::{cost_side_by_side, Cost, CostSideBySide};
+pub use integrand::{importance_estimate, EfficiencySideBySide, ImportanceEstimate};
 pub use pdfs::{compare_reported_pdfs, PdfComparison};
 pub use stream::StreamSummary;
 
