@@ -100,8 +100,8 @@ impl ComparisonReport {
         }
         s
     }
-    /// The verdict and the cost in one sentence, e.g. `B is equal in distribution to A and
-    /// 2.10x more efficient than A (...)`: "equal in distribution" when every test held,
+    /// The verdict and the cost in one sentence, e.g. `B is equal in distribution to A (no
+    /// test told them apart), and is 2.10x more efficient than A (...)`: "equal in distribution" when every test held,
     /// "differs in distribution from A" when one rejected, "not decided" otherwise.
     pub fn summary(&self) -> String {
         let law = if self.verdict.passed {
@@ -112,7 +112,7 @@ impl ComparisonReport {
             "differs in distribution from A"
         };
         match (&self.efficiency, &self.cost) {
-            (Some(e), _) => format!("B {law} and {}", e.one_line()),
+            (Some(e), _) => format!("B {law}, and {}", e.one_line()),
             (None, Some(c)) => format!("B {law}; {}", c.one_line()),
             (None, None) => format!("B {law}"),
         }

@@ -217,19 +217,19 @@ impl EfficiencySideBySide {
         }
     }
 
-    /// `2.10x more efficient than A (variance 3.29 vs 0, 12.3 vs 25.8 ns per sample)`.
+    /// `is 2.10x more efficient than A (variance 3.29 vs 0, 12.3 vs 25.8 ns per sample)`.
     pub fn one_line(&self) -> String {
         let r = self.b_relative_efficiency;
         // A variance at the round-off of the mean is a zero variance (cosine sampling of cos).
         let zero = |e: &ImportanceEstimate| e.variance <= (1e-12 * e.mean).powi(2);
         let how = if zero(&self.b) && !zero(&self.a) {
-            "infinitely more efficient than A (zero variance)".to_string()
+            "is infinitely more efficient than A (zero variance)".to_string()
         } else if zero(&self.a) && !zero(&self.b) {
-            "infinitely less efficient than A (A has zero variance)".to_string()
+            "is infinitely less efficient than A (A has zero variance)".to_string()
         } else if r >= 1.0 {
-            format!("{r:.2}x more efficient than A")
+            format!("is {r:.2}x more efficient than A")
         } else {
-            format!("{:.2}x less efficient than A", 1.0 / r)
+            format!("is {:.2}x less efficient than A", 1.0 / r)
         };
         format!(
             "{how} (variance of f / pdf {:.4} vs {:.4}, {:.2} vs {:.2} ns per sample)",

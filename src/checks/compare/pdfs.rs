@@ -98,7 +98,10 @@ impl PdfComparison {
                 ));
             }
         }
-        if self.coincide && !(self.max_relative_difference <= self.tolerance) {
+        if self.coincide
+            && (self.max_relative_difference.is_nan()
+                || self.max_relative_difference > self.tolerance)
+        {
             out.push(format!(
                 "reported pdfs at the same directions differ by {:.3e} (relative) at record {}, above the tolerance {:.1e}",
                 self.max_relative_difference,
@@ -214,7 +217,9 @@ fn compare_chunk(a: &Side, b: &Side, first: u64, out: &mut PdfComparison) {
             (pa - pb).abs() / pa.abs().max(pb.abs())
         };
         // NaN compares false: a NaN pdf makes the difference NaN, reported as the worst.
-        if !(rel <= out.max_relative_difference) && !out.max_relative_difference.is_nan() {
+        if (rel.is_nan() || rel > out.max_relative_difference)
+            && !out.max_relative_difference.is_nan()
+        {
             out.max_relative_difference = rel;
             out.worst_record = Some(first + i as u64);
         }
