@@ -58,6 +58,21 @@ pub trait ChunkSource: Sync {
     fn feed<T: Tally>(&self, k: u64, scratch: &mut Self::Scratch, tally: &mut T);
 }
 
+/// A wave of chunks read ahead from a file: chunk `k0 + i` is `wave[i]`.
+pub struct ReadAhead {
+    /// The index of the wave's first chunk.
+    pub k0: u64,
+    /// The wave's chunks, in stream order.
+    pub wave: Vec<Vec<Vec3<f64>>>,
+}
+
+impl ChunkSource for ReadAhead {
+    type Scratch = ();
+    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
+        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
+    }
+}
+
 /// How a generated chunk is drawn from its generator.
 pub trait Draw: Sync {
     /// Buffers a worker reuses from chunk to chunk.

@@ -33,7 +33,9 @@
 //! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
 //! bit-identical for any number of threads.
 
-use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
+use crate::checks::binning::{
+    self, add_counts, ChunkSource, Generated, ReadAhead, SamplerDraw, Tally,
+};
 use crate::error::HatboxError;
 use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
@@ -448,19 +450,6 @@ struct ChunkSums {
     serial: SerialMoments,
     marginal_w: Vec<f64>,
     marginal_phi: Vec<f64>,
-}
-
-/// A wave of chunks read ahead from a [`DirectionReader`]: chunk `k0 + i` is `wave[i]`.
-struct ReadAhead {
-    k0: u64,
-    wave: Vec<Vec<Vec3<f64>>>,
-}
-
-impl ChunkSource for ReadAhead {
-    type Scratch = ();
-    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
-        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
-    }
 }
 
 /// Per-worker accumulator of one wave.

@@ -11,7 +11,9 @@
 //! directions within a chunk only (a chunk join forms no pair).
 
 use super::ComparisonFamily;
-use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
+use crate::checks::binning::{
+    self, add_counts, ChunkSource, Generated, ReadAhead, SamplerDraw, Tally,
+};
 use crate::checks::uniformity::{DirectionReader, CHUNK};
 use crate::error::HatboxError;
 use crate::geometry::{dot, to_f64, to_frame, Vec3};
@@ -86,19 +88,6 @@ impl Tally for Partial<'_> {
         }
         self.chunks.extend(o.chunks);
         self
-    }
-}
-
-/// A wave of chunks read ahead from a file: chunk `k0 + i` is `wave[i]`.
-struct ReadAhead {
-    k0: u64,
-    wave: Vec<Vec<Vec3<f64>>>,
-}
-
-impl ChunkSource for ReadAhead {
-    type Scratch = ();
-    fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {
-        tally.add_chunk(k, &self.wave[(k - self.k0) as usize]);
     }
 }
 
