@@ -92,6 +92,17 @@ pub struct SphereField {
     pub centre: f64,
     pub range: Option<f64>,
     pub log: bool,
+    /// The counts the values were computed from, when the check kept them: the report's
+    /// interactive sphere shows them per cell.
+    pub counts: Option<CellCounts>,
+}
+
+/// Observed and expected counts per cell (index as [`SphereField::values`]): `expected[i]` is
+/// `n p_i`, with `n` the directions binned and `p_i` the cell's exact probability.
+#[derive(Clone, Debug)]
+pub struct CellCounts {
+    pub observed: Vec<u64>,
+    pub expected: Vec<f64>,
 }
 
 impl SphereField {
@@ -105,6 +116,7 @@ impl SphereField {
             centre: 1.0,
             range: None,
             log: true,
+            counts: None,
         }
     }
     /// Pearson residual (O - E) / sqrt(E) per cell; centre 0.
@@ -117,6 +129,14 @@ impl SphereField {
             centre: 0.0,
             range: None,
             log: false,
+            counts: None,
+        }
+    }
+    /// The same field with the counts its values came from.
+    pub fn with_counts(self, counts: CellCounts) -> SphereField {
+        SphereField {
+            counts: Some(counts),
+            ..self
         }
     }
 }

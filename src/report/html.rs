@@ -1,30 +1,106 @@
-//! index.html: one self-contained page (inline style, no script, no network) that opens from
-//! disk. The verdict first, then the claims, the p-value table with each Holm threshold, the
-//! figures held to bounds, what was skipped, and the plots as `<img>` of PNG files in the
-//! same directory.
+//! index.html: one self-contained page (inline style and script, no network) that opens from
+//! disk or a CI artifact. From the top: the verdict, what failed, one card per claim (verdict,
+//! deciding figure, one picture), the run-wide charts, then every unit folded with its
+//! sortable, filterable table, its plots (PNG files in the same directory) and an interactive
+//! sphere of each binned field. `index.html#selftest` runs the page's own check of its tables,
+//! spheres and charts (`report.js`) and writes the result into `#selftest-result`.
+
+#[warn(missing_docs)]
+mod cards;
+#[warn(missing_docs)]
+mod charts;
+#[warn(missing_docs)]
+mod sphere;
+#[warn(missing_docs)]
+mod svg;
+#[warn(missing_docs)]
+mod tables;
 
 use super::atomic::write_atomic;
 use super::junit::escape;
 use super::PlotFile;
 use crate::error::HatboxError;
-use crate::results::{CheckResult, ClaimVerdict, Expect, Outcome, Results, Verdict};
-use crate::suite::gate;
+use crate::results::{CheckResult, Expect, Results, Verdict};
+use crate::suite::{gate, UnitArtifact};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// The file name of the page.
 pub const FILE: &str = "index.html";
 
-const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1200px;padding:0 1em;color:#222}\
-h1{margin:0}header{padding:1em 1.5em;border-radius:6px;margin-bottom:1.5em}\
-.pass{background:#e3f4e1;border:2px solid #3a9a3a}.fail{background:#fbe3e1;border:2px solid #c0392b}\
-.incomplete{background:#fdf3d8;border:2px solid #b7791f}\
-table{border-collapse:collapse;width:100%;font-size:.9em;margin-bottom:2em}\
-th,td{border:1px solid #ccc;padding:.3em .5em;text-align:left;vertical-align:top}th{background:#f2f2f2}\
-td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
-tr.bad td{background:#fde9e7}.v-reproduced{color:#2b7a2b;font-weight:bold}.v-refuted{color:#b03020;font-weight:bold}\
-.v-qualified{color:#a06000;font-weight:bold}.v-pending{color:#777;font-weight:bold}\
-figure{margin:1em 0 2em}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\
-.warn{color:#b03020;font-weight:bold}code{font-size:.95em}";
+const STYLE: &str = include_str!("html/style.css");
+const SCRIPT: &str = include_str!("html/report.js");
+
+/// What the page is made from.
+pub struct Page<'a> {
+    /// The run.
+    pub results: &'a Results,
+    /// The PNG files written beside the page.
+    pub plots: &'a [PlotFile],
+    /// The plot data of the units (for the charts and spheres drawn in the page).
+    pub artifacts: &'a [UnitArtifact],
+}
+
+impl Page<'_> {
+    /// The suite's units (first segment of the row ids), in the order of the run.
+    fn units(&self) -> Vec<&str> {
+        let mut seen = std::collections::BTreeSet::new();
+        self.results
+            .checks
+            .iter()
+            .map(|r| unit_of(&r.id))
+            .filter(|u| seen.insert(*u))
+            .collect()
+    }
+
+    /// An `<img>` of a PNG of the report, if it was drawn.
+    fn img(&self, file: &str) -> String {
+        match self.plots.iter().find(|p| p.file == file) {
+            Some(p) if p.error.is_none() => format!(
+                "<figure><img src=\"{}\" alt=\"{}\" width=\"960\" height=\"540\"><figcaption>{}</figcaption></figure>",
+                escape(&p.file),
+                escape(&p.caption),
+                escape(&p.caption)
+            ),
+            _ => String::new(),
+        }
+    }
+
+    fn figure(&self, s: &mut String, p: &PlotFile) {
+        match &p.error {
+            None => s.push_str(&self.img(&p.file)),
+            Some(e) => {
+                let _ = write!(
+                    s,
+                    "<p class=\"warn\">Plot {} could not be drawn: {}</p>",
+                    escape(&p.file),
+                    escape(e)
+                );
+            }
+        }
+        s.push('\n');
+    }
+}
+
+/// The unit of a row id or unit id: its first segment.
+fn unit_of(id: &str) -> &str {
+    id.split('/').next().unwrap_or(id)
+}
+
+/// An HTML id for a unit's section.
+fn anchor(unit: &str) -> String {
+    format!(
+        "unit-{}",
+        unit.chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+            .collect::<String>()
+    )
+}
+
+/// A figure of a row, read from its metrics.
+fn metric(r: &CheckResult, key: &str) -> Option<f64> {
+    r.metrics.get(key).and_then(|v| v.as_f64())
+}
 
 fn num(v: Option<f64>) -> String {
     match v {
@@ -46,14 +122,6 @@ fn word(e: Expect) -> &'static str {
     match e {
         Expect::Accept => "accept",
         Expect::Reject => "reject",
-    }
-}
-
-fn outcome(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Accept => "accept",
-        Outcome::Reject => "reject",
-        Outcome::Skipped => "skipped",
     }
 }
 
@@ -82,14 +150,13 @@ fn metrics_text(r: &CheckResult) -> String {
         .join("; ")
 }
 
-pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
-    let mut s = String::new();
+fn header(s: &mut String, results: &Results) {
     let counted: Vec<&CheckResult> = results.checks.iter().filter(|r| gate::counts(r)).collect();
     let failed = counted.iter().filter(|r| !r.passed).count();
     let skipped = results
         .checks
         .iter()
-        .filter(|r| r.outcome == Outcome::Skipped)
+        .filter(|r| r.outcome == crate::results::Outcome::Skipped)
         .count();
     let holm_m = counted.iter().filter(|r| r.p_value.is_some()).count();
     let (class, verdict) = match results.verdict {
@@ -98,11 +165,6 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
         Verdict::Inconclusive => ("fail", "INCONCLUSIVE"),
         Verdict::Incomplete => ("incomplete", "INCOMPLETE"),
     };
-    let _ = write!(
-        s,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hatbox: {}</title><style>{STYLE}</style></head><body>\n",
-        escape(&results.suite)
-    );
     let _ = write!(
         s,
         "<header class=\"{class}\"><h1>{verdict}: suite {}</h1><p>{} rows passed, {failed} failed, {skipped} skipped. Holm over {holm_m} p-values at family-wise alpha = {}; seed {}.",
@@ -132,154 +194,65 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
     if let Some(d) = results.run.as_ref().and_then(|r| r.description.as_ref()) {
         let _ = writeln!(s, "<p>{}</p>", escape(d));
     }
+}
 
-    if !results.claims.is_empty() {
-        let _ = writeln!(s, "<h2>Claims</h2><table><tr><th>id</th><th>claim</th><th>verdict</th><th>measured</th><th>evidence</th></tr>");
-        for c in &results.claims {
-            let v = match c.verdict {
-                ClaimVerdict::Reproduced => "reproduced",
-                ClaimVerdict::Refuted => "refuted",
-                ClaimVerdict::Qualified => "qualified",
-                ClaimVerdict::Pending => "pending",
-            };
-            let _ = writeln!(
-                s,
-                "<tr><td>{}</td><td>{}</td><td class=\"v-{v}\">{v}</td><td>{}</td><td>{}</td></tr>",
-                escape(&c.id),
-                escape(&c.text),
-                escape(&c.measured),
-                escape(&c.evidence.join(", "))
-            );
-        }
-        let _ = writeln!(s, "</table>");
+/// The charts of the whole run, then the PNG versions of the run-wide plots, folded.
+fn run_charts(s: &mut String, page: &Page<'_>) {
+    let charts: Vec<String> = [
+        charts::timing(page.results, "chart-timing"),
+        charts::other_timing(page.results, "chart-other-timing"),
+        charts::samples_to_reject(page.results, "chart-samples-to-reject"),
+        charts::p_value_qq(page.results, "chart-p-values"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let pngs: Vec<&PlotFile> = page.plots.iter().filter(|p| p.unit_id.is_empty()).collect();
+    if charts.is_empty() && pngs.is_empty() {
+        return;
     }
-
-    let p_rows: Vec<&&CheckResult> = counted.iter().filter(|r| r.p_value.is_some()).collect();
-    if !p_rows.is_empty() {
-        let _ = writeln!(s, "<h2>Statistical tests</h2><p>Each p-value is held to its Holm threshold; a known defect (expect reject) passes when any test of its family rejects.</p>");
-        let _ = writeln!(s, "<table><tr><th>id</th><th>subject</th><th>prec.</th><th>test</th><th>samples</th><th>statistic</th><th>dof</th><th>p-value</th><th>threshold</th><th>expect</th><th>outcome</th><th>passed</th></tr>");
-        for r in p_rows {
-            let _ = writeln!(
-                s,
-                "<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                if r.passed { "" } else { " class=\"bad\"" },
-                escape(&r.id),
-                escape(&r.subject),
-                escape(precision(r)),
-                escape(&r.test),
-                r.samples,
-                num(r.statistic),
-                num(r.dof),
-                p_cell(r),
-                num(r.threshold),
-                word(r.expect),
-                outcome(r.outcome),
-                if r.passed { "yes" } else { "NO" }
-            );
-        }
-        let _ = writeln!(s, "</table>");
+    let _ = writeln!(s, "<h2>The whole run</h2>");
+    for c in charts {
+        let _ = writeln!(s, "{c}");
     }
-
-    let fixed: Vec<&&CheckResult> = counted.iter().filter(|r| r.p_value.is_none()).collect();
-    if !fixed.is_empty() {
-        let _ = writeln!(s, "<h2>Figures held to bounds</h2><table><tr><th>id</th><th>subject</th><th>prec.</th><th>test</th><th>measured</th><th>bound</th><th>expect</th><th>outcome</th><th>passed</th></tr>");
-        for r in fixed {
-            let _ = writeln!(
-                s,
-                "<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                if r.passed { "" } else { " class=\"bad\"" },
-                escape(&r.id),
-                escape(&r.subject),
-                escape(precision(r)),
-                escape(&r.test),
-                escape(&metrics_text(r)),
-                num(r.threshold),
-                word(r.expect),
-                outcome(r.outcome),
-                if r.passed { "yes" } else { "NO" }
-            );
-        }
-        let _ = writeln!(s, "</table>");
-    }
-
-    let info: Vec<&CheckResult> = results
-        .checks
-        .iter()
-        .filter(|r| !gate::counts(r) && r.outcome != Outcome::Skipped)
-        .collect();
-    if !info.is_empty() {
-        let _ = writeln!(s, "<h2>Informational rows (not gated)</h2><table><tr><th>id</th><th>p-value</th><th>measured</th></tr>");
-        for r in info {
-            let _ = writeln!(
-                s,
-                "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td></tr>",
-                escape(&r.id),
-                p_cell(r),
-                escape(&metrics_text(r))
-            );
-        }
-        let _ = writeln!(s, "</table>");
-    }
-
-    let skips: Vec<&CheckResult> = results
-        .checks
-        .iter()
-        .filter(|r| r.outcome == Outcome::Skipped)
-        .collect();
-    if !skips.is_empty() {
+    if !pngs.is_empty() {
         let _ = writeln!(
             s,
-            "<h2>Skipped</h2><table><tr><th>id</th><th>reason</th></tr>"
+            "<details><summary>The same as PNG files (for READMEs and CI artifacts)</summary>"
         );
-        for r in skips {
-            let reason = r.skip_reason().unwrap_or("");
-            let _ = writeln!(
-                s,
-                "<tr><td>{}</td><td>{}</td></tr>",
-                escape(&r.id),
-                escape(reason)
-            );
+        for p in pngs {
+            page.figure(s, p);
         }
-        let _ = writeln!(s, "</table>");
+        let _ = writeln!(s, "</details>");
     }
+}
 
-    if !plots.is_empty() {
-        let _ = writeln!(s, "<h2>Plots</h2>");
-        let mut last_unit: Option<&str> = None;
-        for p in plots {
-            if last_unit != Some(p.unit_id.as_str()) {
-                let heading = if p.unit_id.is_empty() {
-                    "The whole run"
-                } else {
-                    &p.unit_id
-                };
-                let _ = writeln!(s, "<h3>{}</h3>", escape(heading));
-                last_unit = Some(&p.unit_id);
-            }
-            match &p.error {
-                None => {
-                    let _ = writeln!(
-                        s,
-                        "<figure><img src=\"{}\" alt=\"{}\" width=\"960\" height=\"540\"><figcaption>{}</figcaption></figure>",
-                        escape(&p.file),
-                        escape(&p.caption),
-                        escape(&p.caption)
-                    );
-                }
-                Some(e) => {
-                    let _ = writeln!(
-                        s,
-                        "<p class=\"warn\">Plot {} could not be drawn: {}</p>",
-                        escape(&p.file),
-                        escape(e)
-                    );
-                }
-            }
-        }
-    }
+/// The page of a run without unit plot data (the spheres and unit charts need it).
+pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
+    page(&Page {
+        results,
+        plots,
+        artifacts: &[],
+    })
+}
+
+/// The whole page.
+pub fn page(page: &Page<'_>) -> String {
+    let results = page.results;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>hatbox: {}</title><style>{STYLE}</style></head><body>\n",
+        escape(&results.suite)
+    );
+    header(&mut s, results);
+    cards::failures(&mut s, page);
+    cards::cards(&mut s, page);
+    run_charts(&mut s, page);
+    tables::units(&mut s, page);
     let _ = writeln!(
         s,
-        "<footer><p>hatbox {}; schema {}; run <code id=\"run-id\">{}</code>; machine-readable: <a href=\"results.json\">results.json</a>, <a href=\"junit.xml\">junit.xml</a>.</p></footer></body></html>",
+        "<footer><p>hatbox {}; schema {}; run <code id=\"run-id\">{}</code>; machine-readable: <a href=\"results.json\">results.json</a>, <a href=\"junit.xml\">junit.xml</a>.</p></footer><script>{SCRIPT}</script></body></html>",
         escape(results.run.as_ref().map_or("", |r| r.hatbox_version.as_str())),
         escape(&results.schema),
         escape(results.run.as_ref().map_or("", |r| r.run_id.as_str()))
@@ -287,6 +260,17 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
     s
 }
 
-pub fn write(dir: &Path, results: &Results, plots: &[PlotFile]) -> Result<(), HatboxError> {
-    write_atomic(&dir.join(FILE), to_string(results, plots).as_bytes())
+/// Writes index.html into `dir`.
+pub fn write(
+    dir: &Path,
+    results: &Results,
+    plots: &[PlotFile],
+    artifacts: &[UnitArtifact],
+) -> Result<(), HatboxError> {
+    let html = page(&Page {
+        results,
+        plots,
+        artifacts,
+    });
+    write_atomic(&dir.join(FILE), html.as_bytes())
 }

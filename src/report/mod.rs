@@ -63,7 +63,7 @@ pub fn write_all(
         });
     }
     junit::write(dir, results)?;
-    html::write(dir, results, &files)?;
+    html::write(dir, results, &files, artifacts)?;
     json::write(dir, results)?;
     Ok(files)
 }

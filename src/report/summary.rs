@@ -1,6 +1,7 @@
 //! Plots of the whole run, drawn from the rows' metrics rather than from any one unit:
-//! timing bars (every row with `ns_per_sample`, whiskers from `ns_per_sample_lo` to
-//! `ns_per_sample_hi`) and the samples-needed-to-reject chart (every family with a
+//! timing bars (the timing kind's rows with `ns_per_sample`, whiskers from
+//! `ns_per_sample_lo` to `ns_per_sample_hi`, 24 a PNG; other rows that report
+//! `ns_per_sample` in PNGs of their own) and the samples-needed-to-reject chart (every family with a
 //! `samples_to_reject` metric: the smallest over its tests, null when none rejected, tried up
 //! to `samples_to_reject_max` or the row's samples).
 
@@ -20,36 +21,69 @@ fn label(r: &crate::results::CheckResult) -> String {
     }
 }
 
-/// The run-wide plots this run has data for.
-pub fn plots(results: &Results) -> Vec<UnitArtifact> {
-    let mut out = Vec::new();
-    let bars: Vec<Bar> = results
-        .checks
-        .iter()
-        .filter_map(|r| {
-            num(r, "ns_per_sample").map(|v| Bar {
-                label: format!("{} {}", label(r), r.test),
-                value: v,
-                low: num(r, "ns_per_sample_lo"),
-                high: num(r, "ns_per_sample_hi"),
-            })
-        })
-        .collect();
-    if !bars.is_empty() {
+/// Bars a PNG holds at most, so that each row keeps a legible line of its own.
+const BARS_PER_PNG: usize = 24;
+
+/// `bars` as PNGs of at most [`BARS_PER_PNG`] bars: `STEM.png`, `STEM-2.png`, ...
+fn paged_bars(out: &mut Vec<UnitArtifact>, bars: Vec<Bar>, stem: &str, title: &str, caption: &str) {
+    let pages = bars.len().div_ceil(BARS_PER_PNG);
+    for (i, chunk) in bars.chunks(BARS_PER_PNG).enumerate() {
+        let (file, title) = if pages == 1 {
+            (format!("{stem}.png"), title.to_string())
+        } else {
+            (
+                if i == 0 { format!("{stem}.png") } else { format!("{stem}-{}.png", i + 1) },
+                format!("{title} ({} of {pages})", i + 1),
+            )
+        };
         out.push(UnitArtifact {
             unit_id: String::new(),
-            file: "summary-timing.png".into(),
+            file,
             artifact: Artifact {
-                name: "timing".into(),
-                caption: "Nanoseconds per sample, median of the timed batches; whiskers span the spread the timing kind reports (ns_per_sample_lo to ns_per_sample_hi).".into(),
+                name: stem.trim_start_matches("summary-").into(),
+                caption: caption.into(),
                 plot: Plot::Bars(BarChart {
-                    title: "Time per sample".into(),
+                    title,
                     y_label: "ns per sample".into(),
-                    bars,
+                    bars: chunk.to_vec(),
                 }),
             },
         });
     }
+}
+
+/// The run-wide plots this run has data for.
+pub fn plots(results: &Results) -> Vec<UnitArtifact> {
+    let mut out = Vec::new();
+    let bars = |timing_kind: bool| -> Vec<Bar> {
+        results
+            .checks
+            .iter()
+            .filter(|r| (r.kind == "timing") == timing_kind)
+            .filter_map(|r| {
+                num(r, "ns_per_sample").map(|v| Bar {
+                    label: format!("{} {}", label(r), r.test),
+                    value: v,
+                    low: num(r, "ns_per_sample_lo"),
+                    high: num(r, "ns_per_sample_hi"),
+                })
+            })
+            .collect()
+    };
+    paged_bars(
+        &mut out,
+        bars(true),
+        "summary-timing",
+        "Time per sample",
+        "Nanoseconds per sample of the samplers, median of the timed batches; whiskers span the spread the timing kind reports (ns_per_sample_lo to ns_per_sample_hi).",
+    );
+    paged_bars(
+        &mut out,
+        bars(false),
+        "summary-other-timing",
+        "Time per sample of other rows",
+        "Nanoseconds per sample measured by rows outside the timing kind (the envmap efficiency rows), apart from the samplers' timings.",
+    );
     let mut families: BTreeMap<String, (String, Option<f64>, f64)> = BTreeMap::new();
     for r in &results.checks {
         let Some(v) = r.metrics.get("samples_to_reject") else {

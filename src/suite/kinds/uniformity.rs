@@ -15,7 +15,7 @@ use crate::checks::distance::total_variation_from_target;
 use crate::checks::power::samples_to_reject;
 use crate::checks::uniformity::{FamilyData, FamilySpec, UniformityFamily, DEFAULT_MARGINAL_CAP};
 use crate::error::HatboxError;
-use crate::figures::{Artifact, CellGrid, Plot, SphereField};
+use crate::figures::{Artifact, CellCounts, CellGrid, Plot, SphereField};
 use crate::results::{Expect, Outcome};
 use crate::samplers::build;
 use crate::stats::chi_square::pearson_residuals;
@@ -332,11 +332,17 @@ fn residual_maps(
                 "{subject} ({}): Pearson residuals (O - E)/sqrt(E) on {binning}{space}",
                 unit.precision.name()
             ),
-            plot: Plot::Sphere(SphereField::residual(
-                format!("{subject} {}: residuals", unit.precision.name()),
-                CellGrid::Partition(partition),
-                residuals,
-            )),
+            plot: Plot::Sphere(
+                SphereField::residual(
+                    format!("{subject} {}: residuals", unit.precision.name()),
+                    CellGrid::Partition(partition),
+                    residuals,
+                )
+                .with_counts(CellCounts {
+                    observed: counts.clone(),
+                    expected: probs.iter().map(|p| p * n as f64).collect(),
+                }),
+            ),
         },
     ])
 }
