@@ -76,8 +76,15 @@ fn unescape(s: &str) -> String {
 /// Runs the page's self-test and returns its verdict.
 fn selftest(chromium: &str, dir: &Path) -> serde_json::Value {
     let out = headless(chromium, &dir.join("chromium-profile"))
-        .args(["--window-size=1280,900", "--virtual-time-budget=20000", "--dump-dom"])
-        .arg(format!("file://{}#selftest", dir.join("index.html").display()))
+        .args([
+            "--window-size=1280,900",
+            "--virtual-time-budget=20000",
+            "--dump-dom",
+        ])
+        .arg(format!(
+            "file://{}#selftest",
+            dir.join("index.html").display()
+        ))
         .output()
         .unwrap();
     let dom = String::from_utf8_lossy(&out.stdout);
@@ -99,22 +106,38 @@ fn selftest(chromium: &str, dir: &Path) -> serde_json::Value {
 /// browser saw of it.
 fn check_page(chromium: &str, dir: &Path, cards: usize, pictures: usize) -> serde_json::Value {
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
-    for attr in ["src=\"http", "href=\"http", "src=\"//", "href=\"//", "url(http"] {
+    for attr in [
+        "src=\"http",
+        "href=\"http",
+        "src=\"//",
+        "href=\"//",
+        "url(http",
+    ] {
         assert!(!html.contains(attr), "index.html has {attr}");
     }
     let v = selftest(chromium, dir);
     let n = |k: &str| v[k].as_u64().unwrap_or_else(|| panic!("{k} in {v}")) as usize;
     assert_eq!(v["errors"], serde_json::json!([]), "{v}");
     assert_eq!(n("cards"), cards, "{v}");
-    assert!(n("card_pictures") >= pictures, "cards without a picture: {v}");
+    assert!(
+        n("card_pictures") >= pictures,
+        "cards without a picture: {v}"
+    );
     assert_eq!(n("charts"), html.matches("<figure class=\"chart\"").count());
     assert!(n("charts") >= 3, "{v}");
     assert_eq!(n("images"), html.matches("<img").count());
-    assert_eq!(v["overlaps"], serde_json::json!([]), "labels that overlap: {v}");
+    assert_eq!(
+        v["overlaps"],
+        serde_json::json!([]),
+        "labels that overlap: {v}"
+    );
     assert_eq!(v["sorted"], true, "{v}");
     assert_eq!(v["filtered"], true, "{v}");
     assert_eq!(v["unfiltered"], true, "{v}");
-    assert_eq!(n("spheres"), html.matches("<canvas class=\"sphere\"").count());
+    assert_eq!(
+        n("spheres"),
+        html.matches("<canvas class=\"sphere\"").count()
+    );
     assert!(n("spheres") > 0, "{v}");
     assert_eq!(v["dragged"], true, "{v}");
     let hover = v["hover"].as_str().unwrap();
@@ -146,7 +169,11 @@ fn the_claims_report_works_in_a_browser() {
             .arg(format!("file://{}", dir.join("index.html").display()))
             .output()
             .unwrap();
-        assert!(Path::new(&file).is_file(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            Path::new(&file).is_file(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -92,7 +92,11 @@ fn anchor(unit: &str) -> String {
     format!(
         "unit-{}",
         unit.chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            })
             .collect::<String>()
     )
 }

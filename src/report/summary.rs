@@ -32,7 +32,11 @@ fn paged_bars(out: &mut Vec<UnitArtifact>, bars: Vec<Bar>, stem: &str, title: &s
             (format!("{stem}.png"), title.to_string())
         } else {
             (
-                if i == 0 { format!("{stem}.png") } else { format!("{stem}-{}.png", i + 1) },
+                if i == 0 {
+                    format!("{stem}.png")
+                } else {
+                    format!("{stem}-{}.png", i + 1)
+                },
                 format!("{title} ({} of {pages})", i + 1),
             )
         };

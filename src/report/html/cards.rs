@@ -64,7 +64,11 @@ pub fn failures(s: &mut String, page: &Page<'_>) {
     for r in failed {
         let unit = unit_of(&r.id);
         let figure = match (r.p_value, r.threshold) {
-            (Some(p), Some(t)) => format!("p = {} against threshold {}", super::num(Some(p)), super::num(Some(t))),
+            (Some(p), Some(t)) => format!(
+                "p = {} against threshold {}",
+                super::num(Some(p)),
+                super::num(Some(t))
+            ),
             _ => super::metrics_text(r),
         };
         let _ = writeln!(
@@ -105,7 +109,9 @@ fn claim_picture(page: &Page<'_>, c: &ClaimResult) -> String {
     picture
         .or_else(|| png("residuals", "f64"))
         .or_else(|| arts.first().map(|a| page.img(&a.file)))
-        .unwrap_or_else(|| "<p class=\"s-info\">No picture: the run drew none for this claim's units.</p>".into())
+        .unwrap_or_else(|| {
+            "<p class=\"s-info\">No picture: the run drew none for this claim's units.</p>".into()
+        })
 }
 
 /// One card per claim, or per unit when the suite states no claims.
@@ -147,7 +153,10 @@ fn unit_cards(s: &mut String, page: &Page<'_>) {
             .filter(|r| unit_of(&r.id) == unit)
             .collect();
         let failed = rows.iter().filter(|r| gate::counts(r) && !r.passed).count();
-        let skipped = rows.iter().filter(|r| r.outcome == Outcome::Skipped).count();
+        let skipped = rows
+            .iter()
+            .filter(|r| r.outcome == Outcome::Skipped)
+            .count();
         let gated = rows.iter().filter(|r| gate::counts(r)).count();
         let (class, word) = if failed > 0 {
             ("s-failed", "failed")
@@ -158,14 +167,23 @@ fn unit_cards(s: &mut String, page: &Page<'_>) {
         };
         let smallest = rows
             .iter()
-            .filter(|r| gate::counts(r))
-            .filter_map(|r| r.p_value)
-            .min_by(f64::total_cmp);
+            .filter(|r| gate::counts(r) && r.p_value.is_some())
+            .min_by(|a, b| {
+                a.p_value
+                    .unwrap_or(1.0)
+                    .total_cmp(&b.p_value.unwrap_or(1.0))
+            });
         let sentence = format!(
             "{} rows: {} held, {failed} failed, {skipped} skipped{}",
             rows.len(),
             gated - failed,
-            smallest.map_or(String::new(), |p| format!("; smallest p = {}", super::num(Some(p))))
+            smallest.map_or(String::new(), |r| format!(
+                "; smallest p {}",
+                match r.p_value {
+                    Some(p) if r.p_value_is_bound => format!("< {p:.0e}"),
+                    p => format!("= {}", super::num(p)),
+                }
+            ))
         );
         let evidence = [unit.to_string()];
         let picture = charts::of_units(page.artifacts, &evidence)

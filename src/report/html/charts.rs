@@ -128,7 +128,11 @@ pub fn samples_to_reject(results: &Results, id: &str) -> Option<String> {
         });
         row.high = Some(row.high.unwrap_or(0.0).max(tried));
         if let Some(n) = v.as_f64().filter(|n| *n >= 1.0) {
-            row.value = if row.value.is_nan() { n } else { row.value.min(n) };
+            row.value = if row.value.is_nan() {
+                n
+            } else {
+                row.value.min(n)
+            };
             row.marked = false;
         }
     }
@@ -164,7 +168,10 @@ pub fn p_value_qq(results: &Results, id: &str) -> Option<String> {
         .checks
         .iter()
         .filter(|r| gate::counts(r) && r.expect == crate::results::Expect::Accept)
-        .filter_map(|r| r.p_value.filter(|p| *p > 0.0 && p.is_finite() && !r.p_value_is_bound))
+        .filter_map(|r| {
+            r.p_value
+                .filter(|p| *p > 0.0 && p.is_finite() && !r.p_value_is_bound)
+        })
         .collect();
     if p.len() < 3 {
         return None;
@@ -178,7 +185,7 @@ pub fn p_value_qq(results: &Results, id: &str) -> Option<String> {
         .collect();
     let top = points.first().map_or(1.0, |q| q.0.max(q.1));
     let caption = format!(
-        "The {} p-values of the tests of correct samplers (known defects left out), sorted, against the quantiles of U(0, 1) they follow when every sampler is what it claims: points on the grey diagonal. Both axes -log10 p, so the smallest p-values are at the right; a bend upwards there would mean too many small p-values.",
+        "The {} p-values of the tests of correct samplers (known defects left out), sorted, against the quantiles of U(0, 1) they follow when every sampler is what it claims: points on the diagonal line. Both axes -log10 p, so the smallest p-values are at the right; a bend upwards there would mean too many small p-values.",
         p.len()
     );
     Some(line_chart(
@@ -269,9 +276,24 @@ pub fn merged_lines(
         x_label
     };
     captions.dedup();
-    let caption = captions.join(" ");
+    // One caption for the merged plots: the first's, without its plot's name.
+    let caption = match captions.as_slice() {
+        [one] => one.clone(),
+        [first, ..] => format!(
+            "One line per plot ({}): {}",
+            captions.len(),
+            first
+                .split_once(": ")
+                .map_or(first.as_str(), |(_, rest)| rest)
+        ),
+        [] => String::new(),
+    };
     let title = if captions.len() > 1 {
-        format!("{} ({} plots)", title.split(": ").last().unwrap_or(&title), captions.len())
+        format!(
+            "{} ({} plots)",
+            title.split(": ").last().unwrap_or(&title),
+            captions.len()
+        )
     } else {
         title
     };

@@ -208,6 +208,9 @@
         s.mode = mode.value;
         s.draw();
       });
+    if (tip)
+      tip.textContent = "Colour scale: residual from -" + s.rmax.toPrecision(3) + " to +" + s.rmax.toPrecision(3) +
+        "; O/E from " + Math.exp(-s.lmax).toPrecision(3) + " to " + Math.exp(s.lmax).toPrecision(3) + ".";
     canvas.sphere = s;
     return s;
   }
@@ -224,6 +227,18 @@
     if (!d || d.open) go();
     else d.addEventListener("toggle", go);
   });
+
+  // A link to a unit (#unit-NAME) opens its section.
+  function openHash() {
+    const id = decodeURIComponent(location.hash.slice(1));
+    const e = id && id !== "selftest" ? document.getElementById(id) : null;
+    if (e && e.tagName === "DETAILS") {
+      e.open = true;
+      e.scrollIntoView();
+    }
+  }
+  window.addEventListener("hashchange", openHash);
+  openHash();
 
   // ---- self-test ----
   if (location.hash !== "#selftest" && location.search.indexOf("selftest=1") < 0) return;

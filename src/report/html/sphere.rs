@@ -150,9 +150,10 @@ pub fn view_json(field: &SphereField) -> Option<serde_json::Value> {
     for g in &groups {
         o.push(g.iter().map(|&c| counts.observed[c]).sum::<u64>());
         e.push(sig4(g.iter().map(|&c| counts.expected[c]).sum::<f64>()));
-        s.push(sr.as_ref().map_or(-1.0, |sr| {
-            sig4(g.iter().map(|&c| sr[c]).sum::<f64>())
-        }));
+        s.push(
+            sr.as_ref()
+                .map_or(-1.0, |sr| sig4(g.iter().map(|&c| sr[c]).sum::<f64>())),
+        );
         k.push(g.len());
     }
     let binning = match &field.cells {
@@ -179,11 +180,12 @@ mod tests {
 
     fn field(n_theta: usize, n_phi: usize) -> SphereField {
         let n = n_theta * n_phi;
-        SphereField::residual("t", CellGrid::ThetaPhi { n_theta, n_phi }, vec![0.0; n])
-            .with_counts(CellCounts {
+        SphereField::residual("t", CellGrid::ThetaPhi { n_theta, n_phi }, vec![0.0; n]).with_counts(
+            CellCounts {
                 observed: (0..n as u64).collect(),
                 expected: vec![2.0; n],
-            })
+            },
+        )
     }
 
     #[test]
@@ -197,11 +199,21 @@ mod tests {
     fn a_fine_binning_keeps_every_count_and_the_whole_solid_angle() {
         let f = field(64, 128);
         let v = view_json(&f).unwrap();
-        let o: u64 = v["o"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).sum();
+        let o: u64 = v["o"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .sum();
         let total: u64 = (0..64 * 128).sum();
         assert_eq!(v["left_out"], 0);
         assert_eq!(o, total);
-        let sr: f64 = v["sr"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).sum();
+        let sr: f64 = v["sr"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .sum();
         assert!((sr - 4.0 * std::f64::consts::PI).abs() < 1e-3, "{sr}");
     }
 

@@ -82,7 +82,14 @@ impl Scale {
         }
         if !log {
             let pad = (hi - lo) * 0.05;
-            (lo, hi) = (if lo >= 0.0 && lo - pad < 0.0 { 0.0 } else { lo - pad }, hi + pad);
+            (lo, hi) = (
+                if lo >= 0.0 && lo - pad < 0.0 {
+                    0.0
+                } else {
+                    lo - pad
+                },
+                hi + pad,
+            );
         }
         Scale {
             lo,
@@ -205,7 +212,7 @@ fn x_axis(s: &mut String, x: &Scale, axis: &Axis, y: f64, top: f64) {
         let _ = write!(
             s,
             "<line x1=\"{px:.1}\" x2=\"{px:.1}\" y1=\"{top}\" y2=\"{y}\" stroke=\"#e4e4e4\"/><text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
-            y + 14.0,
+            y + 17.0,
             escape(&label)
         );
     }
@@ -213,7 +220,7 @@ fn x_axis(s: &mut String, x: &Scale, axis: &Axis, y: f64, top: f64) {
         s,
         "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
         (x.from + x.to) / 2.0,
-        y + 30.0,
+        y + 33.0,
         escape(&axis_title(axis))
     );
 }
@@ -273,7 +280,8 @@ pub fn dot_plot(frame: &Frame<'_>, axis: &Axis, groups: &[DotGroup]) -> String {
                 cy + 4.0,
                 escape(&fit(&r.label, chars))
             );
-            if let (Some(l), Some(h)) = (r.low.and_then(|v| x.px(v)), r.high.and_then(|v| x.px(v))) {
+            if let (Some(l), Some(h)) = (r.low.and_then(|v| x.px(v)), r.high.and_then(|v| x.px(v)))
+            {
                 let _ = write!(
                     s,
                     "<line x1=\"{l:.1}\" x2=\"{h:.1}\" y1=\"{cy:.1}\" y2=\"{cy:.1}\" stroke=\"{colour}\" stroke-width=\"2\"/>"
@@ -307,7 +315,7 @@ pub fn line_chart(frame: &Frame<'_>, x_axis_of: &Axis, y_axis_of: &Axis, lines: 
     const LEFT: f64 = 70.0;
     const PLOT_H: f64 = 300.0;
     let (top, bottom) = (30.0, 30.0 + PLOT_H);
-    let legend_top = bottom + 46.0;
+    let legend_top = bottom + 52.0;
     let height = legend_top + lines.len() as f64 * 16.0 + 6.0;
     let points = || lines.iter().flat_map(|l| l.points.iter());
     let x = Scale::new(points().map(|p| p.0), x_axis_of.log, LEFT, WIDTH - 20.0);
@@ -326,7 +334,7 @@ pub fn line_chart(frame: &Frame<'_>, x_axis_of: &Axis, y_axis_of: &Axis, lines: 
             s,
             "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
             WIDTH - 20.0,
-            LEFT - 4.0,
+            LEFT - 8.0,
             py + 4.0,
             escape(&label)
         );
@@ -420,7 +428,14 @@ mod tests {
             title: "t",
             caption: "how to read it",
         };
-        let svg = dot_plot(&frame, &Axis { title: "ns".into(), log: true }, &groups);
+        let svg = dot_plot(
+            &frame,
+            &Axis {
+                title: "ns".into(),
+                log: true,
+            },
+            &groups,
+        );
         assert_eq!(svg.matches("<circle").count(), 1);
         assert!(svg.contains("how to read it") && svg.contains("ns (log scale)"));
     }

@@ -42,7 +42,12 @@ fn num_cell(v: Option<f64>, shown: String) -> String {
 
 /// The filter bar over every unit's rows.
 fn filters(s: &mut String, page: &Page<'_>) {
-    let kinds: BTreeSet<&str> = page.results.checks.iter().map(|r| r.kind.as_str()).collect();
+    let kinds: BTreeSet<&str> = page
+        .results
+        .checks
+        .iter()
+        .map(|r| r.kind.as_str())
+        .collect();
     let _ = write!(
         s,
         "<div class=\"filters\"><label>Outcome <select id=\"f-outcome\"><option value=\"\">any</option><option value=\"failed\">failed</option><option value=\"held\">held</option><option value=\"skipped\">skipped</option><option value=\"info\">informational</option><option value=\"accept\">accept</option><option value=\"reject\">reject</option></select></label><label>Kind <select id=\"f-kind\"><option value=\"\">any</option>"
@@ -64,10 +69,9 @@ fn row(s: &mut String, unit: &str, r: &CheckResult) {
     } else {
         metrics_text(r)
     };
-    let rest = r
-        .id
-        .strip_prefix(unit)
-        .map_or(r.id.as_str(), |x| x.trim_start_matches('/'));
+    let rest =
+        r.id.strip_prefix(unit)
+            .map_or(r.id.as_str(), |x| x.trim_start_matches('/'));
     let class = match st {
         "failed" => " class=\"bad\"",
         "skipped" => " class=\"skip\"",
@@ -132,7 +136,11 @@ pub fn units(s: &mut String, page: &Page<'_>) {
             row(s, unit, r);
         }
         let _ = writeln!(s, "</tbody></table>");
-        for p in page.plots.iter().filter(|p| unit_of(&p.unit_id) == unit && !p.unit_id.is_empty()) {
+        for p in page
+            .plots
+            .iter()
+            .filter(|p| unit_of(&p.unit_id) == unit && !p.unit_id.is_empty())
+        {
             page.figure(s, p);
         }
         for a in page
