@@ -117,9 +117,9 @@ fn groups(grid: &CellGrid) -> (Vec<Vec<usize>>, usize) {
             out[quad_of(normalized(*s))].push(c);
         }
     }
-    for q in 0..QUADS {
-        if out[q].is_empty() {
-            out[q].push(grid.cell(quad_centre(q)));
+    for (q, g) in out.iter_mut().enumerate() {
+        if g.is_empty() {
+            g.push(grid.cell(quad_centre(q)));
         }
     }
     (out, missing)
