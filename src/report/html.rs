@@ -53,6 +53,15 @@ impl Page<'_> {
             .collect()
     }
 
+    /// The rows of a unit.
+    fn rows_of(&self, unit: &str) -> Vec<&CheckResult> {
+        self.results
+            .checks
+            .iter()
+            .filter(|r| unit_of(&r.id) == unit)
+            .collect()
+    }
+
     /// An `<img>` of a PNG of the report, if it was drawn.
     fn img(&self, file: &str) -> String {
         match self.plots.iter().find(|p| p.file == file) {

@@ -146,12 +146,7 @@ pub fn cards(s: &mut String, page: &Page<'_>) {
 fn unit_cards(s: &mut String, page: &Page<'_>) {
     let _ = writeln!(s, "<h2>Units</h2><div class=\"cards\">");
     for unit in page.units() {
-        let rows: Vec<&CheckResult> = page
-            .results
-            .checks
-            .iter()
-            .filter(|r| unit_of(&r.id) == unit)
-            .collect();
+        let rows = page.rows_of(unit);
         let failed = rows.iter().filter(|r| gate::counts(r) && !r.passed).count();
         let skipped = rows
             .iter()

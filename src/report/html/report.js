@@ -182,7 +182,7 @@
       ", solid angle " + sr + " (" + d.k[i] + (d.k[i] === 1 ? " cell" : " cells") + " of " + d.binning + ")";
   };
   function startSphere(canvas) {
-    const src = document.getElementById(canvas.dataset.src);
+    const src = document.getElementById(canvas.dataset.json);
     if (!src) return null;
     const s = new Sphere(canvas, JSON.parse(src.textContent));
     const tip = document.getElementById(canvas.dataset.tip);

@@ -111,12 +111,7 @@ pub fn units(s: &mut String, page: &Page<'_>) {
     filters(s, page);
     let mut sphere_n = 0;
     for unit in page.units() {
-        let rows: Vec<&CheckResult> = page
-            .results
-            .checks
-            .iter()
-            .filter(|r| unit_of(&r.id) == unit)
-            .collect();
+        let rows = page.rows_of(unit);
         let failed = rows.iter().filter(|r| status(r) == "failed").count();
         let skipped = rows.iter().filter(|r| status(r) == "skipped").count();
         let _ = writeln!(
@@ -168,7 +163,7 @@ fn sphere_view(s: &mut String, n: usize, unit_id: &str, data: &serde_json::Value
     let left_out = data["left_out"].as_u64().unwrap_or(0);
     let _ = writeln!(
         s,
-        "<div class=\"sphere-view\"><canvas class=\"sphere\" id=\"sphere-{n}\" width=\"360\" height=\"360\" data-src=\"sphere-data-{n}\" data-tip=\"sphere-tip-{n}\" data-mode=\"sphere-mode-{n}\"></canvas><div><label>Colour <select id=\"sphere-mode-{n}\"><option value=\"residual\">(O - E) / sqrt(E)</option><option value=\"ratio\">O / E (log)</option></select></label></div><div class=\"tip\" id=\"sphere-tip-{n}\"></div><p class=\"s-info\">{}: the {} cells of {} on a sphere ({}x{} quads a cube face{}). Drag to rotate; hover for a quad's counts. Blue below expectation, red above; grey: no expected count.</p><script type=\"application/json\" id=\"sphere-data-{n}\">{json}</script></div>",
+        "<div class=\"sphere-view\"><canvas class=\"sphere\" id=\"sphere-{n}\" width=\"360\" height=\"360\" data-json=\"sphere-data-{n}\" data-tip=\"sphere-tip-{n}\" data-mode=\"sphere-mode-{n}\"></canvas><div><label>Colour <select id=\"sphere-mode-{n}\"><option value=\"residual\">(O - E) / sqrt(E)</option><option value=\"ratio\">O / E (log)</option></select></label></div><div class=\"tip\" id=\"sphere-tip-{n}\"></div><p class=\"s-info\">{}: the {} cells of {} on a sphere ({}x{} quads a cube face{}). Drag to rotate; hover for a quad's counts. Blue below expectation, red above; grey: no expected count.</p><script type=\"application/json\" id=\"sphere-data-{n}\">{json}</script></div>",
         escape(unit_id),
         data["cells"],
         escape(data["binning"].as_str().unwrap_or("")),
