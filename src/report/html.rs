@@ -39,6 +39,9 @@ pub struct Page<'a> {
     pub plots: &'a [PlotFile],
     /// The plot data of the units (for the charts and spheres drawn in the page).
     pub artifacts: &'a [UnitArtifact],
+    /// The PNGs already on the page: each is shown once (a card's picture is not repeated in
+    /// its unit's section).
+    shown: std::cell::RefCell<std::collections::BTreeSet<String>>,
 }
 
 impl Page<'_> {
@@ -64,6 +67,9 @@ impl Page<'_> {
 
     /// An `<img>` of a PNG of the report, if it was drawn.
     fn img(&self, file: &str) -> String {
+        if !self.shown.borrow_mut().insert(file.to_string()) {
+            return String::new();
+        }
         match self.plots.iter().find(|p| p.file == file) {
             Some(p) if p.error.is_none() => format!(
                 "<figure><img src=\"{}\" alt=\"{}\" width=\"960\" height=\"540\"><figcaption>{}</figcaption></figure>",
@@ -77,6 +83,13 @@ impl Page<'_> {
 
     fn figure(&self, s: &mut String, p: &PlotFile) {
         match &p.error {
+            None if self.shown.borrow().contains(&p.file) => {
+                let _ = write!(
+                    s,
+                    "<p class=\"s-info\">{}: shown in its card above.</p>",
+                    escape(&p.caption)
+                );
+            }
             None => s.push_str(&self.img(&p.file)),
             Some(e) => {
                 let _ = write!(
@@ -246,6 +259,7 @@ pub fn to_string(results: &Results, plots: &[PlotFile]) -> String {
         results,
         plots,
         artifacts: &[],
+        shown: Default::default(),
     })
 }
 
@@ -284,6 +298,7 @@ pub fn write(
         results,
         plots,
         artifacts,
+        shown: Default::default(),
     });
     write_atomic(&dir.join(FILE), html.as_bytes())
 }
