@@ -16,6 +16,7 @@
 //!     });
 //! assert!(report.passed(), "{}", report.one_line());
 //! ```
+#![warn(missing_docs)]
 
 #[warn(missing_docs)]
 mod comparison;
@@ -34,10 +35,15 @@ use crate::targets::Target;
 /// A configured uniformity check: target, sample count, seed, level and threads.
 #[derive(Clone, Debug)]
 pub struct UniformityCheck {
+    /// The density the directions should follow (the null of every test of the family).
     pub target: Target,
+    /// Directions drawn.
     pub samples: u64,
+    /// Seed of the generator streams handed to the sampler closure.
     pub seed: u64,
+    /// The family-wise level: the family rejects when a Holm-corrected p-value is below it.
     pub alpha: f64,
+    /// Worker threads; `None` uses all cores.
     pub threads: Option<usize>,
     /// Replaces the default family (see [`FamilySpec::default_for`]).
     pub family: Option<FamilySpec>,
@@ -48,14 +54,18 @@ pub struct UniformityCheck {
 /// What a check found.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct CheckReport {
+    /// Every test's statistic and p-value.
     pub result: FamilyResult,
+    /// The family's decision at `alpha`, after Holm.
     pub verdict: FamilyVerdict,
 }
 
 impl CheckReport {
+    /// No test of the family rejected the target.
     pub fn passed(&self) -> bool {
         self.verdict.passed
     }
+    /// The verdict in one line (`PASS`, `INCONCLUSIVE` or `FAIL`, and why).
     pub fn one_line(&self) -> String {
         self.verdict.one_line()
     }
@@ -74,18 +84,22 @@ impl UniformityCheck {
             unordered: false,
         }
     }
+    /// Draws `n` directions.
     pub fn samples(mut self, n: u64) -> Self {
         self.samples = n;
         self
     }
+    /// Seeds the generator streams.
     pub fn seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self
     }
+    /// Sets the family-wise level.
     pub fn alpha(mut self, alpha: f64) -> Self {
         self.alpha = alpha;
         self
     }
+    /// Runs on `threads` worker threads.
     pub fn threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads);
         self

@@ -1,9 +1,11 @@
 //! The results of a run, as checks return them and `results.json` stores them
 //! (schema `hatbox.results/1`, DESIGN.md). Checks fill these; only the report layer formats
 //! them.
+#![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
 
+/// The `schema` string of results.json this crate writes and reads.
 pub const SCHEMA: &str = "hatbox.results/1";
 
 /// What the suite says should happen to a check.
@@ -20,7 +22,10 @@ pub enum Expect {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
+    /// The test ran and did not reject the subject (p-value at or above `threshold`, or the
+    /// figure within its bound).
     Accept,
+    /// The test ran and rejected the subject.
     Reject,
     /// Not run, with the reason in `metrics.skip_reason` (too few samples for the test's
     /// asymptotics, a capability not built yet ...). A skipped check neither passes nor fails
@@ -33,12 +38,19 @@ pub enum Outcome {
 pub struct CheckResult {
     /// `kind/subject/test`, e.g. `uniformity/equal-area-cylindrical/cube-64-chi2`.
     pub id: String,
+    /// The check kind of the suite entry (`uniformity`, `jacobian`, `precision`, ...).
     pub kind: String,
+    /// What was checked: a sampler or map name, or a pair for a comparison.
     pub subject: String,
+    /// The test within the kind, e.g. `cube-64-chi2`.
     pub test: String,
+    /// Samples drawn for the row (0 for a deterministic check).
     pub samples: u64,
+    /// The test statistic, where the test has one.
     pub statistic: Option<f64>,
+    /// Degrees of freedom of the statistic's null distribution, where it has them.
     pub dof: Option<f64>,
+    /// Probability under the test's null of a statistic at least as extreme.
     pub p_value: Option<f64>,
     /// True when `p_value` is only an upper bound (the survival function underflowed).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -46,10 +58,15 @@ pub struct CheckResult {
     /// The level the p-value was held to (after Holm), or the bound a deterministic figure
     /// was held to.
     pub threshold: Option<f64>,
+    /// What the suite expected.
     pub expect: Expect,
+    /// What the test did.
     pub outcome: Outcome,
+    /// `outcome` agrees with `expect` (a skipped row is never passed).
     pub passed: bool,
+    /// Wall seconds the row took.
     pub seconds: f64,
+    /// Further figures of the row, by key (see [`SKIP_REASON`], [`GATE`]).
     #[serde(default)]
     pub metrics: serde_json::Map<String, serde_json::Value>,
 }
@@ -89,7 +106,9 @@ impl CheckResult {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ClaimVerdict {
+    /// The evidence supports the claim.
     Reproduced,
+    /// The evidence contradicts the claim.
     Refuted,
     /// True with a caveat the report states.
     Qualified,
@@ -97,11 +116,16 @@ pub enum ClaimVerdict {
     Pending,
 }
 
+/// One row of `claims` in results.json: a claim of CLAIMS.md and what the run found.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClaimResult {
+    /// The claim's id in CLAIMS.md, e.g. `C5`.
     pub id: String,
+    /// What the evidence says of it.
     pub verdict: ClaimVerdict,
+    /// The measured figures, in words.
     pub measured: String,
+    /// Ids of the check rows the verdict rests on.
     pub evidence: Vec<String>,
     /// The claim in words, as the suite states it.
     #[serde(default, skip_serializing_if = "String::is_empty")]
@@ -143,13 +167,22 @@ impl Verdict {
 /// The whole of results.json.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Results {
+    /// [`SCHEMA`].
     pub schema: String,
+    /// The suite's name.
     pub suite: String,
+    /// The master seed every stream of the run derives from.
     pub seed: u64,
+    /// The run's verdict.
     pub verdict: Verdict,
+    /// The family-wise error rate the p-values are held to.
     pub alpha: f64,
+    /// The multiple-testing correction applied to `alpha` (`holm`: Holm, "A simple
+    /// sequentially rejective multiple test procedure", Scand. J. Statist. 6, 1979).
     pub correction: String,
+    /// The check rows.
     pub checks: Vec<CheckResult>,
+    /// The claim rows.
     pub claims: Vec<ClaimResult>,
     /// How the run was made, and whether it finished.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -166,16 +199,24 @@ pub struct RunInfo {
     /// three files of a report come from one run.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub run_id: String,
+    /// Every planned unit finished.
     pub complete: bool,
+    /// Units in the plan.
     pub units_planned: usize,
+    /// Units finished so far.
     pub units_done: usize,
+    /// Worker threads the run used.
     pub threads: usize,
+    /// The factor the suite's sample counts were scaled by.
     pub scale: f64,
+    /// The `--only` filter the plan was restricted by, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub only: Option<String>,
+    /// The suite's description.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// Wall seconds so far.
     pub seconds: f64,
+    /// The version of hatbox that made the run.
     pub hatbox_version: String,
 }

@@ -11,5 +11,6 @@ pub mod precision;
 #[warn(missing_docs)]
 pub mod reported_density;
 pub mod reported_pdf;
+#[warn(missing_docs)]
 pub mod timing;
 pub mod uniformity;

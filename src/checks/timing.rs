@@ -62,6 +62,7 @@ pub enum Form {
 }
 
 impl Form {
+    /// The word results.json uses: `batch` or `single`.
     pub fn name(self) -> &'static str {
         match self {
             Form::Batch => "batch",
@@ -73,8 +74,11 @@ impl Form {
 /// How long to measure: `batches` rounds of `batch_len` samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TimingConfig {
+    /// Samples a timed round.
     pub batch_len: usize,
+    /// Timed rounds.
     pub batches: usize,
+    /// Untimed rounds run first (caches, branch predictors, CPU clock).
     pub warmup_rounds: usize,
 }
 
@@ -96,6 +100,7 @@ impl TimingConfig {
 /// The median and interquartile range of a set of values.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Spread {
+    /// Second quartile.
     pub median: f64,
     /// First quartile.
     pub lo: f64,
@@ -129,10 +134,15 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 /// One sampler timed in one precision and form, with its baselines from the same rounds.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct TimingData {
+    /// The sampler's catalog name.
     pub sampler: String,
+    /// `f64` or `f32`.
     pub precision: &'static str,
+    /// [`Form::name`].
     pub form: &'static str,
+    /// Samples a timed round.
     pub batch_len: usize,
+    /// Timed rounds.
     pub batches: usize,
     /// ns per sample of the sampler.
     pub ns_per_sample: Spread,
@@ -151,19 +161,26 @@ pub struct TimingData {
 /// The measured acceptance rate of a rejection sampler.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Acceptance {
+    /// Samples kept.
     pub samples: u64,
+    /// Trials run (kept and rejected).
     pub trials: u64,
     /// `samples / trials`.
     pub rate: f64,
-    /// The Wilson interval at [`Acceptance::level`].
+    /// Lower end of the Wilson score interval at [`Acceptance::level`] (Wilson, "Probable
+    /// inference, the law of succession, and statistical inference", JASA 22, 1927).
     pub lo: f64,
+    /// Upper end of that interval.
     pub hi: f64,
+    /// Its confidence level.
     pub level: f64,
     /// The exact acceptance probability.
     pub exact: f64,
 }
 
 impl Acceptance {
+    /// The interval covers the exact acceptance probability: the measured rate agrees with it
+    /// at [`Acceptance::level`].
     pub fn contains_exact(&self) -> bool {
         self.lo <= self.exact && self.exact <= self.hi
     }

@@ -191,21 +191,31 @@ macro_rules! stable_sampler {
             }
         }
 
-        impl TwoUniformWarp for $ty {
-            fn info(&self) -> &SamplerInfo {
+        $crate::samplers::lobes::lobe_warp_wrapper!($ty);
+    };
+}
+pub(crate) use stable_sampler;
+
+/// `impl TwoUniformWarp for $ty`, a tuple struct around one [`LobeWarp`], by delegation: the
+/// stable samplers and the mutants that run a stable warp for a parameter other than the one
+/// they claim share it.
+macro_rules! lobe_warp_wrapper {
+    ($ty:ident) => {
+        impl $crate::samplers::warp::TwoUniformWarp for $ty {
+            fn info(&self) -> &$crate::samplers::SamplerInfo {
                 &self.0.info
             }
             #[inline(always)]
-            fn warp<F: Real>(&self, u0: F, u1: F) -> Vec3<F> {
+            fn warp<F: $crate::real::Real>(&self, u0: F, u1: F) -> $crate::geometry::Vec3<F> {
                 self.0.warp(u0, u1)
             }
-            fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
-                TwoUniformWarp::pdf(&self.0, omega)
+            fn pdf(&self, omega: $crate::geometry::Vec3<f64>) -> Option<f64> {
+                $crate::samplers::warp::TwoUniformWarp::pdf(&self.0, omega)
             }
         }
     };
 }
-pub(crate) use stable_sampler;
+pub(crate) use lobe_warp_wrapper;
 
 #[cfg(test)]
 pub(crate) mod testing {

@@ -12,9 +12,9 @@
 //! `1 - fl32(cos theta_max)` (not the claimed `1 - cos theta_max`), whose pdf `pdf` returns.
 //! It claims the cap of `theta_max`. Takes `theta_max` and an axis like the cone samplers.
 
+use super::f32_computed::f32_computed_sampler;
 use crate::error::HatboxError;
-use crate::geometry::{to_f64, versine_to_axis, Vec3};
-use crate::rng::{uniform_pair_f32, HatRng};
+use crate::geometry::{versine_to_axis, Vec3};
 use crate::samplers::axis;
 use crate::samplers::cone::ConeNaive;
 use crate::samplers::warp::TwoUniformWarp;
@@ -64,20 +64,9 @@ impl ConeNaiveF32 {
     fn warp32(&self, u0: f32, u1: f32) -> Vec3<f32> {
         self.naive.warp(u0, u1)
     }
-}
 
-impl Sampler for ConeNaiveF32 {
-    fn info(&self) -> &SamplerInfo {
-        &self.info
-    }
-    fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
-        to_f64(self.sample_f32(rng))
-    }
-    fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
-        let (u0, u1) = uniform_pair_f32(rng);
-        self.warp32(u0, u1)
-    }
-    fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
+    /// The cap of versine `1 - fl32(cos theta_max)`; `None` once the cone has collapsed.
+    fn true_pdf(&self, omega: Vec3<f64>) -> Option<f64> {
         if self.h_max_f32 == 0.0 {
             return None;
         }
@@ -87,19 +76,6 @@ impl Sampler for ConeNaiveF32 {
             0.0
         })
     }
-    fn warp_arity(&self) -> usize {
-        2
-    }
-    fn warp_f64(&self, u: &[f64]) -> Option<Vec3<f64>> {
-        match *u {
-            [a, b] => Some(to_f64(self.warp32(a as f32, b as f32))),
-            _ => None,
-        }
-    }
-    fn warp_f32(&self, u: &[f32]) -> Option<Vec3<f32>> {
-        match *u {
-            [a, b] => Some(self.warp32(a, b)),
-            _ => None,
-        }
-    }
 }
+
+f32_computed_sampler!(ConeNaiveF32);

@@ -9,11 +9,8 @@
 //! in [1e-3, 10] (so that `alpha^2` is in GGX's range [1e-6, 100]) and an axis.
 
 use crate::error::HatboxError;
-use crate::geometry::Vec3;
-use crate::real::Real;
 use crate::samplers::lobes::{self, LobeWarp};
-use crate::samplers::warp::TwoUniformWarp;
-use crate::samplers::{Param, SamplerInfo, SamplerParams};
+use crate::samplers::{Param, SamplerParams};
 use crate::targets::{Lobe, Target};
 
 pub(crate) struct GgxAlphaSquared(LobeWarp);
@@ -48,22 +45,12 @@ impl GgxAlphaSquared {
     }
 }
 
-impl TwoUniformWarp for GgxAlphaSquared {
-    fn info(&self) -> &SamplerInfo {
-        &self.0.info
-    }
-    #[inline(always)]
-    fn warp<F: Real>(&self, u0: F, u1: F) -> Vec3<F> {
-        self.0.warp(u0, u1)
-    }
-    fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
-        TwoUniformWarp::pdf(&self.0, omega)
-    }
-}
+lobes::lobe_warp_wrapper!(GgxAlphaSquared);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::samplers::warp::TwoUniformWarp;
 
     #[test]
     fn samples_alpha_squared() {

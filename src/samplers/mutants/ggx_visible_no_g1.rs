@@ -13,11 +13,8 @@
 //! `theta_i` in [0, pi/2) and no axis.
 
 use crate::error::HatboxError;
-use crate::geometry::Vec3;
-use crate::real::Real;
 use crate::samplers::lobes::{self, LobeWarp, Visible};
-use crate::samplers::warp::TwoUniformWarp;
-use crate::samplers::{SamplerInfo, SamplerParams};
+use crate::samplers::SamplerParams;
 use crate::targets::{Lobe, Target, Z_AXIS};
 
 pub(crate) struct GgxVisibleNoG1(LobeWarp);
@@ -47,22 +44,12 @@ impl GgxVisibleNoG1 {
     }
 }
 
-impl TwoUniformWarp for GgxVisibleNoG1 {
-    fn info(&self) -> &SamplerInfo {
-        &self.0.info
-    }
-    #[inline(always)]
-    fn warp<F: Real>(&self, u0: F, u1: F) -> Vec3<F> {
-        self.0.warp(u0, u1)
-    }
-    fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
-        TwoUniformWarp::pdf(&self.0, omega)
-    }
-}
+lobes::lobe_warp_wrapper!(GgxVisibleNoG1);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::samplers::warp::TwoUniformWarp;
     use crate::samplers::Sampler;
 
     #[test]

@@ -8,11 +8,8 @@
 //! whose pdf `pdf` returns, while it claims HG of `g`. Takes `g` in (-1, 1) and an axis.
 
 use crate::error::HatboxError;
-use crate::geometry::Vec3;
-use crate::real::Real;
 use crate::samplers::lobes::{self, LobeWarp};
-use crate::samplers::warp::TwoUniformWarp;
-use crate::samplers::{Param, SamplerInfo, SamplerParams};
+use crate::samplers::{Param, SamplerParams};
 use crate::targets::{Lobe, Target};
 
 pub(crate) struct HgFlippedG(LobeWarp);
@@ -41,22 +38,12 @@ impl HgFlippedG {
     }
 }
 
-impl TwoUniformWarp for HgFlippedG {
-    fn info(&self) -> &SamplerInfo {
-        &self.0.info
-    }
-    #[inline(always)]
-    fn warp<F: Real>(&self, u0: F, u1: F) -> Vec3<F> {
-        self.0.warp(u0, u1)
-    }
-    fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
-        TwoUniformWarp::pdf(&self.0, omega)
-    }
-}
+lobes::lobe_warp_wrapper!(HgFlippedG);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::samplers::warp::TwoUniformWarp;
     use crate::targets::Z_AXIS;
 
     #[test]

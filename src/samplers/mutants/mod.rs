@@ -5,6 +5,7 @@
 mod cone_naive_f32;
 mod cone_theta_uniform;
 mod cube_no_rejection;
+mod f32_computed;
 mod ggx_alpha_squared;
 mod ggx_visible_no_g1;
 mod hemisphere_only;

@@ -15,12 +15,12 @@
 //! `1 / kappa` and the samples approximate, at f32 resolution, the vMF lobe, whose pdf `pdf`
 //! returns. It claims the vMF lobe of `kappa`. Takes `kappa` in [0, 1e8] and an axis.
 
+use super::f32_computed::f32_computed_sampler;
 use crate::error::HatboxError;
-use crate::geometry::{to_f64, Vec3};
-use crate::rng::{uniform_pair_f32, HatRng};
+use crate::geometry::Vec3;
 use crate::samplers::lobes::VmfNaive;
 use crate::samplers::warp::TwoUniformWarp;
-use crate::samplers::{Sampler, SamplerInfo, SamplerParams};
+use crate::samplers::{SamplerInfo, SamplerParams};
 
 pub(crate) struct VmfNaiveF32 {
     naive: VmfNaive,
@@ -57,43 +57,21 @@ impl VmfNaiveF32 {
     fn warp32(&self, u0: f32, u1: f32) -> Vec3<f32> {
         self.naive.warp(u0, u1)
     }
-}
 
-impl Sampler for VmfNaiveF32 {
-    fn info(&self) -> &SamplerInfo {
-        &self.info
-    }
-    fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
-        to_f64(self.sample_f32(rng))
-    }
-    fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
-        let (u0, u1) = uniform_pair_f32(rng);
-        self.warp32(u0, u1)
-    }
-    fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
+    /// The vMF pdf while the f32 rings resolve the lobe, else `None`.
+    fn true_pdf(&self, omega: Vec3<f64>) -> Option<f64> {
         self.resolved.then(|| self.naive.core().target.pdf(omega))
     }
-    fn warp_arity(&self) -> usize {
-        2
-    }
-    fn warp_f64(&self, u: &[f64]) -> Option<Vec3<f64>> {
-        match *u {
-            [a, b] => Some(to_f64(self.warp32(a as f32, b as f32))),
-            _ => None,
-        }
-    }
-    fn warp_f32(&self, u: &[f32]) -> Option<Vec3<f32>> {
-        match *u {
-            [a, b] => Some(self.warp32(a, b)),
-            _ => None,
-        }
-    }
 }
+
+f32_computed_sampler!(VmfNaiveF32);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::to_f64;
     use crate::geometry::versine_to_axis;
+    use crate::samplers::Sampler;
     use crate::targets::Z_AXIS;
 
     #[test]
