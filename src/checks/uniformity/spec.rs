@@ -8,12 +8,15 @@ use crate::targets::Target;
 /// Which tests to run and on what target.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FamilySpec {
+    /// The density the directions are tested against (every test's null).
     pub target: Target,
     /// Partition specs for [`parse_partition`], e.g. `"cube:16"`, `"healpix:8@rot:1"`.
     pub partitions: Vec<String>,
+    /// Run the Sobolev tests of degrees 1-4 and their sum ([`crate::stats::sobolev`]).
     pub sobolev: bool,
     /// The serial tests, with the pair chi-square on `cube:M` x `cube:M` for `Some(M)`.
     pub serial: Option<u32>,
+    /// Run KS and Anderson-Darling on the target's marginals.
     pub marginals: bool,
     /// Also run the G-test on every partition.
     pub g_test: bool,
@@ -22,6 +25,7 @@ pub struct FamilySpec {
     pub max_cell: bool,
     /// Cells are pooled until each group expects at least this many directions.
     pub min_expected: f64,
+    /// The marginal tests use the first this many directions (they sort them).
     pub marginal_cap: usize,
     /// Seed of the fixed random rotations of `@rot:K` partitions.
     pub rotation_seed: u64,

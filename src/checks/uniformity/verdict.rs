@@ -7,11 +7,18 @@ use crate::stats::{PValue, TestStat};
 /// A test's decision under Holm's procedure.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct GateRow {
+    /// The test's name, e.g. `cube:16-chi2`.
     pub name: String,
+    /// Its statistic.
     pub statistic: f64,
+    /// Degrees of freedom of the statistic's null distribution, where it has them.
     pub dof: Option<f64>,
+    /// Its p-value under the null that the directions follow the target.
     pub p_value: PValue,
+    /// Holm's level for this test: `alpha / (m - k)` for the test of rank `k` (from 0) among
+    /// `m` (Holm, Scand. J. Statist. 6, 1979).
     pub threshold: f64,
+    /// Holm's procedure rejects this test's null.
     pub rejected: bool,
 }
 
@@ -38,14 +45,19 @@ impl GateRow {
 /// The family's verdict at a level, Holm-corrected across its tests.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct FamilyVerdict {
+    /// The family-wise level.
     pub alpha: f64,
     /// True when the vector checks held, every test of the family ran, and none rejected.
     pub passed: bool,
     /// True when nothing failed but a test of the family did not run (too few directions,
     /// say) or none ran: the evidence asked for is missing, so the gate does not pass.
     pub inconclusive: bool,
+    /// The decisions of the tests that ran.
     pub rows: Vec<GateRow>,
+    /// The tests that did not run: name and reason.
     pub skipped: Vec<(String, String)>,
+    /// The checks on the directions themselves that failed (unit norm, support, the target's
+    /// pdf integrating to 1), in words.
     pub vector_failures: Vec<String>,
     /// Tests whose decision the cubature error of their cell probabilities could change (the
     /// family rejects at one end of their p-value range and not at the other): the verdict is
