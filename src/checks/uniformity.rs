@@ -130,9 +130,11 @@ pub struct UniformityFamily {
 /// Everything accumulated from a stream of directions.
 #[derive(Clone, Debug)]
 pub struct FamilyData {
+    /// Counts of bad directions (not finite, not unit, outside the support).
     pub vectors: VectorStats,
     /// Counts per binning, in the family's binning order.
     pub counts: Vec<Vec<u64>>,
+    /// The running sums the Sobolev tests are computed from.
     pub sobolev: SobolevAccumulator,
     /// Lag-1 harmonic cross moments, stretch by stretch (one stretch a chunk).
     pub serial: SerialMoments,
@@ -147,10 +149,12 @@ pub struct FamilyData {
 /// One test of the family: its statistic, or why it was not run.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FamilyTest {
+    /// The test's name, e.g. `cube:16-chi2`.
     pub name: String,
     /// Binned on a partition with exact cell probabilities (chi-square, G, scan), so its
     /// verdict also rests on their stated error, `max_cell_probability_error`.
     pub binned: bool,
+    /// The statistic and p-value, or why the test did not run.
     pub result: Result<TestStat, String>,
     /// For a test on cells whose probabilities come from cubature: the lowest and highest
     /// p-value over every set of cell probabilities within the cubature's error bound. The
@@ -162,9 +166,13 @@ pub struct FamilyTest {
 /// The family's outcome on one stream, before any multiple-testing correction.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct FamilyResult {
+    /// The target's name.
     pub target: String,
+    /// Directions tested.
     pub n: u64,
+    /// Counts of bad directions (not finite, not unit, outside the support).
     pub vectors: VectorStats,
+    /// Every test of the family, in the family's order.
     pub tests: Vec<FamilyTest>,
     /// The largest stated error of any exact cell probability used.
     pub max_cell_probability_error: f64,
@@ -177,7 +185,9 @@ pub struct FamilyResult {
 /// The integral of a target's pdf over the sphere, with the cubature's error bound.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct PdfIntegral {
+    /// The cubature's value.
     pub value: f64,
+    /// Its error bound.
     pub abs_error: f64,
 }
 
@@ -208,6 +218,9 @@ impl PdfIntegral {
 }
 
 impl UniformityFamily {
+    /// Builds the family's partitions and cell probabilities for `spec`; an error names a
+    /// partition spec that does not parse, a test that does not apply to the target, or a
+    /// lobe whose cubature fails.
     pub fn new(spec: FamilySpec) -> Result<UniformityFamily, HatboxError> {
         let target_z = spec.target.about_z();
         let axis = spec.target.axis();
@@ -242,6 +255,7 @@ impl UniformityFamily {
         })
     }
 
+    /// The spec the family was built from.
     pub fn spec(&self) -> &FamilySpec {
         &self.spec
     }
