@@ -6,8 +6,8 @@
 //! # Method
 //!
 //! Both partial derivatives come from Richardson-extrapolated difference quotients
-//! ([`richardson`]); the stencil stays inside [0,1]^2 and inside one smooth piece of the map,
-//! one-sided near the square's edges and the octahedral folds ([`smoothness`]). The grid
+//! (`richardson`); the stencil stays inside `[0, 1]^2` and inside one smooth piece of the map,
+//! one-sided near the square's edges and the octahedral folds (`smoothness`). The grid
 //! ([`Grid`]) is an odd, evenly spaced lattice plus points within 1e-7 of the poles, the seam
 //! and the folds.
 //!

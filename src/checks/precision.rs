@@ -145,7 +145,7 @@ pub struct SamplerRow {
     /// A known defect.
     pub defect: bool,
     /// Held to the bounds: not a defect, and its catalog facts say
-    /// [`SweepRole::Gated`](crate::samplers::SweepRole::Gated) (a sampler known to lose its
+    /// [`SweepRole::Gated`] (a sampler known to lose its
     /// digits in f32, the naive cone, is measured and shown instead).
     pub gated: bool,
     pub theta_max: Option<f64>,

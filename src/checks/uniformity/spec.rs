@@ -10,7 +10,7 @@ use crate::targets::Target;
 pub struct FamilySpec {
     /// The density the directions are tested against (every test's null).
     pub target: Target,
-    /// Partition specs for [`parse_partition`], e.g. `"cube:16"`, `"healpix:8@rot:1"`.
+    /// Partition specs for [`parse_partition`](crate::stats::partitions::parse_partition), e.g. `"cube:16"`, `"healpix:8@rot:1"`.
     pub partitions: Vec<String>,
     /// Run the Sobolev tests of degrees 1-4 and their sum ([`crate::stats::sobolev`]).
     pub sobolev: bool,
