@@ -130,8 +130,12 @@ pub enum TestSpec {
     AreaElement { w: u32, h: u32 },
     /// Exact texel solid angles of a w x h map.
     Texels { w: u32, h: u32 },
-    /// A named test of the precision, timing or envmap kinds.
+    /// A named test of the precision, timing, envmap or compare kinds.
     Named(&'static str),
+    /// compare only: the total variation between A and B on the equivalence partition must
+    /// be certified below epsilon (its upper confidence bound below it). Stored as the bits
+    /// of the f64 so that the spec stays `Eq` and `Hash`; [`TestSpec::epsilon`] reads it.
+    Equivalence { epsilon_bits: u64 },
 }
 
 impl TestSpec {
@@ -148,6 +152,15 @@ impl TestSpec {
             TestSpec::AreaElement { w, h } => format!("area-{w}x{h}"),
             TestSpec::Texels { w, h } => format!("texels-{w}x{h}"),
             TestSpec::Named(n) => (*n).into(),
+            TestSpec::Equivalence { .. } => "equivalence".into(),
+        }
+    }
+
+    /// The epsilon of an `equivalence:E` entry.
+    pub fn epsilon(&self) -> Option<f64> {
+        match self {
+            TestSpec::Equivalence { epsilon_bits } => Some(f64::from_bits(*epsilon_bits)),
+            _ => None,
         }
     }
 
@@ -160,7 +173,7 @@ impl TestSpec {
             Kind::Precision => parse_named(s, "precision", PRECISION_TESTS),
             Kind::Timing => parse_named(s, "timing", TIMING_TESTS),
             Kind::Envmap => parse_named(s, "envmap", ENVMAP_TESTS),
-            Kind::Compare => parse_named(s, "compare", COMPARE_TESTS),
+            Kind::Compare => parse_compare(s),
         }
     }
 
@@ -221,6 +234,23 @@ fn parse_named(s: &str, what: &str, valid: &'static [&'static str]) -> Result<Te
         .find(|&&v| v == s)
         .map(|&v| TestSpec::Named(v))
         .ok_or_else(|| unknown(s, what, valid))
+}
+
+/// A compare test: `family`, `serial`, or `equivalence:E` with 0 < E < 1.
+fn parse_compare(s: &str) -> Result<TestSpec, String> {
+    let Some(e) = s.strip_prefix("equivalence:") else {
+        return parse_named(s, "compare", COMPARE_TESTS).map_err(|m| {
+            format!("{m}, equivalence:E (certify total variation < E, with 0 < E < 1)")
+        });
+    };
+    match e.parse::<f64>() {
+        Ok(x) if x > 0.0 && x < 1.0 => Ok(TestSpec::Equivalence {
+            epsilon_bits: x.to_bits(),
+        }),
+        _ => Err(format!(
+            "'{s}': equivalence:E needs a total variation bound 0 < E < 1, e.g. equivalence:0.05"
+        )),
+    }
 }
 
 fn parse_count(s: &str, what: &str, max: u64) -> Result<u32, String> {

@@ -21,7 +21,6 @@ use crate::samplers::{build, Sampler};
 use crate::stats::vectors::norm_tolerance;
 use crate::stats::TestOutcome;
 use crate::suite::compare_pair::split_side;
-use crate::suite::gate::GATE;
 use crate::suite::plan::{PlannedUnit, Subject};
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::TestSpec;
@@ -143,17 +142,37 @@ impl CheckKind for CompareKind {
             .map(|t| test_row(unit, t, seconds, 2 * n))
             .collect();
         rows.push(vectors_row(unit, &result, [pa, pb]));
-        let mut eq = unit.result("equivalence");
-        eq.outcome = Outcome::Accept;
-        eq.samples = 2 * n;
-        eq.metrics.insert(GATE.into(), json!(false));
-        eq.metrics.extend(result.equivalence.metrics());
-        rows.push(eq);
+        rows.push(equivalence_row(unit, &result, 2 * n));
         Ok(UnitOutput {
             results: rows,
             ..UnitOutput::default()
         })
     }
+}
+
+/// The `equivalence` row: the total variation bound between A and B on the equivalence
+/// partition. Informational, unless the unit lists `equivalence:E`: then it is a figure held
+/// to E, accepted when the upper confidence bound is below E (so "same" can be gated on "the
+/// variants differ by less than E", the claim a refactor needs).
+fn equivalence_row(unit: &PlannedUnit, result: &ComparisonResult, samples: u64) -> CheckResult {
+    let mut eq = unit.result("equivalence");
+    eq.samples = samples;
+    eq.metrics.extend(result.equivalence.metrics());
+    match unit.tests.iter().find_map(TestSpec::epsilon) {
+        Some(epsilon) => {
+            eq.threshold = Some(epsilon);
+            eq.outcome = if result.equivalence.tv_upper < epsilon {
+                Outcome::Accept
+            } else {
+                Outcome::Reject
+            };
+        }
+        None => {
+            eq.outcome = Outcome::Accept;
+            eq.set_informational();
+        }
+    }
+    eq
 }
 
 #[cfg(test)]
@@ -194,7 +213,7 @@ mod tests {
         assert!(!tests.iter().any(|t| t.contains("serial")));
         assert_eq!(tests[13..], ["vectors", "equivalence"]);
         let eq = &out.results[14];
-        assert_eq!(eq.metrics.get(GATE), Some(&json!(false)));
+        assert!(eq.is_informational());
         assert!(eq.metrics["tv_upper"].as_f64().unwrap() > 0.0);
         assert!(out.results[..13].iter().all(|r| r.p_value.is_some()));
         let u = unit(
@@ -207,5 +226,39 @@ mod tests {
         assert_eq!(out.results.len(), 19);
         let u = unit("marsaglia@f16", "gaussian", &["family"], Expect::Accept);
         assert!(CompareKind.run(&u, &ctx).is_err());
+    }
+
+    #[test]
+    fn equivalence_gates_on_the_certified_total_variation_when_asked() {
+        let ctx = RunContext::standalone(1, 1e-3);
+        let with = |spec: &str| {
+            let mut u = unit("marsaglia", "gaussian", &["family"], Expect::Accept);
+            u.tests
+                .push(TestSpec::parse(Kind::Compare, spec).expect("parses"));
+            let out = CompareKind.run(&u, &ctx).unwrap();
+            out.results
+                .into_iter()
+                .find(|r| r.test == "equivalence")
+                .expect("an equivalence row")
+        };
+        // Any total variation is at most 1: E = 0.9 is certified whatever the samples.
+        let loose = with("equivalence:0.9");
+        assert!(!loose.is_informational());
+        assert_eq!(loose.threshold, Some(0.9));
+        assert_eq!(loose.outcome, Outcome::Accept);
+        // The bound can never fall below the resolution of 5e4 samples a side (about 0.05 on
+        // cube:4's 96 cells), so E = 1e-4 cannot be certified: the row rejects.
+        let tight = with("equivalence:0.0001");
+        let resolution = tight.metrics["tv_resolution"].as_f64().unwrap();
+        assert!(resolution > 1e-4, "{resolution}");
+        assert_eq!(tight.outcome, Outcome::Reject);
+        for bad in [
+            "equivalence:0",
+            "equivalence:1.5",
+            "equivalence:x",
+            "equivalance:0.1",
+        ] {
+            assert!(TestSpec::parse(Kind::Compare, bad).is_err(), "{bad}");
+        }
     }
 }
