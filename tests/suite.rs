@@ -202,7 +202,10 @@ fn referenced_files(html: &str) -> Vec<String> {
         while let Some(i) = rest.find(attr) {
             rest = &rest[i + attr.len()..];
             let end = rest.find('"').unwrap();
-            out.push(rest[..end].to_string());
+            // In-page anchors (#unit-...) are links within the page, not files.
+            if !rest[..end].starts_with('#') {
+                out.push(rest[..end].to_string());
+            }
         }
     }
     out
@@ -284,7 +287,7 @@ fn a_run_writes_a_consistent_report() {
     let html = std::fs::read_to_string(out_dir.join("index.html")).unwrap();
     let pos = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));
     assert!(pos("PASS: suite frame-test") < pos("<h2>Claims</h2>"));
-    assert!(pos("<h2>Claims</h2>") < pos("<h2>Statistical tests</h2>"));
+    assert!(pos("<h2>Claims</h2>") < pos("<h2>Results by unit</h2>"));
     let refs = referenced_files(&html);
     let pngs: Vec<&String> = refs.iter().filter(|r| r.ends_with(".png")).collect();
     assert_eq!(pngs.len(), 3 * 3, "three plots for each of three maps");

@@ -295,14 +295,13 @@ impl UniformityFamily {
     /// Processes chunk `k` of directions: counts and vector stats go into `acc`; returns
     /// the chunk's floating-point sums and, for chunks within the marginal cap, its marginal
     /// values.
+    ///
+    /// The chunk goes through in passes, one test at a time over the whole chunk: first the
+    /// vector checks (and the frame and transform), then each partition's cell look-ups
+    /// (one dynamic call a chunk, the look-up inlined into its loop), the harmonic sums, and
+    /// the serial pairs. The sums still add the directions in stream order.
     fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
-        let tol = norm_tolerance(self.spec.precision);
-        let target = &self.spec.target;
-        let mut sob = SobolevAccumulator::default();
-        let mut serial = SerialMoments::default();
-        // The first cell of a non-overlapping pair, waiting for its second.
-        let mut pending_cell: Option<usize> = None;
         let keep = if self.spec.marginals {
             (self.spec.marginal_cap as u64)
                 .saturating_sub(first)
@@ -310,63 +309,97 @@ impl UniformityFamily {
         } else {
             0
         };
-        let mut mw = Vec::with_capacity(keep);
-        let mut mphi = Vec::with_capacity(keep);
-        for (i, &d) in dirs.iter().enumerate() {
-            let Some(unit) = acc.vectors.record(first + i as u64, to_f64(d), tol, target) else {
-                continue;
+        let Partial {
+            vectors,
+            counts,
+            serial_counts,
+            local,
+            pit,
+            ..
+        } = acc;
+        let (marginal_w, marginal_phi) =
+            self.testable_directions(first, dirs, keep, vectors, local, pit);
+        let pit: &[Vec3<f64>] = if self.needs_pit { pit } else { local };
+        for (b, counts) in self.binnings.iter().zip(counts.iter_mut()) {
+            let x = match b.space {
+                Space::Local => &local[..],
+                Space::Pit => pit,
             };
-            let local = match &self.frame {
-                Some(f) => to_frame(f, unit),
-                None => unit,
-            };
-            let local = self.target_z.nudge_into_support(local);
-            let (w, phi) = if self.needs_pit || i < keep {
-                self.target_z.own_coordinates(local)
-            } else {
-                (0.0, 0.0)
-            };
-            let pit = if self.needs_pit {
-                uniform_from_own_coordinates(w, phi)
-            } else {
-                local
-            };
-            for (b, counts) in self.binnings.iter().zip(acc.counts.iter_mut()) {
-                let x = match b.space {
-                    Space::Local => local,
-                    Space::Pit => pit,
-                };
-                counts[b.partition.cell(x)] += 1;
-            }
-            if self.spec.sobolev || self.serial_pairs.is_some() {
-                let p = polynomials(pit);
+            b.partition.count_into(x, counts);
+        }
+        let mut sobolev = SobolevAccumulator::default();
+        let mut serial = SerialMoments::default();
+        if self.spec.sobolev || self.serial_pairs.is_some() {
+            for &x in pit {
+                let p = polynomials(x);
                 if self.spec.sobolev {
-                    sob.push_polynomials(&p);
+                    sobolev.push_polynomials(&p);
                 }
                 if self.serial_pairs.is_some() {
                     serial.push_polynomials(&p);
                 }
             }
-            if let Some(sp) = &self.serial_pairs {
-                // The pair table's pairs do not overlap: every other direction opens one.
-                let c = sp.partition.cell(pit);
-                match pending_cell.take() {
-                    None => pending_cell = Some(c),
-                    Some(a) => acc.serial_counts[a * sp.partition.len() + c] += 1,
-                }
-            }
-            if i < keep {
-                mw.push(w);
-                mphi.push(phi / std::f64::consts::TAU);
+        }
+        if let Some(sp) = &self.serial_pairs {
+            // The pairs do not overlap: every other testable direction opens one, and an odd
+            // one left at the end of the chunk pairs with nothing.
+            let k = sp.partition.len();
+            for pair in pit.chunks_exact(2) {
+                let (a, c) = (sp.partition.cell(pair[0]), sp.partition.cell(pair[1]));
+                serial_counts[a * k + c] += 1;
             }
         }
         ChunkSums {
             k,
-            sobolev: sob,
+            sobolev,
             serial,
-            marginal_w: mw,
-            marginal_phi: mphi,
+            marginal_w,
+            marginal_phi,
         }
+    }
+
+    /// The vector-check pass of a chunk whose first direction has stream index `first`:
+    /// records every direction in `vectors`, and puts each testable one, in the target's frame
+    /// and nudged into its support, in `local` (and its probability integral transform in
+    /// `pit` when the family needs it). Returns the marginal values `(w, phi / 2 pi)` of the
+    /// testable directions among the chunk's first `keep`.
+    fn testable_directions<F: Real>(
+        &self,
+        first: u64,
+        dirs: &[Vec3<F>],
+        keep: usize,
+        vectors: &mut VectorStats,
+        local: &mut Vec<Vec3<f64>>,
+        pit: &mut Vec<Vec3<f64>>,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let tol = norm_tolerance(self.spec.precision);
+        let target = &self.spec.target;
+        local.clear();
+        pit.clear();
+        let mut mw = Vec::with_capacity(keep);
+        let mut mphi = Vec::with_capacity(keep);
+        for (i, &d) in dirs.iter().enumerate() {
+            let Some(unit) = vectors.record(first + i as u64, to_f64(d), tol, target) else {
+                continue;
+            };
+            let l = match &self.frame {
+                Some(f) => to_frame(f, unit),
+                None => unit,
+            };
+            let l = self.target_z.nudge_into_support(l);
+            local.push(l);
+            if self.needs_pit || i < keep {
+                let (w, phi) = self.target_z.own_coordinates(l);
+                if self.needs_pit {
+                    pit.push(uniform_from_own_coordinates(w, phi));
+                }
+                if i < keep {
+                    mw.push(w);
+                    mphi.push(phi / std::f64::consts::TAU);
+                }
+            }
+        }
+        (mw, mphi)
     }
 
     /// Runs the family over `n` directions drawn from `sampler` in `precision`, chunk `k`
@@ -473,6 +506,10 @@ struct Partial<'f> {
     counts: Vec<Vec<u64>>,
     serial_counts: Vec<u64>,
     chunks: Vec<ChunkSums>,
+    /// Scratch of [`UniformityFamily::process_chunk`], reused from chunk to chunk: the
+    /// chunk's testable directions in the target's frame, and their transform.
+    local: Vec<Vec3<f64>>,
+    pit: Vec<Vec3<f64>>,
 }
 
 impl<'f> Partial<'f> {
@@ -487,6 +524,8 @@ impl<'f> Partial<'f> {
                 .collect(),
             serial_counts: f.serial_cell_counts(),
             chunks: Vec::new(),
+            local: Vec::new(),
+            pit: Vec::new(),
         }
     }
 }

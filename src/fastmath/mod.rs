@@ -10,7 +10,10 @@
 #![warn(missing_docs)]
 
 mod coefficients;
+mod quarter_turns;
 mod sincos_2pi;
+
+pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 
 pub use sincos_2pi::{
     sincos_2pi_f32, sincos_2pi_f64, SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,

@@ -206,6 +206,15 @@ pub trait Partition: Send + Sync {
     /// The cell holding the unit direction `omega` (any finite nonzero vector is accepted;
     /// the result is always `< len()`).
     fn cell(&self, omega: Vec3<f64>) -> usize;
+    /// Adds one to `counts[self.cell(omega)]` for every direction of `dirs`. The engine calls
+    /// it once a chunk, so that behind a `dyn Partition` the look-up loop still runs with
+    /// `cell` inlined: this default body is compiled for each partition type.
+    #[inline]
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+        for &omega in dirs {
+            counts[self.cell(omega)] += 1;
+        }
+    }
     /// Exact cell probabilities under `target`.
     /// An error when the partition cannot give exact probabilities for this target (say so,
     /// naming the target; never return approximate numbers silently).

@@ -81,7 +81,7 @@ pub const MIN_PAIRS: u64 = 250;
 const SINGULAR: f64 = 1e-10;
 
 /// Running sums for the moment tests over one stretch of consecutive directions: the features'
-/// sums and products (for `μ` and `C0`; `square` holds only `a <= b`, it is symmetric), and the
+/// sums and products (for `μ` and `C0`; `square` is symmetric and only `a <= b` is read), and the
 /// lag-1 products with the sums of the first and second members of the pairs (for `C1`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SerialMoments {
@@ -114,8 +114,10 @@ impl SerialMoments {
         self.n += 1;
         for a in 0..DIM {
             self.sum[a] += f[a];
-            for b in a..DIM {
-                self.square[a][b] += f[a] * f[b];
+            // The whole square, though only `a <= b` is read: rows of fixed length vectorise,
+            // and each entry still adds its terms in stream order.
+            for (s, &fb) in self.square[a].iter_mut().zip(&f) {
+                *s += f[a] * fb;
             }
         }
         if let Some(prev) = self.previous {

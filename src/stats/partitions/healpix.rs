@@ -32,11 +32,21 @@
 
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
+use crate::fastmath::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 use crate::geometry::Vec3;
 use crate::stats::quadrature::gauss_legendre_3;
 use crate::stats::{CellProbabilities, Partition};
 use crate::targets::Target;
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
+
+/// The integers that fix a polar-cap cell ([`Healpix::polar_lines`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct PolarLines {
+    jp: i64,
+    jm: i64,
+    ring: i64,
+    step: i64,
+}
 
 /// HEALPix in the RING scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,12 +74,24 @@ impl Healpix {
     /// The cell of a point in the equatorial zone, `tt` in [0, 4).
     #[inline]
     fn equatorial_index(&self, z: f64, tt: f64) -> usize {
-        let n = self.nside as i64;
+        let (jp, jm) = self.equatorial_lines(z, tt);
+        self.equatorial_cell(jp, jm)
+    }
+
+    /// The indices of the ascending and the descending boundary lines below a point of the
+    /// equatorial zone: `floor(N (1/2 + tt -+ 3z/4))`. Each is non-decreasing in `tt`.
+    #[inline]
+    fn equatorial_lines(&self, z: f64, tt: f64) -> (i64, i64) {
         let nf = self.nside as f64;
         let a = nf * (0.5 + tt);
         let b = nf * 0.75 * z;
-        let jp = (a - b).floor() as i64; // ascending boundary line index
-        let jm = (a + b).floor() as i64; // descending
+        ((a - b).floor() as i64, (a + b).floor() as i64)
+    }
+
+    /// The equatorial cell between the lines `jp` and `jm`.
+    #[inline]
+    fn equatorial_cell(&self, jp: i64, jm: i64) -> usize {
+        let n = self.nside as i64;
         let ir = (n + 1 + jp - jm).clamp(1, 2 * n + 1); // ring, counted from ring N
         let shift = 1 - (ir & 1);
         let ip = (jp + jm - n + shift + 1).div_euclid(2).rem_euclid(4 * n);
@@ -79,17 +101,99 @@ impl Healpix {
     /// The cell of a point in a polar cap, `v = 1 - |z|`, `tt` in [0, 4).
     #[inline]
     fn polar_index(&self, north: bool, v: f64, tt: f64) -> usize {
+        let l = self.polar_lines(v, tt);
+        self.polar_cell(north, l.ring, l.step)
+    }
+
+    /// The boundary lines below a polar-cap point, `floor(tp T)` (non-decreasing in `tt`
+    /// within a quadrant) and `floor((1 - tp) T)` (non-increasing), its ring from the pole, and
+    /// the unwrapped step `floor(tt ring)` along it.
+    #[inline]
+    fn polar_lines(&self, v: f64, tt: f64) -> PolarLines {
         let n = self.nside as i64;
-        let tp = tt - tt.floor();
+        // tt >= 0, so truncation is its floor.
+        let tp = tt - (tt as i64) as f64;
         let t = self.nside as f64 * (3.0 * v).sqrt();
         let jp = (tp * t) as i64;
         let jm = ((1.0 - tp) * t) as i64;
-        let ir = (jp + jm + 1).clamp(1, n); // ring, counted from the pole
-        let ip = ((tt * ir as f64) as i64).rem_euclid(4 * ir);
+        let ring = (jp + jm + 1).clamp(1, n);
+        PolarLines {
+            jp,
+            jm,
+            ring,
+            step: (tt * ring as f64) as i64,
+        }
+    }
+
+    /// The polar cell of ring `ir` (from the pole) at unwrapped step `ip`.
+    #[inline]
+    fn polar_cell(&self, north: bool, ir: i64, ip: i64) -> usize {
+        let ip = ip.rem_euclid(4 * ir);
         if north {
             (2 * ir * (ir - 1) + ip) as usize
         } else {
             self.npix - (2 * ir * (ir + 1) - ip) as usize
+        }
+    }
+
+    /// The cell of `(x, y, zn)` (`zn` the normalized height, `polar_v = 1 - |zn|`) with the
+    /// azimuth from libm's `atan2`.
+    fn cell_by_atan2(&self, x: f64, y: f64, zn: f64, polar_v: f64) -> usize {
+        let mut tt = y.atan2(x) * FRAC_2_PI;
+        if tt < 0.0 {
+            tt += 4.0;
+        }
+        if tt >= 4.0 {
+            tt = 0.0;
+        }
+        if zn.abs() <= 2.0 / 3.0 {
+            self.equatorial_index(zn, tt)
+        } else {
+            self.polar_index(zn > 0.0, polar_v, tt)
+        }
+    }
+
+    /// [`Partition::cell`] of a unit direction with the azimuth always from libm's `atan2`
+    /// (for tests: the fast path must agree with it everywhere).
+    #[cfg(test)]
+    pub(super) fn cell_exact(&self, omega: Vec3<f64>) -> usize {
+        let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
+        let [x, y, z] = omega.map(|c| c / m);
+        let rxy2 = x * x + y * y;
+        let r = (rxy2 + z * z).sqrt();
+        self.cell_by_atan2(x, y, z / r, rxy2 / (r * (r + z.abs())))
+    }
+
+    /// The cell from an azimuth known only to within `err` of `tt` (quarter turns): `Some`
+    /// when every azimuth in `[tt - err, tt + err]` gives the same cell, `None` when the
+    /// interval may hold a boundary (or the wrap at 0 / 4), and only the exact azimuth can
+    /// tell. The indices are monotone in `tt` within a quadrant, so equal indices at both
+    /// ends of the interval are equal throughout it. Every value floored here is checked to
+    /// be non-negative, so truncation (`as i64`, one instruction) is the floor the exact
+    /// path takes (a library call on baseline x86-64).
+    #[inline]
+    fn cell_within(&self, zn: f64, polar_v: f64, tt: f64, err: f64) -> Option<usize> {
+        let (lo, hi) = (tt - err, tt + err);
+        if !(lo >= 0.0 && hi < 4.0 && lo as i64 == hi as i64) {
+            return None;
+        }
+        let nf = self.nside as f64;
+        if zn.abs() <= 2.0 / 3.0 {
+            let b = nf * 0.75 * zn;
+            let lines = |tt: f64| {
+                let a = nf * (0.5 + tt);
+                (a - b, a + b)
+            };
+            let ((p0, m0), (p1, m1)) = (lines(lo), lines(hi));
+            if p0 < 0.0 || m0 < 0.0 {
+                return None;
+            }
+            let (jp, jm) = (p0 as i64, m0 as i64);
+            ((jp, jm) == (p1 as i64, m1 as i64)).then(|| self.equatorial_cell(jp, jm))
+        } else {
+            // Equal lines at both ends fix the ring throughout, and then the step is monotone.
+            let l = self.polar_lines(polar_v, lo);
+            (l == self.polar_lines(polar_v, hi)).then(|| self.polar_cell(zn > 0.0, l.ring, l.step))
         }
     }
 
@@ -254,6 +358,11 @@ impl Partition for Healpix {
         self.npix
     }
 
+    /// The azimuth comes from [`quarter_turns`], a bounded polynomial `atan2`; only where a
+    /// cell boundary lies within its error bound of the direction (about one direction in
+    /// `1e10 / N`) does the cell come from libm's `atan2`. Either way the cell is the one the
+    /// exact azimuth gives.
+    #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         // Scale by the largest component so that r neither overflows nor underflows.
         let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
@@ -264,18 +373,14 @@ impl Partition for Healpix {
         let rxy2 = x * x + y * y;
         let r = (rxy2 + z * z).sqrt();
         let zn = z / r;
-        let mut tt = y.atan2(x) * FRAC_2_PI;
-        if tt < 0.0 {
-            tt += 4.0;
+        let polar_v = rxy2 / (r * (r + z.abs()));
+        if rxy2 > 0.0 {
+            let fast = quarter_turns(x, y);
+            if let Some(c) = self.cell_within(zn, polar_v, fast, QUARTER_TURNS_MAX_ABS_ERROR) {
+                return c;
+            }
         }
-        if tt >= 4.0 {
-            tt = 0.0;
-        }
-        if zn.abs() <= 2.0 / 3.0 {
-            self.equatorial_index(zn, tt)
-        } else {
-            self.polar_index(zn > 0.0, rxy2 / (r * (r + z.abs())), tt)
-        }
+        self.cell_by_atan2(x, y, zn, polar_v)
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {

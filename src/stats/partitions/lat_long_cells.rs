@@ -108,6 +108,7 @@ impl Partition for LatLongCells {
         self.nphi * self.ntheta
     }
 
+    #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         let [mut x, mut y, mut z] = omega;
         // A non-unit vector has the cell of its direction: z is divided by the length (x and y

@@ -144,3 +144,51 @@ fn poles_zero_and_wrap_land_in_valid_cells() {
         assert!(h.cell(w) < n, "{w:?}");
     }
 }
+
+/// A unit direction at height `z` and azimuth `tt` quarter turns.
+fn at(z: f64, tt: f64) -> Vec3<f64> {
+    let phi = tt * std::f64::consts::FRAC_PI_2;
+    let s = (1.0 - z * z).max(0.0).sqrt();
+    [s * phi.cos(), s * phi.sin(), z]
+}
+
+#[test]
+fn the_fast_azimuth_gives_the_exact_cell_everywhere_and_on_the_boundaries() {
+    // Random directions, and directions placed on every kind of boundary line and within
+    // 1e-13 .. 1e-9 quarter turns of it, where the polynomial azimuth is within its error
+    // bound of the boundary and the look-up must fall back to atan2.
+    let offsets = [0.0, 1e-13, -1e-13, 3e-11, -3e-11, 1e-9, -1e-9];
+    for n in [1usize, 2, 5, 64, 1000, 2048] {
+        let h = Healpix::new(n).unwrap();
+        let nf = n as f64;
+        let mut rng = chunk_rng(0x4ea1 + n as u64, 0, 0);
+        for _ in 0..200_000 {
+            let d = random_unit(&mut rng);
+            assert_eq!(h.cell(d), h.cell_exact(d), "nside {n}, {d:?}");
+        }
+        for _ in 0..20_000 {
+            let u = uniform_f64(&mut rng);
+            let k = (uniform_f64(&mut rng) * 4.0 * nf).floor();
+            for e in offsets {
+                // Equatorial lines N (1/2 + tt -+ 3z/4) = k.
+                let z = (u * 2.0 - 1.0) * (2.0 / 3.0);
+                let mut dirs = vec![
+                    at(z, k / nf - 0.5 + 0.75 * z + e),
+                    at(z, k / nf - 0.5 - 0.75 * z + e),
+                    // Meridians tt = integer, and the cap lines tp T = k.
+                    at(0.9 * u + 0.1 * (u - 0.5), (k / nf).floor() + e),
+                ];
+                let zc = 2.0 / 3.0 + u / 3.0;
+                let t = nf * (3.0 * (1.0 - zc)).sqrt();
+                let q = (k / nf).floor();
+                let j = (u * t).floor().max(1.0);
+                dirs.push(at(zc, q + j / t + e));
+                dirs.push(at(-zc, q + 1.0 - j / t + e));
+                for d in dirs {
+                    let (fast, exact) = (h.cell(d), h.cell_exact(d));
+                    assert_eq!(fast, exact, "nside {n}, {d:?}");
+                }
+            }
+        }
+    }
+}
