@@ -51,7 +51,7 @@ fn min_index(a: Option<u64>, b: Option<u64>) -> Option<u64> {
 impl VectorStats {
     /// Records direction number `index`; returns the unit vector to test, or `None` when the
     /// vector cannot be tested at all (non-finite or zero).
-    #[inline]
+    #[inline(always)]
     pub fn record(
         &mut self,
         index: u64,
