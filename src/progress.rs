@@ -34,7 +34,7 @@ pub fn summarize(rows: &[CheckResult]) -> String {
     }
     let failed = rows
         .iter()
-        .filter(|r| crate::suite::gate::counts(r) && !r.passed)
+        .filter(|r| crate::gate::counts(r) && !r.passed)
         .count();
     let min_p = rows
         .iter()
@@ -76,10 +76,7 @@ impl ProgressSink for Lines {
 
 /// `verdict: pass (12 passed, 0 failed, 1 skipped)`.
 pub fn verdict_line(results: &Results) -> String {
-    let counted = results
-        .checks
-        .iter()
-        .filter(|r| crate::suite::gate::counts(r));
+    let counted = results.checks.iter().filter(|r| crate::gate::counts(r));
     let (mut passed, mut failed) = (0, 0);
     for r in counted {
         if r.passed {

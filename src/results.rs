@@ -220,3 +220,15 @@ pub struct RunInfo {
     /// The version of hatbox that made the run.
     pub hatbox_version: String,
 }
+
+/// A picture a unit made ([`crate::figures::Artifact`]), with the unit's id and the PNG file
+/// the report writes it to: what a run hands the report beside its rows.
+#[derive(Clone, Debug)]
+pub struct UnitArtifact {
+    /// The id of the unit that made it; empty for run-wide pictures.
+    pub unit_id: String,
+    /// `<unit id>-<name>.png` with every character outside `[A-Za-z0-9._-]` made `-`.
+    pub file: String,
+    /// The picture's data and caption.
+    pub artifact: crate::figures::Artifact,
+}

@@ -7,10 +7,13 @@
 //! `seed`, the junit `seed` property, the page's "seed N") and the run id (`run.run_id`, the
 //! junit `run_id` property, the page's `run-id` element).
 
+#[path = "suite_support/execute.rs"]
+mod execute;
 #[allow(dead_code)]
 #[path = "suite_support/fakes.rs"]
 mod fakes;
 
+use execute::execute;
 use fakes::{FailsSecond, FakeJacobian, FakePValues};
 use hatbox::suite::{plan, CheckKind, Plan, PlanOptions};
 use std::collections::BTreeMap;
@@ -157,13 +160,7 @@ fn an_interrupted_rerun_leaves_the_complete_report_untouched() {
     let root = temp_dir("interrupted");
     let dir = root.join("out");
     let kinds: [&dyn CheckKind; 2] = [&FakeJacobian, &FakePValues];
-    let first = hatbox::report::execute(
-        &suite_plan(&root, 1, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap();
+    let first = execute(&suite_plan(&root, 1, None), &kinds, &dir).unwrap();
     assert_eq!(identity(&dir).0, 1);
     let before = snapshot(&dir);
     assert!(before.keys().any(|n| n.ends_with(".png")));
@@ -171,14 +168,9 @@ fn an_interrupted_rerun_leaves_the_complete_report_untouched() {
     // A rerun with another seed whose second unit fails (exit 2 in the CLI).
     let failing = FailsSecond(Default::default());
     let kinds: [&dyn CheckKind; 2] = [&failing, &FakePValues];
-    let e = hatbox::report::execute(
-        &suite_plan(&root, 2, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = execute(&suite_plan(&root, 2, None), &kinds, &dir)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("area/lat-long/f64"), "{e}");
     assert_eq!(snapshot(&dir), before, "the complete report was changed");
     assert_eq!(identity(&dir).0, 1);
@@ -201,13 +193,7 @@ fn an_interrupted_rerun_leaves_the_complete_report_untouched() {
 
     // The next run clears what the interrupted one left and swaps its report in.
     let kinds: [&dyn CheckKind; 2] = [&FakeJacobian, &FakePValues];
-    hatbox::report::execute(
-        &suite_plan(&root, 3, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap();
+    execute(&suite_plan(&root, 3, None), &kinds, &dir).unwrap();
     assert_eq!(identity(&dir).0, 3);
     only_the_report_in(&root, "out");
     std::fs::remove_dir_all(&root).unwrap();
@@ -219,14 +205,9 @@ fn a_first_run_interrupted_leaves_no_report() {
     let dir = root.join("out");
     let failing = FailsSecond(Default::default());
     let kinds: [&dyn CheckKind; 1] = [&failing];
-    let e = hatbox::report::execute(
-        &suite_plan(&root, 1, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = execute(&suite_plan(&root, 1, None), &kinds, &dir)
+        .unwrap_err()
+        .to_string();
     assert!(
         !dir.exists(),
         "an incomplete report took the report's place"
@@ -286,23 +267,11 @@ fn a_rerun_replaces_every_file_together() {
     let root = temp_dir("rerun");
     let dir = root.join("out");
     let kinds: [&dyn CheckKind; 2] = [&FakeJacobian, &FakePValues];
-    hatbox::report::execute(
-        &suite_plan(&root, 1, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap();
+    execute(&suite_plan(&root, 1, None), &kinds, &dir).unwrap();
     let (_, first_id) = identity(&dir);
     assert!(names(&dir).iter().any(|n| n.starts_with("area-lat-long")));
     // Different results: another seed, and only the fake-p units (no jacobian plots).
-    let second = hatbox::report::execute(
-        &suite_plan(&root, 2, Some("fake-p")),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap();
+    let second = execute(&suite_plan(&root, 2, Some("fake-p")), &kinds, &dir).unwrap();
     let (seed, id) = identity(&dir);
     assert_eq!(seed, 2);
     assert_ne!(id, first_id);
@@ -323,14 +292,9 @@ fn a_directory_that_is_not_a_report_is_refused_before_the_run() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("thesis.tex"), "mine").unwrap();
     let kinds: [&dyn CheckKind; 1] = [&FakeJacobian];
-    let e = hatbox::report::execute(
-        &suite_plan(&root, 1, None),
-        &kinds,
-        &dir,
-        &hatbox::progress::Silent,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = execute(&suite_plan(&root, 1, None), &kinds, &dir)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("'thesis.tex'"), "{e}");
     assert_eq!(names(&dir), ["thesis.tex"]);
     only_the_report_in(&root, "out");

@@ -3,9 +3,12 @@
 //! matches the schema, a junit.xml that parses, an index.html whose every reference exists,
 //! and leaves no temporary file; results do not depend on the thread count.
 
+#[path = "suite_support/execute.rs"]
+mod execute;
 #[path = "suite_support/fakes.rs"]
 mod fakes;
 
+use execute::execute;
 use fakes::{FailsSecond, FakeJacobian, FakePValues};
 use hatbox::results::{CheckResult, ClaimVerdict, Outcome, Results, Verdict};
 use hatbox::suite::{plan, CheckKind, Plan, PlanOptions};
@@ -214,7 +217,7 @@ fn a_run_writes_a_consistent_report() {
     let plan = suite_plan(&dir, 2);
     let out_dir = dir.join("out");
     let kinds: [&dyn CheckKind; 2] = [&FakeJacobian, &FakePValues];
-    let out = hatbox::report::execute(&plan, &kinds, &out_dir, &hatbox::progress::Silent).unwrap();
+    let out = execute(&plan, &kinds, &out_dir).unwrap();
 
     // results.json round-trips and matches the schema.
     let text = std::fs::read_to_string(out_dir.join("results.json")).unwrap();
@@ -304,7 +307,7 @@ fn a_run_writes_a_consistent_report() {
     for e in std::fs::read_dir(&out_dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         assert!(
-            !hatbox::report::atomic::is_temp_name(&name),
+            !hatbox::atomic_file::is_temp_name(&name),
             "{name} left behind"
         );
     }
@@ -413,8 +416,7 @@ fn an_interrupted_run_keeps_the_finished_units() {
     let out_dir = dir.join("out");
     let failing = FailsSecond(Default::default());
     let kinds: [&dyn CheckKind; 1] = [&failing];
-    let e =
-        hatbox::report::execute(&plan, &kinds, &out_dir, &hatbox::progress::Silent).unwrap_err();
+    let e = execute(&plan, &kinds, &out_dir).unwrap_err();
     assert!(e.to_string().contains("area/lat-long/f64"), "{e}");
     // The partial results stay in the staging directory; no report took out_dir's place.
     assert!(!out_dir.exists());

@@ -11,7 +11,7 @@
 //! first, and the count is reported. An all-zero map converts (its power, 0, is preserved);
 //! only sampling refuses it.
 //!
-//! Output files are written atomically (`hatbox::report::atomic::write_atomic_with`): a
+//! Output files are written atomically (`hatbox::atomic_file::write_atomic_with`): a
 //! failed write (a full disk, a missing directory) is an error naming the file and the OS
 //! error, exit 2, and leaves OUT absent or as it was, never truncated; "wrote" (and the
 //! conversion report) is printed only once the file is in place.

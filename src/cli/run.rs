@@ -4,9 +4,11 @@ use super::stdout::{say, say_raw};
 use super::Outcome;
 use anyhow::Context;
 use clap::Args;
+use hatbox::error::HatboxError;
+use hatbox::progress::ProgressSink;
 use hatbox::results::Verdict;
-use hatbox::suite::{CheckKind, PlanOptions};
-use std::path::PathBuf;
+use hatbox::suite::{CheckKind, Plan, PlanOptions, RunOutput, Suite};
+use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Clone)]
 pub struct RunArgs {
@@ -50,12 +52,9 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
         say_raw!("{}", plan.render());
         return Ok(Outcome::Pass);
     }
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| hatbox::report::default_out_dir(&suite));
+    let dir = args.out.clone().unwrap_or_else(|| default_out_dir(&suite));
     let progress = hatbox::progress::for_stderr();
-    let out = hatbox::report::execute(&plan, kinds, &dir, progress.as_ref())
+    let out = execute(&plan, kinds, &dir, progress.as_ref())
         .with_context(|| format!("running suite {}", args.suite.display()))?;
     say!(
         "{}; report in {}",
@@ -68,5 +67,30 @@ pub fn run(args: &RunArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome> 
     Ok(match out.results.verdict {
         Verdict::Pass => Outcome::Pass,
         Verdict::Fail | Verdict::Inconclusive | Verdict::Incomplete => Outcome::Fail,
+    })
+}
+
+/// `reports/<suite name>`, the default output directory.
+pub fn default_out_dir(suite: &Suite) -> PathBuf {
+    Path::new("reports").join(&suite.name)
+}
+
+/// Runs `plan` and has the report written into `dir` as it goes
+/// ([`hatbox::report::write_staged`]): results.json is rewritten after every unit, marked
+/// incomplete, then the PNGs, junit.xml, index.html and the final results.json are written,
+/// and the report replaces `dir` only when the run has finished. An interrupted run leaves
+/// `dir` as it was; its error names the staging results.json that keeps the finished units.
+pub fn execute(
+    plan: &Plan,
+    kinds: &[&dyn CheckKind],
+    dir: &Path,
+    progress: &dyn ProgressSink,
+) -> Result<RunOutput, HatboxError> {
+    hatbox::report::write_staged(dir, |staging| {
+        let out = hatbox::suite::run_plan(plan, kinds, progress, &mut |results, _| {
+            hatbox::report::json::write(staging, results)
+        })?;
+        hatbox::report::write_all(staging, &out.results, &out.artifacts)?;
+        Ok(out)
     })
 }

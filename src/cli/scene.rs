@@ -47,7 +47,7 @@ pub fn run(args: &SceneArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome
     let plan = hatbox::scene::plan::plan(&facts);
     let toml = emit::suite_toml(&plan);
     if let Some(out) = &args.emit_suite {
-        hatbox::report::atomic::write_atomic(out, toml.as_bytes())?;
+        hatbox::atomic_file::write_atomic(out, toml.as_bytes())?;
         eprintln!("hatbox: wrote {}", out.display());
     }
     let mut json = emit::plan_json(&plan);
@@ -90,12 +90,12 @@ pub fn run(args: &SceneArgs, kinds: &[&dyn CheckKind]) -> anyhow::Result<Outcome
     let dir = args
         .out
         .clone()
-        .unwrap_or_else(|| hatbox::report::default_out_dir(&suite));
+        .unwrap_or_else(|| super::run::default_out_dir(&suite));
     if !args.json {
         say_raw!("{}", emit::plan_text(&plan));
     }
     let progress = hatbox::progress::for_stderr();
-    let out = hatbox::report::execute(&suite_plan, kinds, &dir, progress.as_ref())
+    let out = super::run::execute(&suite_plan, kinds, &dir, progress.as_ref())
         .with_context(|| format!("running scene {}", args.scene.display()))?;
     let report = dir.join(hatbox::report::html::FILE);
     if args.json {

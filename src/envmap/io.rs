@@ -133,7 +133,7 @@ pub fn load(path: &Path, param: Option<Parametrization>) -> Result<EnvMap, Hatbo
 }
 
 /// Writes a map by extension: `.hdr` or `.exr` as f32 RGB, `.png` as a tone-mapped preview,
-/// atomically ([`crate::report::atomic::write_atomic_with`]): the encoder streams into a
+/// atomically ([`crate::atomic_file::write_atomic_with`]): the encoder streams into a
 /// temporary file beside `path` that replaces it only once written and synced, so a full disk
 /// or any other write error is returned naming `path` and leaves no partial file.
 pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
@@ -164,7 +164,7 @@ pub fn save(map: &EnvMap, path: &Path) -> Result<(), HatboxError> {
                 image::ImageFormat::OpenExr
             };
             let img = image::DynamicImage::ImageRgb32F(img);
-            crate::report::atomic::write_atomic_with(path, |w| {
+            crate::atomic_file::write_atomic_with(path, |w| {
                 img.write_to(w, format).map_err(|e| encode_error(path, e))
             })
         }
@@ -226,7 +226,7 @@ pub fn write_png_preview(
     let px = tone_map(map, exposure);
     let img = image::RgbImage::from_raw(map.width() as u32, map.height() as u32, px)
         .ok_or_else(|| HatboxError::Invalid(format!("{}: image buffer size", path.display())))?;
-    crate::report::atomic::write_atomic_with(path, |w| {
+    crate::atomic_file::write_atomic_with(path, |w| {
         img.write_to(w, image::ImageFormat::Png)
             .map_err(|e| encode_error(path, e))
     })

@@ -16,8 +16,8 @@
 //! run's verdict is worse than `pass` where the old one passed: that is how CI compares a branch
 //! with main, and `hatbox diff` exits 1.
 
-use super::atomic::write_atomic;
 use super::junit::escape;
+use crate::atomic_file::write_atomic;
 use crate::error::HatboxError;
 use crate::results::{CheckResult, Outcome, Results, Verdict, SCHEMA};
 use serde::Serialize;

@@ -16,12 +16,13 @@ mod svg;
 #[warn(missing_docs)]
 mod tables;
 
-use super::atomic::write_atomic;
 use super::junit::escape;
 use super::PlotFile;
+use crate::atomic_file::write_atomic;
 use crate::error::HatboxError;
+use crate::gate;
+use crate::results::UnitArtifact;
 use crate::results::{CheckResult, Expect, Results, Verdict};
-use crate::suite::{gate, UnitArtifact};
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -1,6 +1,6 @@
 //! results.json (schema `hatbox.results/1`, DESIGN.md): the [`Results`] model, pretty-printed.
 
-use super::atomic::write_atomic;
+use crate::atomic_file::write_atomic;
 use crate::error::HatboxError;
 use crate::results::Results;
 use std::path::Path;

@@ -6,7 +6,7 @@
 //! `hatbox.run/complete`, with an `<error>` saying how many units ran, so that a CI system
 //! reading the file never counts it a pass.
 
-use super::atomic::write_atomic;
+use crate::atomic_file::write_atomic;
 use crate::error::HatboxError;
 use crate::results::{CheckResult, Expect, Outcome, Results, Verdict};
 use std::fmt::Write as _;
@@ -63,7 +63,7 @@ fn metrics_text(r: &CheckResult) -> String {
 }
 
 pub fn to_string(results: &Results) -> String {
-    let counted = |r: &&CheckResult| crate::suite::gate::counts(r);
+    let counted = |r: &&CheckResult| crate::gate::counts(r);
     let tests = results.checks.len();
     let failures = results
         .checks
@@ -72,8 +72,8 @@ pub fn to_string(results: &Results) -> String {
         .filter(|r| !r.passed)
         .count();
     // A skipped row that leaves the gate undecided is a failure to a CI that reads only this
-    // file: the evidence asked for is missing (crate::suite::gate::missing_evidence).
-    let missing: Vec<&str> = crate::suite::gate::missing_evidence(&results.checks)
+    // file: the evidence asked for is missing (crate::gate::missing_evidence).
+    let missing: Vec<&str> = crate::gate::missing_evidence(&results.checks)
         .iter()
         .map(|r| r.id.as_str())
         .collect();

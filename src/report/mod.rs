@@ -2,7 +2,6 @@
 //! file written atomically, and the directory replaced as a whole when the run finishes
 //! ([`swap`]): the report directory always holds one run's report, or none.
 
-pub mod atomic;
 #[warn(missing_docs)]
 pub mod diff;
 pub mod html;
@@ -12,9 +11,10 @@ pub mod plots;
 pub mod summary;
 pub mod swap;
 
+use crate::atomic_file as atomic;
 use crate::error::HatboxError;
 use crate::results::Results;
-use crate::suite::UnitArtifact;
+use crate::results::UnitArtifact;
 use std::path::Path;
 
 /// A plot as the page shows it: its file, or why it could not be drawn.
@@ -68,32 +68,17 @@ pub fn write_all(
     Ok(files)
 }
 
-/// `reports/<suite name>`, the default output directory.
-pub fn default_out_dir(suite: &crate::suite::Suite) -> std::path::PathBuf {
-    Path::new("reports").join(&suite.name)
-}
-
-/// Runs `plan` and writes its report into `dir`, by the protocol of [`swap`]: everything goes
-/// to a sibling staging directory `.NAME.staging-PID` (results.json rewritten after every
-/// unit, marked incomplete, then the PNGs, junit.xml, index.html and the final results.json),
-/// which replaces `dir` only when the run has finished. An interrupted run leaves `dir` as it
-/// was; its error names the staging results.json that keeps the finished units.
-pub fn execute(
-    plan: &crate::suite::Plan,
-    kinds: &[&dyn crate::suite::CheckKind],
+/// Writes a report into `dir` by the protocol of [`swap`]: `write` is given a sibling staging
+/// directory `.NAME.staging-PID` and writes every file there (a run rewrites results.json after
+/// every unit, marked incomplete, then writes [`write_all`]); the staging directory replaces
+/// `dir` only when `write` returns `Ok`. When it fails, `dir` is left as it was, and the error
+/// names the staging results.json that keeps what was written.
+pub fn write_staged<T>(
     dir: &Path,
-    progress: &dyn crate::suite::progress_sink::ProgressSink,
-) -> Result<crate::suite::RunOutput, HatboxError> {
+    write: impl FnOnce(&Path) -> Result<T, HatboxError>,
+) -> Result<T, HatboxError> {
     let staged = swap::Staged::prepare(dir)?;
-    let staging = staged.staging().to_path_buf();
-    let run = (|| {
-        let out = crate::suite::run_plan(plan, kinds, progress, &mut |results, _| {
-            json::write(&staging, results)
-        })?;
-        write_all(&staging, &out.results, &out.artifacts)?;
-        Ok(out)
-    })();
-    match run {
+    match write(staged.staging()) {
         Ok(out) => {
             staged.commit()?;
             Ok(out)

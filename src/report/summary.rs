@@ -7,7 +7,7 @@
 
 use crate::figures::{Artifact, Bar, BarChart, Plot, RejectChart, RejectRow};
 use crate::results::Results;
-use crate::suite::UnitArtifact;
+use crate::results::UnitArtifact;
 use std::collections::BTreeMap;
 
 fn num(r: &crate::results::CheckResult, k: &str) -> Option<f64> {
@@ -95,7 +95,7 @@ pub fn plots(results: &Results) -> Vec<UnitArtifact> {
         };
         let family = r
             .metrics
-            .get(crate::suite::gate::FAMILY)
+            .get(crate::gate::FAMILY)
             .and_then(|f| f.as_str())
             .unwrap_or(&r.id)
             .to_string();

@@ -15,7 +15,7 @@
 //!    complete report) is renamed back to `DIR`. The other `.old-` and the `.staging-`
 //!    directories (the partial results of interrupted runs) are then removed. `DIR`, if it
 //!    exists, must be an earlier report (a results.json of this schema, and only
-//!    results.json, junit.xml, index.html, PNGs and temporary files of [`super::atomic`]) or
+//!    results.json, junit.xml, index.html, PNGs and temporary files of [`crate::atomic_file`]) or
 //!    empty, and on the same file system as `PARENT`: anything else is refused before the run
 //!    starts, because step 3 replaces `DIR` as a whole. Then `PARENT/.NAME.staging-PID` is
 //!    created empty.
@@ -37,7 +37,8 @@
 //! running into one `DIR` at once: the last to swap wins, or one fails cleanly at its swap
 //! (exit 2, its report left in its staging directory); neither leaves a mixed report.
 
-use super::{atomic, html, json, junit};
+use super::{html, json, junit};
+use crate::atomic_file as atomic;
 use crate::error::HatboxError;
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -1,13 +1,12 @@
 //! Suites: a TOML file says what to check ([`schema`], [`parse`]); planning expands it into
 //! units of work and estimates their cost ([`plan`]); the runner hands each unit to the
 //! [`CheckKind`] that implements its kind, applies Holm across the run's gates and decides
-//! the claims ([`run`], [`gate`], [`claims`], with the typed figures of [`evidence`]); [`crate::report`] writes what came out.
+//! the claims ([`run`], [`crate::gate`], [`claims`], with the typed figures of [`evidence`]); [`crate::report`] writes what came out.
 
 pub mod claims;
 pub mod compare_pair;
 pub mod cost;
 pub mod evidence;
-pub mod gate;
 pub mod kinds;
 pub mod parse;
 pub mod plan;
@@ -20,7 +19,7 @@ pub mod test_spec;
 pub use crate::figures::{Artifact, Plot};
 pub use parse::{load, parse_str};
 pub use plan::{plan, Plan, PlanOptions, PlannedUnit, Subject};
-pub use run::{run_plan, CheckKind, RunContext, RunOutput, UnitArtifact, UnitOutput};
+pub use run::{run_plan, CheckKind, RunContext, RunOutput, UnitOutput};
 pub use test_spec::{PartitionFamily, PartitionSpec, TestSpec};
 
 use crate::real::Precision;

@@ -1,5 +1,5 @@
 //! The runner: each planned unit goes to the [`CheckKind`] of its kind, in plan order; after
-//! each unit the rows so far are gated ([`super::gate`]), the claims decided
+//! each unit the rows so far are gated ([`crate::gate`]), the claims decided
 //! ([`super::claims`]) and handed to a checkpoint (which rewrites results.json), so an
 //! interrupted run keeps what finished.
 //!
@@ -8,13 +8,14 @@
 //! (seed, unit stream, chunk) ([`RunContext::chunk_rng`]) and merges them in chunk order, so
 //! the rows do not depend on the thread count.
 
+use super::claims;
 use super::evidence::{Figures, TypedEvidence};
 use super::plan::{Plan, PlannedUnit};
 use super::progress_sink::ProgressSink;
-use super::{claims, gate};
 use crate::error::HatboxError;
 use crate::figures::Artifact;
-use crate::results::{CheckResult, Results, RunInfo, Verdict, SCHEMA};
+use crate::gate;
+use crate::results::{CheckResult, Results, RunInfo, UnitArtifact, Verdict, SCHEMA};
 use crate::rng::HatRng;
 use std::any::Any;
 use std::collections::{BTreeMap, HashSet};
@@ -58,15 +59,6 @@ impl From<Vec<CheckResult>> for UnitOutput {
             ..UnitOutput::default()
         }
     }
-}
-
-/// An artifact with the unit that made it and the PNG file name it is written to.
-#[derive(Clone, Debug)]
-pub struct UnitArtifact {
-    pub unit_id: String,
-    /// `<unit id>-<name>.png` with every character outside `[A-Za-z0-9._-]` made `-`.
-    pub file: String,
-    pub artifact: Artifact,
 }
 
 type Cell = Arc<Mutex<Option<Arc<dyn Any + Send + Sync>>>>;

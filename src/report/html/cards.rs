@@ -4,9 +4,9 @@
 
 use super::charts;
 use super::{anchor, unit_of, Page};
+use crate::gate;
 use crate::report::junit::escape;
 use crate::results::{CheckResult, ClaimResult, ClaimVerdict, Outcome};
-use crate::suite::gate;
 use std::fmt::Write as _;
 
 fn verdict_word(v: ClaimVerdict) -> &'static str {
@@ -86,10 +86,10 @@ pub fn failures(s: &mut String, page: &Page<'_>) {
 
 /// The picture of a claim's card: the figure the claim is decided by, where the run has it.
 fn claim_picture(page: &Page<'_>, c: &ClaimResult) -> String {
-    let arts: Vec<&crate::suite::UnitArtifact> =
+    let arts: Vec<&crate::results::UnitArtifact> =
         charts::of_units(page.artifacts, &c.evidence).collect();
     let png = |name: &str, prefer: &str| -> Option<String> {
-        let mut of_name: Vec<&&crate::suite::UnitArtifact> =
+        let mut of_name: Vec<&&crate::results::UnitArtifact> =
             arts.iter().filter(|a| a.artifact.name == name).collect();
         of_name.sort_by_key(|a| !a.unit_id.contains(prefer));
         of_name.first().map(|a| page.img(&a.file))

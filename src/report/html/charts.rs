@@ -5,8 +5,9 @@
 use super::svg::{dot_plot, line_chart, Axis, DotGroup, DotRow, Frame, Line};
 use super::{metric, precision};
 use crate::figures::Plot;
+use crate::gate;
+use crate::results::UnitArtifact;
 use crate::results::{CheckResult, Results};
-use crate::suite::{gate, UnitArtifact};
 use std::collections::BTreeMap;
 
 /// Subjects drawn as baselines in the timing chart: rejection from the cube, the common

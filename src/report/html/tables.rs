@@ -6,9 +6,9 @@
 use super::sphere;
 use super::{anchor, metrics_text, num, p_cell, precision, unit_of, word, Page};
 use crate::figures::Plot;
+use crate::gate;
 use crate::report::junit::escape;
 use crate::results::{CheckResult, Outcome};
-use crate::suite::gate;
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 

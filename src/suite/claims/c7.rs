@@ -4,9 +4,9 @@
 
 use crate::envmap::efficiency::{EfficiencyEvidence, EfficiencyOver};
 use crate::envmap::EnvSamplerKind;
+use crate::gate;
 use crate::results::{CheckResult, ClaimVerdict};
 use crate::suite::evidence::TypedEvidence;
-use crate::suite::gate;
 
 /// The lat-long sampler C7 compares against, and the equal-area ones it compares.
 const LAT_LONG_SIN: EnvSamplerKind = EnvSamplerKind::LatLongSin;

@@ -214,7 +214,7 @@ fn test_rows(
         }
         if let Some((lo, hi)) = t.cubature_p_range {
             row.metrics.insert(
-                crate::suite::gate::CUBATURE_P_RANGE.into(),
+                crate::gate::CUBATURE_P_RANGE.into(),
                 json!([lo.value, hi.value]),
             );
         }
