@@ -21,17 +21,15 @@
 //! and the `Sampler` around them are the shape every rejection sampler shares
 //! ([`super::rejection_blocks::RejectionMethod`]).
 
-use super::dispatch::{dispatched_fills, uniform53};
+use super::dispatch::dispatched_fills;
 use super::rejection_blocks::{
-    fill_in_blocks, rejection_sampler, uniform_sphere_info, until_kept, words_u64, Block,
-    RejectionMethod,
+    fill_f32_in_blocks, fill_f64_in_blocks, rejection_sampler, uniform_sphere_info, RejectionMethod,
 };
 use super::{SamplerInfo, SamplerParams};
 use crate::error::HatboxError;
 use crate::geometry::{scale, Vec3};
 use crate::real::Real;
-use crate::rng::{f32_from_bits, uniform_f32, uniform_f64, uniform_pair_f32, HatRng};
-use rand::RngCore;
+use crate::rng::HatRng;
 use std::f64::consts::PI;
 
 /// Trials per block of the f64 batch form: the fastest of 8, 16, 32, 64 in
@@ -48,19 +46,8 @@ pub(crate) struct CubeRejection {
     info: SamplerInfo,
 }
 
-/// One trial: the normalized point `2u - 1`, or `None` outside the unit ball or too near 0.
-#[inline(always)]
-pub(crate) fn cube_trial<F: Real>(u: [F; 3]) -> Option<Vec3<F>> {
-    let p = u.map(|t| F::lit(2.0) * t - F::one());
-    let r2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
-    if r2 > F::one() || r2 < F::lit(R2_MIN) {
-        return None;
-    }
-    Some(scale(p, F::one() / r2.sqrt()))
-}
-
-/// [`cube_trial`] without the branch: the normalized point (garbage when rejected) and whether
-/// it is kept, by the same operations.
+/// One trial without a branch: the normalized point `2u - 1` (garbage when rejected), and
+/// whether it is kept: inside the unit ball and not too near 0.
 #[inline(always)]
 fn cube_trial_parts<F: Real>(u: [F; 3]) -> (Vec3<F>, bool) {
     let p = u.map(|t| F::lit(2.0) * t - F::one());
@@ -81,53 +68,14 @@ pub(crate) fn cube_point<F: Real>(u: [F; 3]) -> Option<Vec3<F>> {
     Some(scale(p, F::one() / r2.sqrt()))
 }
 
-/// The next `BLOCK_F64` f64 trials: the words as [`CubeRejection::trial_f64`] draws them,
-/// then the uniforms `(w >> 11) 2^-53` (converted exactly without the packed 64-bit
-/// conversion when `NATIVE` is false) and the trial, branch-free.
-// Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn trials_f64<const NATIVE: bool>(rng: &mut HatRng, b: &mut Block<f64, BLOCK_F64>) {
-    let w = words_u64::<3, BLOCK_F64>(rng);
-    for k in 0..BLOCK_F64 {
-        b.set_parts(
-            k,
-            cube_trial_parts([0, 1, 2].map(|c| uniform53::<NATIVE>(w[c][k]))),
-        );
-    }
-}
-
-/// The next `BLOCK_F32` f32 trials, as [`CubeRejection::trial_f32`] draws them.
-// Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn trials_f32(rng: &mut HatRng, b: &mut Block<f32, BLOCK_F32>) {
-    let mut w = [[0u32; BLOCK_F32]; 3];
-    for k in 0..BLOCK_F32 {
-        let x = rng.next_u64();
-        (w[0][k], w[1][k]) = ((x >> 32) as u32, x as u32);
-        w[2][k] = rng.next_u32();
-    }
-    for k in 0..BLOCK_F32 {
-        b.set_parts(
-            k,
-            cube_trial_parts([0, 1, 2].map(|c| f32_from_bits(w[c][k]))),
-        );
-    }
-}
-
 #[inline(always)]
 fn fill_f64_body<const NATIVE: bool>(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| {
-        until_kept(r, CubeRejection::trial_f64).0
-    })
+    fill_f64_in_blocks::<CubeRejection, 3, BLOCK_F64, NATIVE>(rng, out)
 }
 
 #[inline(always)]
 fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-    fill_in_blocks(rng, out, trials_f32, |r| {
-        until_kept(r, CubeRejection::trial_f32).0
-    })
+    fill_f32_in_blocks::<CubeRejection, 3, BLOCK_F32>(rng, out)
 }
 
 dispatched_fills!(fill_f64_body, fill_f32_body);
@@ -145,31 +93,19 @@ impl CubeRejection {
     }
 }
 
-rejection_sampler!(CubeRejection);
+rejection_sampler!(CubeRejection, 3);
 
-impl RejectionMethod for CubeRejection {
-    const UNIFORMS_PER_TRIAL: usize = 3;
+/// Three uniforms a trial; in f32, u0 and u1 from one output's halves, u2 from the next
+/// 32-bit output.
+impl RejectionMethod<3> for CubeRejection {
     const FILL_F64: fn(&mut HatRng, &mut [Vec3<f64>]) = fill_f64_dispatched;
     const FILL_F32: fn(&mut HatRng, &mut [Vec3<f32>]) = fill_f32_dispatched;
     fn info(&self) -> &SamplerInfo {
         &self.info
     }
-    /// Three uniforms `uniform_f64` in order.
     #[inline(always)]
-    fn trial_f64(rng: &mut HatRng) -> Option<Vec3<f64>> {
-        cube_trial([uniform_f64(rng), uniform_f64(rng), uniform_f64(rng)])
-    }
-    /// u0 and u1 from one output's halves, u2 from the next output's high half.
-    #[inline(always)]
-    fn trial_f32(rng: &mut HatRng) -> Option<Vec3<f32>> {
-        let (a, b) = uniform_pair_f32(rng);
-        cube_trial([a, b, uniform_f32(rng)])
-    }
-    fn warp_f64(u: &[f64]) -> Option<Vec3<f64>> {
-        cube_trial(<[f64; 3]>::try_from(u).ok()?)
-    }
-    fn warp_f32(u: &[f32]) -> Option<Vec3<f32>> {
-        cube_trial(<[f32; 3]>::try_from(u).ok()?)
+    fn trial_parts<F: Real>(u: [F; 3]) -> (Vec3<F>, bool) {
+        cube_trial_parts(u)
     }
     fn pdf(_omega: Vec3<f64>) -> Option<f64> {
         Some(0.25 / PI)
@@ -210,8 +146,9 @@ mod tests {
 
     #[test]
     fn origin_and_corners_are_rejected() {
-        assert!(cube_trial([0.5f32, 0.5, 0.5]).is_none());
-        assert!(cube_trial([0.0f64, 0.0, 0.0]).is_none());
-        assert!(cube_trial([0.5f64, 0.5, 0.0]).is_some());
+        type M = CubeRejection;
+        assert!(<M as RejectionMethod<3>>::trial([0.5f32, 0.5, 0.5]).is_none());
+        assert!(<M as RejectionMethod<3>>::trial([0.0f64, 0.0, 0.0]).is_none());
+        assert!(<M as RejectionMethod<3>>::trial([0.5f64, 0.5, 0.0]).is_some());
     }
 }

@@ -15,17 +15,15 @@
 //! and the `Sampler` around them are the shape every rejection sampler shares
 //! ([`super::rejection_blocks::RejectionMethod`]).
 
-use super::dispatch::{dispatched_fills, uniform53};
+use super::dispatch::dispatched_fills;
 use super::rejection_blocks::{
-    fill_in_blocks, rejection_sampler, uniform_sphere_info, until_kept, words_u64, Block,
-    RejectionMethod,
+    fill_f32_in_blocks, fill_f64_in_blocks, rejection_sampler, uniform_sphere_info, RejectionMethod,
 };
 use super::{SamplerInfo, SamplerParams};
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
 use crate::real::Real;
-use crate::rng::{f32_from_bits, uniform_f64, uniform_pair_f32, HatRng};
-use rand::RngCore;
+use crate::rng::HatRng;
 use std::f64::consts::PI;
 
 /// Trials per block of the f64 batch form: the fastest of 8, 16, 32, 64 in
@@ -38,24 +36,10 @@ pub(crate) struct Marsaglia {
     info: SamplerInfo,
 }
 
-/// One trial of Marsaglia's method from two uniforms; `None` outside the disk.
+/// One trial of Marsaglia's method from two uniforms, without a branch: the direction
+/// (garbage when rejected) and whether the trial is kept (inside the disk).
 #[inline(always)]
-fn marsaglia_trial<F: Real>(u0: F, u1: F) -> Option<Vec3<F>> {
-    let two = F::lit(2.0);
-    let x1 = two * u0 - F::one();
-    let x2 = two * u1 - F::one();
-    let s = x1 * x1 + x2 * x2;
-    if s >= F::one() {
-        return None;
-    }
-    let f = two * (F::one() - s).sqrt();
-    Some([x1 * f, x2 * f, F::one() - two * s])
-}
-
-/// [`marsaglia_trial`] without the branch: the direction (garbage when rejected) and whether
-/// the trial is kept, by the same operations.
-#[inline(always)]
-fn marsaglia_trial_parts<F: Real>(u0: F, u1: F) -> (Vec3<F>, bool) {
+fn marsaglia_trial_parts<F: Real>([u0, u1]: [F; 2]) -> (Vec3<F>, bool) {
     let two = F::lit(2.0);
     let x1 = two * u0 - F::one();
     let x2 = two * u1 - F::one();
@@ -64,46 +48,14 @@ fn marsaglia_trial_parts<F: Real>(u0: F, u1: F) -> (Vec3<F>, bool) {
     ([x1 * f, x2 * f, F::one() - two * s], s < F::one())
 }
 
-/// The next `BLOCK_F64` f64 trials, from the words [`Marsaglia::trial_f64`] draws.
-// Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn trials_f64<const NATIVE: bool>(rng: &mut HatRng, b: &mut Block<f64, BLOCK_F64>) {
-    let w = words_u64::<2, BLOCK_F64>(rng);
-    for k in 0..BLOCK_F64 {
-        let [u0, u1] = [0, 1].map(|c| uniform53::<NATIVE>(w[c][k]));
-        b.set_parts(k, marsaglia_trial_parts(u0, u1));
-    }
-}
-
-/// The next `BLOCK_F32` f32 trials, one output each.
-// Index loops over parallel arrays (one per coordinate), the shape the vectorizer wants.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn trials_f32(rng: &mut HatRng, b: &mut Block<f32, BLOCK_F32>) {
-    let mut w = [[0u32; BLOCK_F32]; 2];
-    for k in 0..BLOCK_F32 {
-        let x = rng.next_u64();
-        (w[0][k], w[1][k]) = ((x >> 32) as u32, x as u32);
-    }
-    for k in 0..BLOCK_F32 {
-        let (u0, u1) = (f32_from_bits(w[0][k]), f32_from_bits(w[1][k]));
-        b.set_parts(k, marsaglia_trial_parts(u0, u1));
-    }
-}
-
 #[inline(always)]
 fn fill_f64_body<const NATIVE: bool>(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-    fill_in_blocks(rng, out, trials_f64::<NATIVE>, |r| {
-        until_kept(r, Marsaglia::trial_f64).0
-    })
+    fill_f64_in_blocks::<Marsaglia, 2, BLOCK_F64, NATIVE>(rng, out)
 }
 
 #[inline(always)]
 fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-    fill_in_blocks(rng, out, trials_f32, |r| {
-        until_kept(r, Marsaglia::trial_f32).0
-    })
+    fill_f32_in_blocks::<Marsaglia, 2, BLOCK_F32>(rng, out)
 }
 
 dispatched_fills!(fill_f64_body, fill_f32_body);
@@ -119,38 +71,18 @@ impl Marsaglia {
     }
 }
 
-rejection_sampler!(Marsaglia);
+rejection_sampler!(Marsaglia, 2);
 
-impl RejectionMethod for Marsaglia {
-    const UNIFORMS_PER_TRIAL: usize = 2;
+/// Two uniforms a trial; in f32, both from one output (high half, low half).
+impl RejectionMethod<2> for Marsaglia {
     const FILL_F64: fn(&mut HatRng, &mut [Vec3<f64>]) = fill_f64_dispatched;
     const FILL_F32: fn(&mut HatRng, &mut [Vec3<f32>]) = fill_f32_dispatched;
     fn info(&self) -> &SamplerInfo {
         &self.info
     }
-    /// Two uniforms `uniform_f64` in order.
     #[inline(always)]
-    fn trial_f64(rng: &mut HatRng) -> Option<Vec3<f64>> {
-        let u0 = uniform_f64(rng);
-        marsaglia_trial(u0, uniform_f64(rng))
-    }
-    /// Both uniforms from one output (high half, low half).
-    #[inline(always)]
-    fn trial_f32(rng: &mut HatRng) -> Option<Vec3<f32>> {
-        let (u0, u1) = uniform_pair_f32(rng);
-        marsaglia_trial(u0, u1)
-    }
-    fn warp_f64(u: &[f64]) -> Option<Vec3<f64>> {
-        match *u {
-            [a, b] => marsaglia_trial(a, b),
-            _ => None,
-        }
-    }
-    fn warp_f32(u: &[f32]) -> Option<Vec3<f32>> {
-        match *u {
-            [a, b] => marsaglia_trial(a, b),
-            _ => None,
-        }
+    fn trial_parts<F: Real>(u: [F; 2]) -> (Vec3<F>, bool) {
+        marsaglia_trial_parts(u)
     }
     fn pdf(_omega: Vec3<f64>) -> Option<f64> {
         Some(0.25 / PI)
@@ -189,8 +121,12 @@ mod tests {
 
     #[test]
     fn centre_is_north_pole_and_rim_rejected() {
-        assert_eq!(marsaglia_trial(0.5f64, 0.5), Some([0.0, 0.0, 1.0]));
-        assert!(marsaglia_trial(0.0f32, 0.0).is_none());
-        assert!(marsaglia_trial(0.0f64, 0.5).is_none());
+        type M = Marsaglia;
+        assert_eq!(
+            <M as RejectionMethod<2>>::trial([0.5f64, 0.5]),
+            Some([0.0, 0.0, 1.0])
+        );
+        assert!(<M as RejectionMethod<2>>::trial([0.0f32, 0.0]).is_none());
+        assert!(<M as RejectionMethod<2>>::trial([0.0f64, 0.5]).is_none());
     }
 }

@@ -14,9 +14,10 @@
 
 use crate::error::HatboxError;
 use crate::geometry::Vec3;
-use crate::rng::{uniform_f32, uniform_f64, uniform_pair_f32, HatRng};
+use crate::rng::HatRng;
 use crate::samplers::axis::no_params;
 use crate::samplers::cube_rejection::{cube_point, R2_MIN};
+use crate::samplers::rejection_blocks::{uniforms_f32, uniforms_f64, until_kept};
 use crate::samplers::{Sampler, SamplerInfo, SamplerParams, Uniforms};
 use crate::targets::Target;
 use std::f64::consts::PI;
@@ -52,20 +53,10 @@ impl Sampler for CubeNoRejection {
         &self.info
     }
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
-        loop {
-            let u = [uniform_f64(rng), uniform_f64(rng), uniform_f64(rng)];
-            if let Some(w) = cube_point(u) {
-                return w;
-            }
-        }
+        until_kept(rng, |r| cube_point(uniforms_f64::<3>(r))).0
     }
     fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
-        loop {
-            let (a, b) = uniform_pair_f32(rng);
-            if let Some(w) = cube_point([a, b, uniform_f32(rng)]) {
-                return w;
-            }
-        }
+        until_kept(rng, |r| cube_point(uniforms_f32::<3>(r))).0
     }
     fn pdf(&self, omega: Vec3<f64>) -> Option<f64> {
         let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
