@@ -179,9 +179,26 @@ const EQUAL_AREA: SamplerFacts = SamplerFacts {
     cone_table: false,
 };
 
-/// Every sampler hatbox knows, correct ones first, then the known defects.
+/// Every sampler hatbox knows, correct ones first, then the known defects; `hatbox list`
+/// shows them in this order.
 pub fn catalog() -> Vec<SamplerEntry> {
-    use mutants::*;
+    [
+        uniform_sphere(),
+        caps_and_hemispheres(),
+        scattering_lobes(),
+        microfacet_and_phong_lobes(),
+        map_and_cube_defects(),
+        parameter_defects(),
+        output_and_stream_defects(),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// The correct samplers of the uniform sphere: through the equal-area maps, by rejection,
+/// by normalized Gaussians, and a peer from rand_distr.
+fn uniform_sphere() -> Vec<SamplerEntry> {
     vec![
         plain(
             "equal-area-cylindrical",
@@ -245,6 +262,12 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "rand_distr::UnitSphere (Marsaglia 1972), a peer",
             |p| boxed(RandDistrUnitSphere::new(p)),
         ),
+    ]
+}
+
+/// The correct samplers of a cap, a hemisphere and the cosine-weighted hemisphere.
+fn caps_and_hemispheres() -> Vec<SamplerEntry> {
+    vec![
         needing(
             "cone-naive",
             "uniform cap, cos theta = (1-u) + u cos theta_max (pbrt's form; collapses in f32 below 2.4e-4 rad)",
@@ -278,6 +301,13 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "cosine-weighted hemisphere, Malley's method on the Shirley-Chiu concentric disk",
             |p| boxed(CosineHemisphere::new(p)),
         ),
+    ]
+}
+
+/// The von Mises-Fisher and Henyey-Greenstein lobes, each in a stable form and the textbook
+/// (naive) one.
+fn scattering_lobes() -> Vec<SamplerEntry> {
+    vec![
         needing(
             VmfStable::NAME,
             "von Mises-Fisher lobe, h = -log1p(xi expm1(-2 kappa)) / kappa (Jakob 2012, stable)",
@@ -306,6 +336,13 @@ pub fn catalog() -> Vec<SamplerEntry> {
             LISTING_G,
             |p| boxed(HgNaive::new(p)),
         ).with(NAIVE_LOBE),
+    ]
+}
+
+/// The GGX lobes (normals in a stable and the textbook form, visible normals, reflected
+/// directions) and the Phong lobe in a stable and the textbook form.
+fn microfacet_and_phong_lobes() -> Vec<SamplerEntry> {
+    vec![
         needing(
             GgxStable::NAME,
             "GGX normals D cos, tan^2 = alpha^2 xi/(1-xi), h = t^2/(1+t^2+sqrt(1+t^2)) (Walter 2007, stable)",
@@ -364,6 +401,14 @@ pub fn catalog() -> Vec<SamplerEntry> {
             LISTING_EXPONENT,
             |p| boxed(PhongNaive::new(p)),
         ).with(NAIVE_LOBE),
+    ]
+}
+
+/// Known defects of the uniform sphere through a map or a cube: the wrong map, the missing
+/// rejection, a lost hemisphere or wedge, a bias toward a pole.
+fn map_and_cube_defects() -> Vec<SamplerEntry> {
+    use mutants::*;
+    vec![
         plain(
             "lat-long-naive",
             "defect: uniform (u,v) through lat-long (theta = pi v); pdf 1/(2 pi^2 sin theta)",
@@ -392,6 +437,14 @@ pub fn catalog() -> Vec<SamplerEntry> {
             "defect: v' = v^1.01 through the cylindrical map; slight south-pole bias",
             |p| boxed(PoleBias::new(p)),
         ),
+    ]
+}
+
+/// Known defects of a cap or a lobe, each taking its parameter with a default at which the
+/// defect shows: the wrong variable, the wrong precision, the wrong parameter.
+fn parameter_defects() -> Vec<SamplerEntry> {
+    use mutants::*;
+    vec![
         defaulting(
             ConeThetaUniform::NAME,
             "defect: cone with theta uniform instead of cos theta (default theta_max 0.5)",
@@ -441,6 +494,14 @@ pub fn catalog() -> Vec<SamplerEntry> {
             GgxVisibleNoG1::DEFAULT_ALPHA,
             |p| boxed(GgxVisibleNoG1::new(p)),
         ).and(Param::ThetaI, GgxVisibleNoG1::DEFAULT_THETA_I),
+    ]
+}
+
+/// Known defects of the outputs and of the stream: non-unit vectors, uniforms shared or
+/// reused between coordinates and samples.
+fn output_and_stream_defects() -> Vec<SamplerEntry> {
+    use mutants::*;
+    vec![
         plain(
             "mutant:non-unit",
             "defect: r = 1 - z^2 with the sqrt forgotten; non-unit outputs",
