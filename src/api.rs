@@ -16,9 +16,7 @@
 //!     });
 //! assert!(report.passed(), "{}", report.one_line());
 //! ```
-#![warn(missing_docs)]
 
-#[warn(missing_docs)]
 mod comparison;
 pub use comparison::{Comparison, ComparisonReport};
 

@@ -1,7 +1,5 @@
 //! Errors a user can cause, each naming what was wrong, where, and what was expected.
 
-#![warn(missing_docs)]
-
 use std::path::PathBuf;
 
 /// The error every fallible library call returns: its message names the input, the place in

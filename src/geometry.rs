@@ -3,8 +3,6 @@
 //! Directions are plain `[F; 3]` arrays (x, y, z) with z up, so that sample buffers are flat
 //! and can be written to or read from files and other languages without conversion.
 
-#![warn(missing_docs)]
-
 use crate::real::Real;
 
 /// A vector or direction: `[x, y, z]`, z up.

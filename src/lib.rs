@@ -41,6 +41,8 @@
 //! `default-features = false` builds the layers up to `api` only: no clap, plotters, image,
 //! indicatif or toml (README, *Using it from another program or language*).
 
+#![warn(missing_docs)]
+
 pub mod api;
 #[cfg(feature = "cli")]
 pub mod atomic_file;
@@ -67,7 +69,6 @@ pub mod progress;
 #[cfg(feature = "cli")]
 pub mod report;
 #[cfg(feature = "cli")]
-#[warn(missing_docs)]
 pub mod scene;
 #[cfg(feature = "cli")]
 pub mod suite;

@@ -2,8 +2,6 @@
 //! unit when stderr is not a terminal or `CI` is set. The only place library code writes to
 //! the terminal.
 
-#![warn(missing_docs)]
-
 use crate::results::{CheckResult, Outcome, Results, Verdict};
 pub use crate::suite::progress_sink::{ProgressSink, Silent};
 use crate::suite::PlannedUnit;

@@ -4,8 +4,6 @@
 //! generic over [`Real`], and instantiated for both, so a precision check compares the very
 //! code a renderer would run in f32 against the same formula in f64.
 
-#![warn(missing_docs)]
-
 use num_traits::{Float, FloatConst};
 use std::fmt::{Debug, Display};
 

@@ -1,7 +1,6 @@
 //! The results of a run, as checks return them and `results.json` stores them
 //! (schema `hatbox.results/1`, DESIGN.md). Checks fill these; only the report layer formats
 //! them.
-#![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
 

@@ -14,8 +14,6 @@
 //! generator, seeded by SplitMix64 from `(seed, s, k)`. Results therefore do not depend on
 //! how many threads ran the chunks, only on the chunk size, which is fixed.
 
-#![warn(missing_docs)]
-
 use rand::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 

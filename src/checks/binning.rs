@@ -91,11 +91,17 @@ pub trait Draw: Sync {
 /// `n` directions cut into chunks of `chunk`, chunk `k` drawn by `draw` from
 /// `chunk_rng(seed, stream, first_chunk + k)`.
 pub struct Generated<D> {
+    /// Directions in all.
     pub n: u64,
+    /// Directions a chunk (the last may be shorter).
     pub chunk: u64,
+    /// The run's master seed.
     pub seed: u64,
+    /// The stream of the unit.
     pub stream: u64,
+    /// The chunk index the first chunk draws from.
     pub first_chunk: u64,
+    /// Draws one chunk's directions from its generator.
     pub draw: D,
 }
 
@@ -154,7 +160,9 @@ where
 /// A [`Sampler`]'s batch form in `precision`: `fill_f64` or `fill_f32` on the whole chunk,
 /// handed over in the precision it was drawn in.
 pub struct SamplerDraw<'a> {
+    /// The sampler whose batch form draws.
     pub sampler: &'a dyn Sampler,
+    /// The float type it draws in.
     pub precision: Precision,
 }
 
@@ -200,6 +208,7 @@ pub fn add_counts(into: &mut [u64], from: &[u64]) {
 /// Counts on one partition (index = `partition.cell(direction)`).
 pub struct CellCounts<'p, P: ?Sized> {
     partition: &'p P,
+    /// Count of directions in each cell.
     pub counts: Vec<u64>,
 }
 

@@ -16,18 +16,23 @@ use crate::maps::SphereMap;
 /// One map's texel shapes on a W x H grid.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Distortion {
+    /// The map's name.
     pub map: String,
+    /// Grid width W.
     pub width: usize,
+    /// Grid height H.
     pub height: usize,
-    /// Largest `sigma_max / sigma_min` over texel centres, and where (u, v) and at what polar
-    /// angle theta (radians from +z).
+    /// Largest `sigma_max / sigma_min` over texel centres.
     pub max_anisotropy: f64,
+    /// Where the largest anisotropy is, (u, v).
     pub max_at: [f64; 2],
+    /// Its polar angle theta, radians from +z.
     pub max_at_theta: f64,
     /// Median over texels.
     pub median_anisotropy: f64,
-    /// Fraction of texels whose anisotropy exceeds 2 and 4.
+    /// Fraction of texels whose anisotropy exceeds 2.
     pub fraction_above_2: f64,
+    /// Fraction of texels whose anisotropy exceeds 4.
     pub fraction_above_4: f64,
 }
 

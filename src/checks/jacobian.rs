@@ -91,6 +91,7 @@ pub const DEFAULT_THETA_MAX: f64 = crate::samplers::LISTING_THETA_MAX;
 /// What to run: the grid and the texel sizes whose sums are checked.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct JacobianConfig {
+    /// Where the area element is compared.
     pub grid: Grid,
     /// Grid widths at which the texel solid angles are summed (height = width / aspect).
     pub texel_sum_widths: Vec<usize>,
@@ -108,45 +109,58 @@ impl Default for JacobianConfig {
 /// The whole check: one entry a map, then every bound with its verdict.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct JacobianReport {
+    /// What was run.
     pub config: JacobianConfig,
+    /// [`ANALYTIC_FLOOR`], the denominator's floor of the relative deviations.
     pub analytic_floor: f64,
+    /// One entry a map of the registry.
     pub maps: Vec<MapJacobian>,
     /// Samplers that could not be built, or that name a map that does not exist.
     pub sampler_errors: Vec<SamplerError>,
+    /// Every bound, with its verdict.
     pub bounds: Vec<Bound>,
     /// Every bound held.
     pub passed: bool,
 }
 
+/// One map's figures: its finite-difference area element against the analytic one, its
+/// texel solid angles, and the pdfs of the samplers through it.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct MapJacobian {
+    /// The map's registry name.
     pub map: String,
+    /// Whether the registry states the map equal-area (area element 4 pi everywhere).
     pub equal_area: bool,
-    /// Grid points evaluated, and those skipped for lying within 1e-12 of a fold.
+    /// Grid points evaluated.
     pub points: usize,
+    /// Grid points skipped for lying within 1e-12 of a fold.
     pub skipped_points: usize,
     /// Points where the finite-difference element was not finite (a defect if nonzero).
     pub non_finite_points: usize,
-    /// Over every point: `max |J_fd - J| / max(J, floor)`, where, and Richardson's error
-    /// estimate there (relative, like the deviation).
+    /// Over every point: `max |J_fd - J| / max(J, floor)`.
     pub max_rel_dev_analytic: f64,
+    /// Where that maximum is, (u, v).
     pub max_rel_dev_analytic_at: [f64; 2],
+    /// Richardson's error estimate of `J_fd` there (relative, like the deviation).
     pub fd_error_estimate_at_max: f64,
     /// The same maximum over the points where both derivatives had room for a central
     /// stencil: what the map's round-off allows, apart from the one-sided stencils' own error.
     pub max_rel_dev_analytic_central: f64,
     /// The same maximum over resolved points only (the gated figure).
     pub max_rel_dev_analytic_resolved: f64,
+    /// Where that maximum is, (u, v).
     pub max_rel_dev_analytic_resolved_at: [f64; 2],
-    /// For the equal-area maps, `max |J_fd / 4 pi - 1|` over every point and where, and over
-    /// resolved points.
+    /// For the equal-area maps, `max |J_fd / 4 pi - 1|` over every point.
     pub max_rel_dev_4pi: Option<f64>,
+    /// Where that maximum is, (u, v).
     pub max_rel_dev_4pi_at: Option<[f64; 2]>,
+    /// For the equal-area maps, `max |J_fd / 4 pi - 1|` over resolved points.
     pub max_rel_dev_4pi_resolved: Option<f64>,
-    /// Points whose error estimate exceeds [`RESOLUTION`], the largest distance of one of them
-    /// from a pole or fold junction, and the largest deviation / estimate among them.
+    /// Points whose error estimate exceeds [`RESOLUTION`].
     pub unresolved_points: usize,
+    /// The largest distance of an unresolved point from a pole or fold junction.
     pub unresolved_max_vertex_distance: Option<f64>,
+    /// The largest deviation over error estimate among the unresolved points.
     pub unresolved_max_dev_over_estimate: Option<f64>,
     /// The two texel grids `texel_ratio_*` were computed on, `[width, height]`.
     pub texel_grids: [[usize; 2]; 2],
@@ -154,17 +168,25 @@ pub struct MapJacobian {
     /// which the check must reproduce; not part of the report.
     #[serde(skip)]
     pub stated_texel_ratios: [Option<f64>; 2],
-    /// Largest over smallest texel solid angle.
+    /// Largest over smallest texel solid angle, on the first of `texel_grids`.
     pub texel_ratio_512x256: f64,
+    /// The same on the second of `texel_grids`.
     pub texel_ratio_4096x2048: f64,
+    /// The sum of the exact texel solid angles at each of the config's widths.
     pub texel_sums: Vec<TexelSum>,
+    /// The samplers that push uniform (u, v) through this map.
     pub samplers: Vec<SamplerPdf>,
 }
 
+/// The exact texel solid angles of one grid, summed: 4 pi for a map that covers the sphere
+/// once.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct TexelSum {
+    /// Grid width in texels.
     pub width: usize,
+    /// Grid height in texels.
     pub height: usize,
+    /// The sum, steradians.
     pub sum: f64,
     /// `|sum / 4 pi - 1|`.
     pub rel_dev_4pi: f64,
@@ -174,10 +196,14 @@ pub struct TexelSum {
 /// `forward(u, v)` against `1 / area_element(u, v)` over the grid.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SamplerPdf {
+    /// The sampler's catalog name.
     pub sampler: String,
+    /// Whether it is a known defect; its pdf is then the true density it has, held to the
+    /// same bound.
     pub known_defect: bool,
     /// `max |pdf * area_element - 1|`, over the points where the sampler gives a pdf.
     pub max_rel_dev_pdf: Option<f64>,
+    /// Where that maximum is, (u, v).
     pub max_rel_dev_pdf_at: Option<[f64; 2]>,
     /// Points where `pdf` returned `None` or a non-finite value.
     pub points_without_pdf: usize,
@@ -187,16 +213,23 @@ pub struct SamplerPdf {
 /// catalog does not have.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SamplerError {
+    /// The sampler's catalog name.
     pub sampler: String,
+    /// What went wrong.
     pub error: String,
 }
 
 /// One bound: what was measured, the limit, and whether it held.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Bound {
+    /// `<map>/<figure>` or `<map>/sampler/<sampler>/<figure>`, e.g.
+    /// `lat-long/fd_points_finite`.
     pub id: String,
+    /// The figure measured.
     pub value: Option<f64>,
+    /// The limit it is held to, as text (`<= 1e-9 over points resolved to ...`).
     pub limit: String,
+    /// Whether it held.
     pub passed: bool,
 }
 

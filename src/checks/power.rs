@@ -16,8 +16,11 @@ use crate::samplers::Sampler;
 /// One defect's row of the samples-needed table.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PowerRow {
+    /// The defect's catalog name.
     pub sampler: String,
+    /// The target it claims, by name.
     pub target: String,
+    /// The float type it ran in.
     pub precision: Precision,
     /// Smallest N at which the family rejected (vector checks included), if any up to the max.
     pub family: Option<u64>,

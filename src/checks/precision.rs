@@ -43,6 +43,7 @@ pub use measure::{AngleStats, VectorStats};
 /// What to sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PrecisionConfig {
+    /// The seed of the random inputs.
     pub seed: u64,
     /// Random inputs per map or sampler and float type.
     pub random_inputs: usize,
@@ -70,19 +71,22 @@ impl Default for PrecisionConfig {
 /// The bounds a correct map or sampler must hold, with how they were chosen.
 #[derive(Clone, Debug, Serialize)]
 pub struct Tolerances {
-    /// Max `|norm - 1|`, f32 and f64.
+    /// Max `|norm - 1|` in f32.
     pub norm_f32: f64,
+    /// Max `|norm - 1|` in f64.
     pub norm_f64: f64,
     /// An angle error (f32 output against its f64 reference, or a map's round trip) may reach
     /// `angle_ulps * u + grid_steps * g`, with `u` the unit round-off of the type and `g` the
     /// input-grid step at that input (see `rationale`).
     pub angle_ulps: f64,
+    /// The `grid_steps` of that bound: how many input-grid steps of angle it allows.
     pub grid_steps: f64,
     /// A cone row needs more distinct polar angles than this, or than half its samples when
     /// it has fewer than twice as many (a short sweep cannot show 1000 distinct values) ...
     pub cone_min_distinct: usize,
     /// ... and a KS p-value above this.
     pub cone_min_ks_p: f64,
+    /// Why the bounds are what they are, in words (the report shows it).
     pub rationale: &'static str,
 }
 
@@ -124,7 +128,9 @@ impl Default for Tolerances {
 /// One map in one float type.
 #[derive(Clone, Debug, Serialize)]
 pub struct MapRow {
+    /// The map's registry name.
     pub map: String,
+    /// The float type of the row.
     pub precision: Precision,
     /// Forward over chosen and random (u, v); angle against the f64 forward (f32 rows).
     pub forward: VectorStats,
@@ -133,14 +139,18 @@ pub struct MapRow {
     /// Angle of forward(inverse(omega)) from omega, over the forward outputs and the chosen
     /// directions, all in the row's type; the grid step is taken at inverse(omega).
     pub round_trip: AngleStats,
+    /// Within every bound.
     pub passed: bool,
+    /// Each bound broken, in words.
     pub failures: Vec<String>,
 }
 
 /// One sampler in one float type.
 #[derive(Clone, Debug, Serialize)]
 pub struct SamplerRow {
+    /// The sampler's catalog name.
     pub sampler: String,
+    /// The float type of the row.
     pub precision: Precision,
     /// A known defect.
     pub defect: bool,
@@ -148,15 +158,18 @@ pub struct SamplerRow {
     /// [`SweepRole::Gated`] (a sampler known to lose its
     /// digits in f32, the naive cone, is measured and shown instead).
     pub gated: bool,
+    /// The `theta_max` it was built with, when it takes one.
     pub theta_max: Option<f64>,
     /// Chosen inputs through the warp form; `None` when the sampler has none (its randomness
     /// comes from rand_distr).
     pub special: Option<VectorStats>,
+    /// Random inputs through the sampler.
     pub random: VectorStats,
     /// Why there is no f32-vs-f64 angle, when there is none.
     pub reference_note: Option<&'static str>,
     /// Within every bound (whether or not gated).
     pub passed: bool,
+    /// Each bound broken, in words.
     pub failures: Vec<String>,
 }
 
@@ -165,6 +178,7 @@ pub struct SamplerRow {
 pub struct Collapse {
     /// A sampler whose facts say it collapses in f32 ([`SweepRole::Shown`]).
     pub sampler: String,
+    /// The float type.
     pub precision: Precision,
     /// The largest swept theta_max at which it breaks the cone bound.
     pub largest_failing_theta_max: Option<f64>,
@@ -172,22 +186,35 @@ pub struct Collapse {
     pub smallest_passing_theta_max: Option<f64>,
 }
 
+/// The whole sweep: the settings it ran with, the tolerances, and one row a map, sampler,
+/// cone and lobe in each float type.
 #[derive(Clone, Debug, Serialize)]
 pub struct PrecisionReport {
+    /// The seed of the random inputs.
     pub seed: u64,
+    /// Random inputs per map or sampler and float type.
     pub random_inputs: usize,
+    /// Outputs per row of the cone table.
     pub cone_samples: usize,
+    /// The `theta_max` of the samplers that need one in the sweep.
     pub sweep_theta_max: f64,
     /// How floats in [0, 1) are made.
     pub uniforms: &'static str,
+    /// The bounds the rows are held to.
     pub tolerances: Tolerances,
+    /// Every map in each float type.
     pub maps: Vec<MapRow>,
+    /// Every catalog sampler in each float type.
     pub samplers: Vec<SamplerRow>,
+    /// The cone table: each cone sampler at each swept half-angle.
     pub cones: Vec<ConeRow>,
+    /// Where each collapsing cone sampler collapses.
     pub cone_naive_collapse: Vec<Collapse>,
     /// Every lobe sampler at its family's extreme parameters ([`lobe::sweep_values`]).
     pub lobes: Vec<LobeRow>,
+    /// Every gated row held its bounds.
     pub passed: bool,
+    /// Each bound a gated row broke, in words.
     pub failures: Vec<String>,
 }
 

@@ -32,24 +32,30 @@ pub const REL_TOLERANCE_F64: f64 = 1e-6;
 pub struct ReportedPdfStats {
     /// Records with a reported pdf.
     pub records: u64,
-    /// Reported values that are NaN, infinite, zero or negative, and the first such record.
+    /// Reported values that are NaN, infinite, zero or negative.
     pub not_positive: u64,
+    /// The index of the first record with such a value.
     pub first_not_positive: Option<u64>,
     /// Records where the target's pdf is 0 (outside its support) but a value was reported.
     pub outside_support: u64,
     /// Records compared (both values finite and positive).
     pub compared: u64,
+    /// The largest relative error `|reported / target - 1|` over the compared records.
     pub max_rel_error: f64,
+    /// The record where it is.
     pub max_rel_error_record: Option<u64>,
     /// `(reported, target)` at the largest relative error.
     pub max_rel_error_values: Option<(f64, f64)>,
+    /// The relative error allowed: [`REL_TOLERANCE_F32`] or [`REL_TOLERANCE_F64`].
     pub tolerance: f64,
-    /// Records whose relative error exceeds `tolerance`, and the first.
+    /// Records whose relative error exceeds `tolerance`.
     pub over_tolerance: u64,
+    /// The first of them.
     pub first_over_tolerance: Option<u64>,
 }
 
 impl ReportedPdfStats {
+    /// No records yet, with the tolerance of `precision`.
     pub fn new(precision: Precision) -> ReportedPdfStats {
         ReportedPdfStats {
             tolerance: match precision {
@@ -132,10 +138,13 @@ pub struct ReportedPdfTap<'a> {
     target: Target,
     next_index: u64,
     pdfs: Vec<f64>,
+    /// What the pdfs read so far showed.
     pub stats: ReportedPdfStats,
 }
 
 impl<'a> ReportedPdfTap<'a> {
+    /// A tap on `inner` that checks its pdfs against `target`'s, at the tolerance of
+    /// `precision`.
     pub fn new(
         inner: &'a mut dyn DirectionReader,
         target: Target,

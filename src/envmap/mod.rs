@@ -5,7 +5,7 @@
 //! - [`EnvMap`]: W x H texels (luminance or RGB, f32 as loaded or f64 as computed) in a stated
 //!   [`Parametrization`]; [`io`] loads Radiance .hdr and OpenEXR and writes tone-mapped PNGs;
 //! - [`Scene`]: procedural scenes whose total power and irradiance are known in closed form;
-//! - [`resample`]: area-weighted conversion of a lat-long map into the equal-area
+//! - [`mod@resample`]: area-weighted conversion of a lat-long map into the equal-area
 //!   parametrizations (exact overlap for the cylindrical map, conservative splatting for the
 //!   octahedral one);
 //! - [`PiecewiseConstant2D`]: the texel distribution (f64 prefix sums, binary search or alias
@@ -21,8 +21,6 @@
 //! parametrization (`crate::maps`): lat-long has v = 0 at the north pole z = 1, the
 //! equal-area cylindrical map has v = 0 at z = -1, the octahedral map has the north pole at
 //! the centre of the square.
-
-#![warn(missing_docs)]
 
 pub mod alias;
 pub mod catalog;

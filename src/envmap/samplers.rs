@@ -174,7 +174,7 @@ pub trait EnvSampler: Send + Sync {
 
 /// Builds an envmap sampler for `map` (validated first: NaN, infinite, negative or all-zero
 /// maps are refused naming the first bad texel). The map must be in the parametrization the
-/// sampler needs (resample it with [`super::resample`] otherwise).
+/// sampler needs (resample it with [`super::resample()`] otherwise).
 pub fn build_sampler(
     kind: EnvSamplerKind,
     map: &EnvMap,

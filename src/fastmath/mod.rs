@@ -7,8 +7,6 @@
 //! 2.25e-16 absolute in f64 (proof in the `sincos_2pi` module docs; coefficients and bounds
 //! computed by `tools/sincos_remez.py`).
 
-#![warn(missing_docs)]
-
 mod coefficients;
 mod sincos_2pi;
 

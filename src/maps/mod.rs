@@ -11,8 +11,6 @@
 //! [`SphereMap`] wraps them behind one object-safe interface for the registry and the CLI,
 //! with the [`MapFacts`] the checks need, so that no check keys a rule on a map's name.
 
-#![warn(missing_docs)]
-
 mod equal_area_cylindrical;
 mod equal_area_octahedral;
 mod lat_long;

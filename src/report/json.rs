@@ -5,8 +5,10 @@ use crate::error::HatboxError;
 use crate::results::Results;
 use std::path::Path;
 
+/// The file's name in the report directory.
 pub const FILE: &str = "results.json";
 
+/// The results as results.json holds them: pretty-printed JSON and a final newline.
 pub fn to_string(results: &Results) -> Result<String, HatboxError> {
     let mut s = serde_json::to_string_pretty(results)
         .map_err(|e| HatboxError::Invalid(format!("cannot serialize results: {e}")))?;

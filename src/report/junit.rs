@@ -12,6 +12,7 @@ use crate::results::{CheckResult, Expect, Outcome, Results, Verdict};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// The file's name in the report directory.
 pub const FILE: &str = "junit.xml";
 
 /// Escapes text for an XML attribute or element.
@@ -62,6 +63,8 @@ fn metrics_text(r: &CheckResult) -> String {
     serde_json::to_string_pretty(&r.metrics).unwrap_or_default()
 }
 
+/// The results as JUnit XML (see the module header): failing rows, and skipped rows that
+/// leave the gate undecided, are failures; an incomplete run adds a testcase with an error.
 pub fn to_string(results: &Results) -> String {
     let counted = |r: &&CheckResult| crate::gate::counts(r);
     let tests = results.checks.len();
@@ -181,6 +184,7 @@ pub fn to_string(results: &Results) -> String {
     s
 }
 
+/// Writes `dir/junit.xml` atomically.
 pub fn write(dir: &Path, results: &Results) -> Result<(), HatboxError> {
     write_atomic(&dir.join(FILE), to_string(results).as_bytes())
 }

@@ -2,12 +2,11 @@
 //! file written atomically, and the directory replaced as a whole when the run finishes
 //! ([`swap`]): the report directory always holds one run's report, or none.
 
-#[warn(missing_docs)]
 pub mod diff;
 pub mod html;
 pub mod json;
 pub mod junit;
-pub mod plots;
+pub(crate) mod plots;
 pub mod summary;
 pub mod swap;
 
@@ -22,8 +21,11 @@ use std::path::Path;
 pub struct PlotFile {
     /// The unit that made it; empty for run-wide plots.
     pub unit_id: String,
+    /// The PNG's file name in the report directory.
     pub file: String,
+    /// The caption shown under it.
     pub caption: String,
+    /// Why it could not be drawn, if it could not.
     pub error: Option<String>,
 }
 

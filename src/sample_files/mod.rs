@@ -11,8 +11,6 @@
 //! size is read in place), and `TEXT_PRECISION_LOOKAHEAD` bytes of text read ahead from a
 //! pipe to tell its precision. Otherwise the readers hold one chunk of directions at a time.
 
-#![warn(missing_docs)]
-
 mod npy;
 mod raw;
 mod text;

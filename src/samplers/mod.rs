@@ -9,8 +9,6 @@
 //! smallest float, 1 - ulp, ...) and compare the f32 result with the f64 one for the very same
 //! uniforms.
 
-#![warn(missing_docs)]
-
 mod axis;
 mod catalog;
 mod cone;

@@ -11,11 +11,11 @@
 pub mod emit;
 pub mod mitsuba;
 pub mod pbrt;
-pub mod pbrt_lexer;
-pub mod pbrt_needs;
-pub mod pbrt_params;
+pub(crate) mod pbrt_lexer;
+pub(crate) mod pbrt_needs;
+pub(crate) mod pbrt_params;
 pub mod plan;
-pub mod transform;
+pub(crate) mod transform;
 
 use crate::error::HatboxError;
 use crate::geometry::Vec3;

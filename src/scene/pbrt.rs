@@ -3,7 +3,7 @@
 //! the graphics state pbrt-v4 keeps (the current transform, material, area light and the
 //! `AttributeBegin` / `AttributeEnd` stack; pbrt-v4 book, appendix C, and
 //! <https://pbrt.org/fileformat-v4>), and records what the scene's lights, materials and
-//! media need ([`super::pbrt_needs`]).
+//! media need (`pbrt_needs`).
 //!
 //! Every pbrt-v4 directive is understood. Those that sample no direction (`Film`, `Sampler`,
 //! `Integrator`, `PixelFilter`, `Accelerator`, `ColorSpace`, `Option`, `Attribute`,

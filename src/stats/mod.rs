@@ -3,8 +3,6 @@
 //! Everything here works on directions in f64 and is independent of how they were made: no
 //! partition is built from any sampler's map, so binning cannot be circular.
 
-#![warn(missing_docs)]
-
 pub(crate) mod density_cells;
 pub mod partitions;
 pub mod quadrature;
@@ -16,14 +14,12 @@ use crate::targets::Target;
 pub mod anderson_darling;
 pub mod chi_square;
 pub mod holm;
-#[warn(missing_docs)]
 pub mod inverse_pdf;
 pub mod kolmogorov_smirnov;
 pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
 pub mod spherical_harmonics;
-#[warn(missing_docs)]
 pub mod two_sample;
 pub mod vectors;
 

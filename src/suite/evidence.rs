@@ -2,7 +2,7 @@
 //! numbers from the struct that measured them rather than parsing metric keys back out of a
 //! row. A kind returns them in [`super::UnitOutput::figures`], keyed by the id of the row
 //! they stand behind; the runner collects them over the run with the unit that made each
-//! row (the row's Holm family), and [`super::claims::decide`] looks them up for the rows of a
+//! row (the row's Holm family), and `claims::decide` looks them up for the rows of a
 //! claim's evidence, so a row left out (by `--only`, or skipped) brings no figures either.
 //!
 //! The figures are the checks' own result types ([`crate::checks`], [`crate::envmap`]);

@@ -1,19 +1,20 @@
-//! Suites: a TOML file says what to check ([`schema`], [`parse`]); planning expands it into
-//! units of work and estimates their cost ([`plan`]); the runner hands each unit to the
+//! Suites: a TOML file says what to check (`schema`, `parse`); planning expands it into
+//! units of work and estimates their cost ([`mod@plan`]); the runner hands each unit to the
 //! [`CheckKind`] that implements its kind, applies Holm across the run's gates and decides
-//! the claims ([`run`], [`crate::gate`], [`claims`], with the typed figures of [`evidence`]); [`crate::report`] writes what came out.
+//! the claims ([`run`], [`crate::gate`], `claims`, with the typed figures of [`evidence`]).
+//! The command-line tool hands what came out to [`crate::report`].
 
-pub mod claims;
-pub mod compare_pair;
+pub(crate) mod claims;
+pub(crate) mod compare_pair;
 pub mod cost;
 pub mod evidence;
 pub mod kinds;
-pub mod parse;
+pub(crate) mod parse;
 pub mod plan;
 pub mod progress_sink;
 pub mod run;
-pub mod schema;
-pub mod select;
+pub(crate) mod schema;
+pub(crate) mod select;
 pub mod test_spec;
 
 pub use crate::figures::{Artifact, Plot};
@@ -48,6 +49,7 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// Every kind, in the order of [`Kind::NAMES`].
     pub const ALL: [Kind; 7] = [
         Kind::Uniformity,
         Kind::Jacobian,
@@ -57,6 +59,7 @@ impl Kind {
         Kind::Density,
         Kind::Compare,
     ];
+    /// The kinds' names as suites write them, in the order of [`Kind::ALL`].
     pub const NAMES: [&'static str; 7] = [
         "uniformity",
         "jacobian",
@@ -72,13 +75,11 @@ impl Kind {
         Kind::NAMES[self as usize]
     }
 
+    /// The kind a suite names `s`, if any.
     pub fn from_name(s: &str) -> Option<Kind> {
         Kind::ALL.into_iter().find(|k| k.name() == s)
     }
 
-    /// The budget of a check that gives no `samples`: directions drawn (uniformity), points of
-    /// the finite-difference grid (jacobian), points compared (precision), samples timed
-    /// (timing), samples per estimate (envmap).
     /// The largest budget a check of this kind takes, after `--scale`: 2^53 (where a float
     /// budget stops being exact) for the streaming kinds; 2^36 samples for timing, whose
     /// per-batch times are kept (2^20 batches of 2^16, hours of timing already).
@@ -89,6 +90,9 @@ impl Kind {
         }
     }
 
+    /// The budget of a check that gives no `samples`, before `--scale`: directions drawn
+    /// (uniformity, density, compare), points of the finite-difference grid (jacobian),
+    /// points compared (precision), samples timed (timing), samples per estimate (envmap).
     pub fn default_samples(self) -> u64 {
         match self {
             Kind::Uniformity | Kind::Density | Kind::Compare => 1_000_000,
@@ -107,11 +111,15 @@ pub struct Suite {
     pub file: PathBuf,
     /// Also the default report directory, `reports/<name>`: letters, digits, `.`, `_`, `-`.
     pub name: String,
+    /// The suite's `description`, shown in the report.
     pub description: Option<String>,
+    /// The master seed every stream derives from (default 1; `--seed` overrides it).
     pub seed: u64,
     /// Family-wise error rate of the run's gates.
     pub alpha: f64,
+    /// The `[[check]]` tables, in file order.
     pub checks: Vec<CheckSpec>,
+    /// The `[[claim]]` tables, in file order.
     pub claims: Vec<ClaimSpec>,
 }
 
@@ -121,10 +129,15 @@ pub struct CheckSpec {
     /// Given, or derived: the kind's name when it is the only check of its kind, else
     /// `<kind>-<n>` (n counting that kind's checks from 1, in file order).
     pub id: String,
+    /// What kind of check it is.
     pub kind: Kind,
+    /// The check's `description`, shown in the report.
     pub description: Option<String>,
+    /// The sampler names it checks (catalog names, validated).
     pub samplers: Vec<String>,
+    /// The map names it checks (validated).
     pub maps: Vec<String>,
+    /// The scene names or files an envmap check runs on.
     pub scenes: Vec<String>,
     /// Default `[f64]`.
     pub precision: Vec<Precision>,
@@ -135,6 +148,7 @@ pub struct CheckSpec {
     /// `theta_max`, the lobe parameters (`kappa`, `g`, `alpha`, `exponent`), the visible
     /// normals' `theta_i` and the unit `axis` (default z), each validated against its range.
     pub params: SamplerParams,
+    /// `accept` for subjects believed correct, `reject` for known defects.
     pub expect: Expect,
     /// The `size` and `method` keys of an envmap check.
     pub envmap: EnvmapOptions,
@@ -150,8 +164,11 @@ pub struct CheckSpec {
 /// See [`CheckSpec::key_lines`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct KeyLines {
+    /// Line of the `samples` key.
     pub samples: Option<usize>,
+    /// Line of the `params` table.
     pub params: Option<usize>,
+    /// Line of the `expect` key.
     pub expect: Option<usize>,
 }
 
@@ -161,6 +178,7 @@ pub struct KeyLines {
 pub struct EnvmapOptions {
     /// W x H of every map; `None`: the kind's default for each parametrization.
     pub size: Option<(usize, usize)>,
+    /// How the envmap samplers invert their tables (binary search or alias).
     pub method: crate::envmap::SamplingMethod,
 }
 
@@ -178,8 +196,10 @@ impl Default for EnvmapOptions {
 pub struct ClaimSpec {
     /// `C1` .. `C7` (CLAIMS.md).
     pub id: String,
+    /// The claim as the suite words it.
     pub text: String,
     /// Ids of checks of this suite whose results decide it.
     pub evidence: Vec<String>,
+    /// Line of the claim's `id` key, for messages.
     pub line: usize,
 }

@@ -14,16 +14,22 @@ use std::fmt::Write as _;
 /// What one unit is run on.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Subject {
+    /// A sampler, by catalog name.
     Sampler(String),
+    /// A map, by name (the jacobian and precision kinds).
     Map(String),
     /// An environment-map scene, in one parametrization or (None) in every one the kind has.
     Scene {
+        /// The scene's name or file.
         scene: String,
+        /// The parametrization, or `None` for every one.
         map: Option<String>,
     },
     /// A compare check's two samplers, each `NAME` or `NAME@f32` / `NAME@f64`.
     Pair {
+        /// The first sampler.
         a: String,
+        /// The second sampler.
         b: String,
     },
 }
@@ -41,12 +47,14 @@ impl Subject {
             Subject::Pair { a, b } => format!("{a}-vs-{b}"),
         }
     }
+    /// The sampler's name, for a sampler subject.
     pub fn sampler(&self) -> Option<&str> {
         match self {
             Subject::Sampler(s) => Some(s),
             _ => None,
         }
     }
+    /// The map's name, for a map subject or a scene in one parametrization.
     pub fn map(&self) -> Option<&str> {
         match self {
             Subject::Map(m) => Some(m),
@@ -54,6 +62,7 @@ impl Subject {
             _ => None,
         }
     }
+    /// The scene, for a scene subject.
     pub fn scene(&self) -> Option<&str> {
         match self {
             Subject::Scene { scene, .. } => Some(scene),
@@ -68,14 +77,21 @@ impl Subject {
 pub struct PlannedUnit {
     /// `<check id>/<subject>/<precision>`, e.g. `uniformity/equal-area-cylindrical/f64`.
     pub id: String,
+    /// The id of the check it comes from.
     pub check_id: String,
+    /// The check's kind.
     pub kind: Kind,
+    /// What it runs on.
     pub subject: Subject,
+    /// The float type the subject runs in.
     pub precision: Precision,
     /// The budget after `--scale` (at least 1).
     pub samples: u64,
+    /// The tests to run, each giving one row or more.
     pub tests: Vec<TestSpec>,
+    /// The sampler parameters of the check.
     pub params: SamplerParams,
+    /// What the check expects of the subject: accept, or reject for a known defect.
     pub expect: Expect,
     /// Map size and table method of an envmap unit (the check's `size` and `method`).
     pub envmap: super::EnvmapOptions,
@@ -130,9 +146,13 @@ impl PlannedUnit {
 /// What a run must build: only these.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Needs {
+    /// Kind names that have units.
     pub kinds: BTreeSet<&'static str>,
+    /// Sampler names the units run.
     pub samplers: BTreeSet<String>,
+    /// Map names the units run, or scenes are parametrized by.
     pub maps: BTreeSet<String>,
+    /// Scene names or files the units run.
     pub scenes: BTreeSet<String>,
     /// Partition names (`cube-64`, `healpix-16@rot1` ...), each with exact cell probabilities.
     pub partitions: BTreeSet<String>,
@@ -141,22 +161,32 @@ pub struct Needs {
 /// Options that change a plan; all default to the suite's own values.
 #[derive(Clone, Debug, Default)]
 pub struct PlanOptions {
+    /// Replaces the suite's seed (`--seed`).
     pub seed: Option<u64>,
+    /// Multiplies every sample budget (`--scale`, default 1).
     pub scale: Option<f64>,
+    /// Keeps only the units matching these comma-separated patterns (`--only`).
     pub only: Option<String>,
     /// Threads the run will use (for the estimate); default: the machine's.
     pub threads: Option<usize>,
 }
 
 #[derive(Clone, Debug)]
+/// A suite expanded into units, ready to run ([`plan`]).
 pub struct Plan {
+    /// The suite it was planned from.
     pub suite: Suite,
     /// The suite's seed, or `--seed`.
     pub seed: u64,
+    /// The factor every budget was multiplied by.
     pub scale: f64,
+    /// The `--only` filter, if any.
     pub only: Option<String>,
+    /// Worker threads of the run.
     pub threads: usize,
+    /// The units, in run order.
     pub units: Vec<PlannedUnit>,
+    /// What the units need built.
     pub needs: Needs,
 }
 

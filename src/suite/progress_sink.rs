@@ -8,6 +8,7 @@ use crate::results::{CheckResult, Results};
 
 /// Receives the runner's events. `unit_advanced` may be called from any thread.
 pub trait ProgressSink: Sync {
+    /// Unit `index` of `total` begins.
     fn unit_started(&self, index: usize, total: usize, unit: &PlannedUnit);
     /// `done` samples of the unit's budget are finished.
     fn unit_advanced(&self, index: usize, done: u64);

@@ -1,6 +1,6 @@
 //! The runner: each planned unit goes to the [`CheckKind`] of its kind, in plan order; after
 //! each unit the rows so far are gated ([`crate::gate`]), the claims decided
-//! ([`super::claims`]) and handed to a checkpoint (which rewrites results.json), so an
+//! (`claims`) and handed to a checkpoint (which rewrites results.json), so an
 //! interrupted run keeps what finished.
 //!
 //! Determinism: units run one after the other in plan order, on a pool of the requested
@@ -40,6 +40,7 @@ use std::time::Instant;
 pub trait CheckKind: Sync {
     /// The kind's name as written in suites: one of [`super::Kind::NAMES`].
     fn kind(&self) -> &'static str;
+    /// Runs one unit of this kind; see the contract above.
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError>;
 }
 
@@ -47,8 +48,11 @@ pub trait CheckKind: Sync {
 /// figures of some of its rows that a claim reads ([`super::evidence`]), by row id.
 #[derive(Debug, Default)]
 pub struct UnitOutput {
+    /// The unit's rows, one a test or more.
     pub results: Vec<CheckResult>,
+    /// The pictures the report draws for the unit.
     pub artifacts: Vec<Artifact>,
+    /// Typed figures of some rows, by row id, for the claims to read.
     pub figures: Vec<(String, Figures)>,
 }
 
@@ -149,7 +153,9 @@ pub type Checkpoint<'a> = dyn FnMut(&Results, &[UnitArtifact]) -> Result<(), Hat
 /// What a run produced.
 #[derive(Debug)]
 pub struct RunOutput {
+    /// The gated rows, the claims and the verdict.
     pub results: Results,
+    /// Every unit's pictures, with their PNG file names.
     pub artifacts: Vec<UnitArtifact>,
 }
 

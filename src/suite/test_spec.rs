@@ -67,18 +67,36 @@ pub const JACOBIAN_FORMS: &[&str] = &["area:WxH", "texels:WxH"];
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum PartitionFamily {
     /// 6 m^2 cube-map texels.
-    Cube { m: u32 },
+    Cube {
+        /// Texels along a face's edge.
+        m: u32,
+    },
     /// 12 nside^2 HEALPix cells.
-    Healpix { nside: u32 },
+    Healpix {
+        /// Cells along a base pixel's edge.
+        nside: u32,
+    },
     /// w x h latitude-longitude cells.
-    LatLong { w: u32, h: u32 },
+    LatLong {
+        /// Columns of azimuth.
+        w: u32,
+        /// Rows of polar angle.
+        h: u32,
+    },
     /// rings x sectors cells fitted to a lobe or density target
     /// ([`crate::stats::partitions::FittedRings`]).
-    Fitted { rings: u32, sectors: u32 },
+    Fitted {
+        /// Rings of polar angle about the target's axis.
+        rings: u32,
+        /// Sectors of azimuth in each ring.
+        sectors: u32,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// A partition a test bins on: its family and size, and the rotation it is turned by, if any.
 pub struct PartitionSpec {
+    /// Which partition, and its size.
     pub family: PartitionFamily,
     /// The K of `@rot:K`: the partition under the K-th fixed random rotation of the run.
     pub rotation: Option<u32>,
@@ -100,6 +118,7 @@ impl PartitionSpec {
         }
     }
 
+    /// Its number of cells.
     pub fn cells(&self) -> u64 {
         match self.family {
             PartitionFamily::Cube { m } => 6 * u64::from(m) * u64::from(m),
@@ -116,10 +135,16 @@ pub enum TestSpec {
     /// Pearson chi-square (and the G-test when the check lists `g`) on a partition.
     Partition(PartitionSpec),
     /// Sobolev tests of degrees 1..=max_degree and their sum.
-    Sobolev { max_degree: u8 },
+    Sobolev {
+        /// The highest degree tested.
+        max_degree: u8,
+    },
     /// The serial tests; the pair chi-square on `cube:m` x `cube:m` (sized by the sample
     /// budget when `None`).
-    Serial { m: Option<u32> },
+    Serial {
+        /// Texels along a cube face's edge, or `None` to size it by the budget.
+        m: Option<u32>,
+    },
     /// Kolmogorov-Smirnov on the marginals.
     Ks,
     /// Anderson-Darling on the marginals.
@@ -127,15 +152,28 @@ pub enum TestSpec {
     /// The G-test on every partition of the check.
     G,
     /// Area element by finite differences on a w x h grid.
-    AreaElement { w: u32, h: u32 },
+    AreaElement {
+        /// Grid columns.
+        w: u32,
+        /// Grid rows.
+        h: u32,
+    },
     /// Exact texel solid angles of a w x h map.
-    Texels { w: u32, h: u32 },
+    Texels {
+        /// Map width in texels.
+        w: u32,
+        /// Map height in texels.
+        h: u32,
+    },
     /// A named test of the precision, timing, envmap or compare kinds.
     Named(&'static str),
     /// compare only: the total variation between A and B on the equivalence partition must
     /// be certified below epsilon (its upper confidence bound below it). Stored as the bits
     /// of the f64 so that the spec stays `Eq` and `Hash`; [`TestSpec::epsilon`] reads it.
-    Equivalence { epsilon_bits: u64 },
+    Equivalence {
+        /// `epsilon.to_bits()`.
+        epsilon_bits: u64,
+    },
 }
 
 impl TestSpec {

@@ -6,8 +6,6 @@
 //! about its axis, computed from the direction in f64. The exact probabilities of partition
 //! cells live with the partitions (`stats`).
 
-#![warn(missing_docs)]
-
 use crate::geometry::{frame_from_axis, to_frame, versine_to_axis, Vec3};
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 

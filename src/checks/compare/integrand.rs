@@ -8,7 +8,7 @@
 //! reaches a given error in time proportional to `V t`, so its efficiency is `1 / (V t)`
 //! (Veach, sec. 2.5.1, after Hammersley and Handscomb 1964); B is `(V_A t_A) / (V_B t_B)`
 //! times as efficient as A. `t` here is the ns per sample of the timing kind's rounds
-//! ([`super::cost`]), drawing directions only: evaluating `f` and `p` is the same work for both.
+//! (`compare::cost`), drawing directions only: evaluating `f` and `p` is the same work for both.
 //!
 //! `V` is estimated by the sample variance of `n` draws, `s^2 = sum (Y - mean)^2 / (n - 1)`,
 //! whose standard error is `sqrt((mu_4 - V^2) / n)` to first order (`mu_4` the fourth central

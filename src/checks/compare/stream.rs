@@ -179,7 +179,7 @@ impl ComparisonFamily {
         }
     }
 
-    /// Summarises every direction `reader` holds, [`WAVE`] chunks in memory at a time;
+    /// Summarises every direction `reader` holds, `WAVE` chunks in memory at a time;
     /// `precision` is the precision they were stored in (it sets the unit-norm tolerance).
     /// Reading is sequential, counting parallel. A reader's reported pdfs are dropped as they
     /// come (the reported pdfs are compared in a pass of their own).

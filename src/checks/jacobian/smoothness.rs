@@ -171,7 +171,9 @@ pub fn stencil(
 /// u +- v = 1/2, u + v = 3/2 need an even denominator).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Grid {
+    /// The even spacing is `1 / divisions` (odd, see above).
     pub divisions: usize,
+    /// The distances d placed on both sides of each feature coordinate and fold.
     pub offsets: Vec<f64>,
     /// Points along each diagonal fold.
     pub fold_samples: usize,

@@ -15,16 +15,27 @@ use serde::Serialize;
 /// One row of the cone table.
 #[derive(Clone, Debug, Serialize)]
 pub struct ConeRow {
+    /// The cone sampler's catalog name.
     pub sampler: String,
+    /// The float type of the row.
     pub precision: Precision,
+    /// The cap's half-angle, radians.
     pub theta_max: f64,
+    /// Outputs drawn.
     pub samples: usize,
+    /// Outputs with a coordinate that is not finite.
     pub non_finite: usize,
+    /// Distinct polar angles among the outputs (a collapsed cone has a handful).
     pub distinct_polar_angles: usize,
+    /// The Kolmogorov-Smirnov statistic of `h / h_max` (h the versine to the axis), uniform on
+    /// [0, 1] for the uniform cap.
     pub ks_statistic: f64,
+    /// Its p-value.
     pub ks_p: PValue,
     /// Max angle to the f64 reference over `theta_max` (f32 rows).
     pub max_rel_angle_error: Option<f64>,
+    /// No output that is not finite, more distinct polar angles than the tolerance asks, and a
+    /// KS p-value above its floor.
     pub meets_bound: bool,
     /// Whether the row is held to the bound (cone-versine), or shown (cone-naive).
     pub gated: bool,

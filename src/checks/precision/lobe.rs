@@ -30,15 +30,25 @@ pub fn sweep_values(param: Param) -> &'static [f64] {
 /// One row of the lobe table.
 #[derive(Clone, Debug, Serialize)]
 pub struct LobeRow {
+    /// The lobe sampler's catalog name.
     pub sampler: String,
+    /// The float type of the row.
     pub precision: Precision,
     /// The lobe, as `--expect` spells it (`vmf:1e8`).
     pub target: String,
+    /// Outputs drawn.
     pub samples: usize,
+    /// Outputs with a coordinate that is not finite, or zero vectors.
     pub non_finite: usize,
+    /// Distinct polar angles among the outputs (a collapsed lobe has a handful).
     pub distinct_polar_angles: usize,
+    /// The Kolmogorov-Smirnov statistic of the polar coordinate's probability integral
+    /// transform under the lobe, uniform on [0, 1] for a correct sampler.
     pub ks_statistic: f64,
+    /// Its p-value.
     pub ks_p: PValue,
+    /// No output that is not finite, more distinct polar angles than the tolerance asks, and a
+    /// KS p-value above its floor.
     pub meets_bound: bool,
     /// Whether the row is held to the bound (the stable forms), or shown (the textbook ones).
     pub gated: bool,

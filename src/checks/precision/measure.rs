@@ -8,9 +8,11 @@ use serde::Serialize;
 /// Angle errors over a set of inputs, held to `angle_ulps * u + grid_steps * g(input)`.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct AngleStats {
+    /// Inputs compared.
     pub compared: usize,
     /// The largest angle error, radians.
     pub max: f64,
+    /// The input with the largest angle error.
     pub worst_input: Option<Vec<f64>>,
     /// The input-grid step `g` at the worst input.
     pub grid_step_at_worst: f64,
@@ -67,10 +69,13 @@ impl AngleStats {
 /// Counts and worst cases over a set of inputs.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct VectorStats {
+    /// Inputs tried.
     pub inputs: usize,
     /// Attempts that gave no direction (a rejection sampler's rejected trials).
     pub rejected: usize,
+    /// Outputs with a coordinate that is not finite.
     pub non_finite: usize,
+    /// The largest `|norm - 1|` of an output.
     pub max_norm_dev: f64,
     /// The input (uniforms, or the direction for an inverse) where `max_norm_dev` occurred.
     pub worst_norm_input: Option<Vec<f64>>,
