@@ -81,8 +81,17 @@ fn at(p: [f64; 2]) -> String {
 
 /// The readable form: the area elements, the texels, the samplers, then every bound.
 fn table(r: &JacobianReport) -> String {
-    use std::fmt::Write;
     let mut s = String::new();
+    area_elements(&mut s, r);
+    texels(&mut s, r);
+    samplers(&mut s, r);
+    bounds(&mut s, r);
+    s
+}
+
+/// How the area element is measured, and one line a map.
+fn area_elements(s: &mut String, r: &JacobianReport) {
+    use std::fmt::Write;
     let g = &r.config.grid;
     let _ = writeln!(
         s,
@@ -123,7 +132,11 @@ fn table(r: &JacobianReport) -> String {
             opt(m.max_rel_dev_4pi),
         );
     }
+}
 
+/// The texel solid angles of each map: ratios and sums.
+fn texels(s: &mut String, r: &JacobianReport) {
+    use std::fmt::Write;
     let _ = writeln!(
         s,
         "\nExact texel solid angles: max / min, and max |sum / 4 pi - 1| over the sizes"
@@ -152,7 +165,11 @@ fn table(r: &JacobianReport) -> String {
             sizes.join(", "),
         );
     }
+}
 
+/// Each sampler through a map: its pdf against the area element.
+fn samplers(s: &mut String, r: &JacobianReport) {
+    use std::fmt::Write;
     let samplers: Vec<_> = r
         .maps
         .iter()
@@ -183,7 +200,11 @@ fn table(r: &JacobianReport) -> String {
     for e in &r.sampler_errors {
         let _ = writeln!(s, "  {:<32} error: {}", e.sampler, e.error);
     }
+}
 
+/// Every bound with its verdict, and the check's verdict.
+fn bounds(s: &mut String, r: &JacobianReport) {
+    use std::fmt::Write;
     let _ = writeln!(s, "\nBounds:");
     for b in &r.bounds {
         let verdict = if b.passed { "pass" } else { "FAIL" };
@@ -196,5 +217,4 @@ fn table(r: &JacobianReport) -> String {
         );
     }
     let _ = writeln!(s, "\nverdict: {}", if r.passed { "pass" } else { "FAIL" });
-    s
 }

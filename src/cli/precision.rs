@@ -165,13 +165,22 @@ fn cone_line(out: &mut String, r: &ConeRow) {
 /// The report as tables.
 fn render(r: &PrecisionReport) -> String {
     let mut out = String::new();
-    let t = &r.tolerances;
     let _ = writeln!(
         out,
         "hatbox precision: seed {}, {} random inputs a row, {} samples a cone row",
         r.seed, r.random_inputs, r.cone_samples
     );
     let _ = writeln!(out, "uniforms: {}\n", r.uniforms);
+    maps_table(&mut out, r);
+    samplers_table(&mut out, r);
+    cones_table(&mut out, r);
+    lobes_table(&mut out, r);
+    bounds_and_verdict(&mut out, r);
+    out
+}
+
+/// Every map in each float type.
+fn maps_table(out: &mut String, r: &PrecisionReport) {
     let _ = writeln!(
         out,
         "Maps: forward over chosen and random (u, v), against the f64 forward; round trip forward(inverse(w)) against w.\n\
@@ -194,8 +203,12 @@ fn render(r: &PrecisionReport) -> String {
         "out"
     );
     for m in &r.maps {
-        map_line(&mut out, m);
+        map_line(out, m);
     }
+}
+
+/// Every catalog sampler in each float type.
+fn samplers_table(out: &mut String, r: &PrecisionReport) {
     let _ = writeln!(
         out,
         "\nSamplers (theta_max {} where needed, lobe samplers at their listing parameter): chosen inputs through the warp form, then random ones",
@@ -207,8 +220,12 @@ fn render(r: &PrecisionReport) -> String {
         "sampler", "type", "inputs", "rej", "nonf", "|norm-1|", "vs f64", "grid", "over"
     );
     for s in &r.samplers {
-        sampler_line(&mut out, s);
+        sampler_line(out, s);
     }
+}
+
+/// The cone table, and where each collapsing cone sampler collapses.
+fn cones_table(out: &mut String, r: &PrecisionReport) {
     let _ = writeln!(
         out,
         "\nCones about z: w = (1 - cos theta) / (1 - cos theta_max) against U(0,1); rel err = angle to the f64 reference / theta_max"
@@ -219,7 +236,7 @@ fn render(r: &PrecisionReport) -> String {
         "sampler", "type", "theta_max", "distinct", "KS D", "KS p", "rel err", "nonf"
     );
     for c in &r.cones {
-        cone_line(&mut out, c);
+        cone_line(out, c);
     }
     for c in &r.cone_naive_collapse {
         let _ = match c.largest_failing_theta_max {
@@ -239,6 +256,10 @@ fn render(r: &PrecisionReport) -> String {
             ),
         };
     }
+}
+
+/// Every lobe sampler at its family's extreme parameters.
+fn lobes_table(out: &mut String, r: &PrecisionReport) {
     let _ = writeln!(
         out,
         "\nLobes at their extreme parameters: w = the lobe's mass below the output's 1 - cos theta, against U(0,1)"
@@ -263,6 +284,11 @@ fn render(r: &PrecisionReport) -> String {
             bound
         );
     }
+}
+
+/// The bounds, why they are what they are, and the verdict with every failure.
+fn bounds_and_verdict(out: &mut String, r: &PrecisionReport) {
+    let t = &r.tolerances;
     let _ = writeln!(
         out,
         "\nBounds: |norm-1| <= {} (f32), {} (f64); angle errors <= {}u + {}g rad; cone and lobe rows: > {} distinct polar angles and KS p > {}",
@@ -285,7 +311,6 @@ fn render(r: &PrecisionReport) -> String {
             let _ = writeln!(out, "  {f}");
         }
     }
-    out
 }
 
 #[cfg(test)]

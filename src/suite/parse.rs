@@ -3,11 +3,8 @@
 //! line and column, what was expected, and for a misspelt name the nearest valid one.
 
 use super::schema::{RawCheck, RawClaim, RawParams, RawSuite};
-use super::test_spec::TestSpec;
 use super::{CheckSpec, ClaimSpec, EnvmapOptions, Kind, Suite};
 use crate::error::{nearest_name, HatboxError};
-use crate::real::Precision;
-use crate::results::Expect;
 use crate::samplers::SamplerParams;
 use std::collections::BTreeSet;
 use std::ops::Range;
@@ -91,6 +88,8 @@ fn line_starts(src: &str) -> Vec<usize> {
 const EXPECTS: [&str; 2] = ["accept", "reject"];
 const COMPARE_EXPECTS: [&str; 4] = ["same", "differ", "accept", "reject"];
 const PRECISIONS: [&str; 2] = ["f32", "f64"];
+
+mod check_keys;
 
 struct Source<'a> {
     src: &'a str,
@@ -237,77 +236,17 @@ impl Source<'_> {
     fn check(&self, raw: &RawCheck) -> Result<CheckSpec, HatboxError> {
         let kind = Kind::from_name(raw.kind.get_ref())
             .ok_or_else(|| self.unknown("check kind", &raw.kind, &Kind::NAMES))?;
-        let id = match &raw.id {
-            Some(id) if !is_safe_name(id.get_ref()) => {
-                return Err(self.err(
-                    &id.span(),
-                    format!(
-                        "check id '{}' must use at most {MAX_NAME_LEN} letters, digits, '.', '_' and '-', starting with a letter or digit",
-                        clip(id.get_ref())
-                    ),
-                ))
-            }
-            Some(id) => id.get_ref().clone(),
-            None => String::new(),
-        };
+        let id = self.check_id(raw)?;
         let samplers = self.samplers(kind, raw)?;
         let maps = self.names("map", &raw.maps, &crate::maps::names())?;
-        let given: Vec<&str> = raw.scenes.iter().map(|n| n.get_ref().as_str()).collect();
-        let valid = super::kinds::envmap::valid_scene_names(&given)
-            .map_err(|(i, m)| self.err(&raw.scenes[i].span(), m))?;
-        let valid: Vec<&str> = valid.iter().map(String::as_str).collect();
-        let scenes = self.names("scene", &raw.scenes, &valid)?;
+        let scenes = self.scenes(raw)?;
         let envmap = self.envmap_options(kind, raw)?;
         self.subjects_fit_kind(kind, raw)?;
-        let mut precision = Vec::new();
-        for p in &raw.precision {
-            let v = match p.get_ref().as_str() {
-                "f32" => Precision::F32,
-                "f64" => Precision::F64,
-                _ => return Err(self.unknown("precision", p, &PRECISIONS)),
-            };
-            if precision.contains(&v) {
-                return Err(self.err(
-                    &p.span(),
-                    format!("precision {} is listed twice", p.get_ref()),
-                ));
-            }
-            precision.push(v);
-        }
-        if precision.is_empty() {
-            precision.push(Precision::F64);
-        }
-        let mut tests = Vec::new();
-        for t in &raw.tests {
-            let spec = TestSpec::parse(kind, t.get_ref()).map_err(|m| self.err(&t.span(), m))?;
-            if tests.contains(&spec) {
-                return Err(self.err(&t.span(), format!("test '{}' is listed twice", t.get_ref())));
-            }
-            tests.push(spec);
-        }
-        if tests.is_empty() {
-            tests = TestSpec::defaults(kind);
-        }
-        let expect = match &raw.expect {
-            None => Expect::Accept,
-            Some(e) => match (e.get_ref().as_str(), kind) {
-                ("accept", _) | ("same", Kind::Compare) => Expect::Accept,
-                ("reject", _) | ("differ", Kind::Compare) => Expect::Reject,
-                (_, Kind::Compare) => return Err(self.unknown("expectation", e, &COMPARE_EXPECTS)),
-                _ => return Err(self.unknown("expectation", e, &EXPECTS)),
-            },
-        };
+        let precision = self.precisions(raw)?;
+        let tests = self.tests(kind, raw)?;
+        let expect = self.expect(kind, raw)?;
         let pair = super::compare_pair::pair(kind, raw, |span, m| self.err(span, m))?;
-        if let (Kind::Jacobian | Kind::Envmap, Some(p)) = (kind, &raw.params) {
-            let span = p.first_span();
-            return Err(self.err(
-                &span.unwrap_or_else(|| raw.kind.span()),
-                format!(
-                    "a {} check takes no params (theta_max, kappa, g, alpha, exponent, theta_i and axis are sampler parameters of uniformity, timing and precision checks)",
-                    kind.name()
-                ),
-            ));
-        }
+        self.no_params_for(kind, raw)?;
         let params = self.params(raw.params.as_ref())?;
         self.needed_params_present(raw, &params)?;
         Ok(CheckSpec {
@@ -328,15 +267,7 @@ impl Source<'_> {
             envmap,
             pair,
             line: self.line(&raw.kind.span()),
-            key_lines: super::KeyLines {
-                samples: raw.samples.as_ref().map(|b| self.line(&b.span())),
-                params: raw
-                    .params
-                    .as_ref()
-                    .and_then(|p| p.first_span())
-                    .map(|s| self.line(&s)),
-                expect: raw.expect.as_ref().map(|e| self.line(&e.span())),
-            },
+            key_lines: self.key_lines(raw),
         })
     }
 

@@ -193,91 +193,13 @@ pub struct Plan {
 /// Expands `suite` into units, in file order: checks, then subjects in the order listed, then
 /// precisions in the order listed.
 pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
-    let scale = opts.scale.unwrap_or(1.0);
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(HatboxError::Invalid(format!(
-            "--scale must be a positive number, got {scale}"
-        )));
-    }
-    match opts.threads {
-        Some(0) => return Err(HatboxError::Invalid("--threads must be at least 1".into())),
-        Some(t) if t > MAX_THREADS => {
-            return Err(HatboxError::Invalid(format!(
-                "--threads must be at most {MAX_THREADS}, got {t}"
-            )))
-        }
-        _ => {}
-    }
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (scale, threads) = scale_and_threads(opts)?;
     let mut units = Vec::new();
     for check in &suite.checks {
-        let subjects: Vec<Subject> = match check.kind {
-            Kind::Uniformity | Kind::Timing | Kind::Density => check
-                .samplers
-                .iter()
-                .cloned()
-                .map(Subject::Sampler)
-                .collect(),
-            Kind::Jacobian => check.maps.iter().cloned().map(Subject::Map).collect(),
-            Kind::Precision => check
-                .samplers
-                .iter()
-                .cloned()
-                .map(Subject::Sampler)
-                .chain(check.maps.iter().cloned().map(Subject::Map))
-                .collect(),
-            Kind::Compare => check
-                .pair
-                .iter()
-                .map(|(a, b)| Subject::Pair {
-                    a: a.clone(),
-                    b: b.clone(),
-                })
-                .collect(),
-            Kind::Envmap => {
-                let maps: Vec<Option<String>> = if check.maps.is_empty() {
-                    vec![None]
-                } else {
-                    check.maps.iter().cloned().map(Some).collect()
-                };
-                check
-                    .scenes
-                    .iter()
-                    .flat_map(|s| {
-                        maps.iter().map(move |m| Subject::Scene {
-                            scene: s.clone(),
-                            map: m.clone(),
-                        })
-                    })
-                    .collect()
-            }
-        };
         let samples = scaled_budget(suite, check, scale)?;
-        for subject in subjects {
+        for subject in subjects(check) {
             for &precision in &check.precision {
-                // A precision check may name a sampler and a map alike (the note's map is
-                // both): the map's unit is then `map:NAME`, so every id stays unique.
-                let shown = match &subject {
-                    Subject::Map(m) if check.samplers.contains(m) => format!("map:{m}"),
-                    _ => subject.name(),
-                };
-                let id = format!("{}/{}/{}", check.id, shown, precision.name());
-                let mut unit = PlannedUnit {
-                    stream: crate::rng::stream_id(&id),
-                    id,
-                    check_id: check.id.clone(),
-                    kind: check.kind,
-                    subject: subject.clone(),
-                    precision,
-                    samples,
-                    tests: check.tests.clone(),
-                    params: check.params,
-                    expect: check.expect,
-                    envmap: check.envmap,
-                    estimate_seconds: 0.0,
-                };
+                let mut unit = unit_of(check, &subject, precision, samples);
                 // What validation looks at (subject, parameters, expectation) is the same
                 // in every precision: once per subject is enough.
                 if precision == check.precision[0] {
@@ -308,6 +230,107 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
         units,
         needs,
     })
+}
+
+/// `--scale` (default 1) and `--threads` (default: one per core), each checked.
+fn scale_and_threads(opts: &PlanOptions) -> Result<(f64, usize), HatboxError> {
+    let scale = opts.scale.unwrap_or(1.0);
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(HatboxError::Invalid(format!(
+            "--scale must be a positive number, got {scale}"
+        )));
+    }
+    match opts.threads {
+        Some(0) => return Err(HatboxError::Invalid("--threads must be at least 1".into())),
+        Some(t) if t > MAX_THREADS => {
+            return Err(HatboxError::Invalid(format!(
+                "--threads must be at most {MAX_THREADS}, got {t}"
+            )))
+        }
+        _ => {}
+    }
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    Ok((scale, threads))
+}
+
+/// What a check runs on, in the order it lists them: its samplers, its maps (a precision
+/// check: samplers, then maps), its pair, or each scene in each of its maps (or in every
+/// parametrization, when it names none).
+fn subjects(check: &CheckSpec) -> Vec<Subject> {
+    match check.kind {
+        Kind::Uniformity | Kind::Timing | Kind::Density => check
+            .samplers
+            .iter()
+            .cloned()
+            .map(Subject::Sampler)
+            .collect(),
+        Kind::Jacobian => check.maps.iter().cloned().map(Subject::Map).collect(),
+        Kind::Precision => check
+            .samplers
+            .iter()
+            .cloned()
+            .map(Subject::Sampler)
+            .chain(check.maps.iter().cloned().map(Subject::Map))
+            .collect(),
+        Kind::Compare => check
+            .pair
+            .iter()
+            .map(|(a, b)| Subject::Pair {
+                a: a.clone(),
+                b: b.clone(),
+            })
+            .collect(),
+        Kind::Envmap => {
+            let maps: Vec<Option<String>> = if check.maps.is_empty() {
+                vec![None]
+            } else {
+                check.maps.iter().cloned().map(Some).collect()
+            };
+            check
+                .scenes
+                .iter()
+                .flat_map(|s| {
+                    maps.iter().map(move |m| Subject::Scene {
+                        scene: s.clone(),
+                        map: m.clone(),
+                    })
+                })
+                .collect()
+        }
+    }
+}
+
+/// The unit of `check` on `subject` in `precision`, with its id and stream; its estimate is
+/// left at 0.
+fn unit_of(
+    check: &CheckSpec,
+    subject: &Subject,
+    precision: Precision,
+    samples: u64,
+) -> PlannedUnit {
+    // A precision check may name a sampler and a map alike (the note's map is both): the
+    // map's unit is then `map:NAME`, so every id stays unique.
+    let shown = match subject {
+        Subject::Map(m) if check.samplers.contains(m) => format!("map:{m}"),
+        _ => subject.name(),
+    };
+    let id = format!("{}/{}/{}", check.id, shown, precision.name());
+    PlannedUnit {
+        stream: crate::rng::stream_id(&id),
+        id,
+        check_id: check.id.clone(),
+        kind: check.kind,
+        subject: subject.clone(),
+        precision,
+        samples,
+        tests: check.tests.clone(),
+        params: check.params,
+        expect: check.expect,
+        envmap: check.envmap,
+        estimate_seconds: 0.0,
+    }
 }
 
 /// The most worker threads a run starts (the engine's limit, for every command).

@@ -168,15 +168,7 @@ pub fn run_plan(
     progress: &dyn ProgressSink,
     checkpoint: &mut Checkpoint<'_>,
 ) -> Result<RunOutput, HatboxError> {
-    let mut by_name: BTreeMap<&str, &dyn CheckKind> = BTreeMap::new();
-    for k in kinds {
-        if by_name.insert(k.kind(), *k).is_some() {
-            return Err(HatboxError::Invalid(format!(
-                "two implementations of check kind '{}' were given",
-                k.kind()
-            )));
-        }
-    }
+    let by_name = kinds_by_name(kinds)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(plan.threads)
         .build()
@@ -221,24 +213,7 @@ pub fn run_plan(
         if unit_rows.is_empty() {
             unit_rows.push(unit.skipped("the check kind returned no rows"));
         }
-        for r in &mut unit_rows {
-            if !ids.insert(r.id.clone()) {
-                return Err(HatboxError::Invalid(format!(
-                    "check kind '{}' returned the row id '{}' twice",
-                    unit.kind.name(),
-                    r.id
-                )));
-            }
-            r.metrics
-                .insert(gate::FAMILY.into(), unit.id.clone().into());
-            typed.record_row(&r.id, &unit.id, unit.precision);
-            r.metrics
-                .entry("precision")
-                .or_insert_with(|| unit.precision.name().into());
-            if r.seconds == 0.0 {
-                r.seconds = seconds;
-            }
-        }
+        stamp_rows(unit, &mut unit_rows, seconds, &mut ids, &mut typed)?;
         for (row, figures) in output.figures {
             if !unit_rows.iter().any(|r| r.id == row) {
                 return Err(HatboxError::Invalid(format!(
@@ -249,18 +224,7 @@ pub fn run_plan(
             typed.insert(row, &unit.id, figures);
         }
         for a in output.artifacts {
-            let mut file = file_safe(&format!("{}-{}", unit.id, a.name));
-            let stem = file.clone();
-            let mut n = 2;
-            while !files.insert(file.clone()) {
-                file = format!("{stem}-{n}");
-                n += 1;
-            }
-            artifacts.push(UnitArtifact {
-                unit_id: unit.id.clone(),
-                file: format!("{file}.png"),
-                artifact: a,
-            });
+            artifacts.push(name_artifact(unit, a, &mut files));
         }
         let first = rows.len();
         rows.extend(unit_rows);
@@ -270,6 +234,74 @@ pub fn run_plan(
     }
     progress.run_finished(&results);
     Ok(RunOutput { results, artifacts })
+}
+
+/// The kinds by name; two of one name are an error.
+fn kinds_by_name<'k>(
+    kinds: &[&'k dyn CheckKind],
+) -> Result<BTreeMap<&'static str, &'k dyn CheckKind>, HatboxError> {
+    let mut by_name: BTreeMap<&str, &dyn CheckKind> = BTreeMap::new();
+    for k in kinds {
+        if by_name.insert(k.kind(), *k).is_some() {
+            return Err(HatboxError::Invalid(format!(
+                "two implementations of check kind '{}' were given",
+                k.kind()
+            )));
+        }
+    }
+    Ok(by_name)
+}
+
+/// Marks each row of `unit` with its family (the unit id), its precision (unless the kind
+/// gave one) and, when the kind timed none, the unit's `seconds`; records its unit and float
+/// type for the claims. A row id seen before in the run is an error.
+fn stamp_rows(
+    unit: &PlannedUnit,
+    rows: &mut [CheckResult],
+    seconds: f64,
+    ids: &mut HashSet<String>,
+    typed: &mut TypedEvidence,
+) -> Result<(), HatboxError> {
+    for r in rows {
+        if !ids.insert(r.id.clone()) {
+            return Err(HatboxError::Invalid(format!(
+                "check kind '{}' returned the row id '{}' twice",
+                unit.kind.name(),
+                r.id
+            )));
+        }
+        r.metrics
+            .insert(gate::FAMILY.into(), unit.id.clone().into());
+        typed.record_row(&r.id, &unit.id, unit.precision);
+        r.metrics
+            .entry("precision")
+            .or_insert_with(|| unit.precision.name().into());
+        if r.seconds == 0.0 {
+            r.seconds = seconds;
+        }
+    }
+    Ok(())
+}
+
+/// `artifact` of `unit` with its PNG file name, `<unit id>-<name>.png` made file-safe, and
+/// `-2`, `-3` ... before `.png` when the name is taken in `files`.
+fn name_artifact(
+    unit: &PlannedUnit,
+    artifact: Artifact,
+    files: &mut HashSet<String>,
+) -> UnitArtifact {
+    let mut file = file_safe(&format!("{}-{}", unit.id, artifact.name));
+    let stem = file.clone();
+    let mut n = 2;
+    while !files.insert(file.clone()) {
+        file = format!("{stem}-{n}");
+        n += 1;
+    }
+    UnitArtifact {
+        unit_id: unit.id.clone(),
+        file: format!("{file}.png"),
+        artifact,
+    }
 }
 
 /// `<unix seconds>.<nanoseconds>-<process id>`: names one run (see [`RunInfo::run_id`]).

@@ -133,22 +133,10 @@ pub(super) fn envmap_efficiency(
     ev: &[&CheckResult],
     typed: &TypedEvidence,
 ) -> (ClaimVerdict, String) {
-    let failed: Vec<&str> = ev
-        .iter()
-        .filter(|r| gate::counts(r) && !r.passed)
-        .map(|r| r.id.as_str())
-        .collect();
-    let gated = ev.iter().filter(|r| gate::counts(r)).count();
-    if !failed.is_empty() {
-        return (
-            ClaimVerdict::Refuted,
-            format!(
-                "{} of {gated} gated envmap rows failed: {}",
-                failed.len(),
-                failed.join(", ")
-            ),
-        );
-    }
+    let gated = match gated_rows_passed(ev) {
+        Ok(gated) => gated,
+        Err(refuted) => return refuted,
+    };
     let eff: Vec<Eff<'_>> = ev
         .iter()
         .filter_map(|r| typed.envmap_efficiency(&r.id))
@@ -166,17 +154,7 @@ pub(super) fn envmap_efficiency(
     } else {
         first.e.scene.as_str()
     };
-    let of_scene: Vec<Eff<'_>> = eff.iter().copied().filter(|r| r.e.scene == scene).collect();
-    let (study, single): (Vec<Eff<'_>>, Vec<Eff<'_>>) = of_scene
-        .iter()
-        .partition(|r| r.e.over == EfficiencyOver::SunPositions);
-    let compare = |rows: &[Eff<'_>]| -> Vec<Versus> {
-        EQUAL_AREA_SAMPLERS
-            .iter()
-            .filter_map(|&s| versus(rows, s))
-            .collect()
-    };
-    let (by_study, by_single) = (compare(&study), compare(&single));
+    let (by_study, by_single) = comparisons(&eff, scene);
     let (decisive, how) = if !by_study.is_empty() {
         (
             &by_study,
@@ -205,6 +183,52 @@ pub(super) fn envmap_efficiency(
             describe(&by_single)
         ));
     }
+    let verdict = weigh(decisive, &by_single, &mut measured);
+    (verdict, measured)
+}
+
+/// How many gated envmap rows there are, when every one passed; else C7 refuted, naming the
+/// rows that failed.
+fn gated_rows_passed(ev: &[&CheckResult]) -> Result<usize, (ClaimVerdict, String)> {
+    let failed: Vec<&str> = ev
+        .iter()
+        .filter(|r| gate::counts(r) && !r.passed)
+        .map(|r| r.id.as_str())
+        .collect();
+    let gated = ev.iter().filter(|r| gate::counts(r)).count();
+    if failed.is_empty() {
+        Ok(gated)
+    } else {
+        Err((
+            ClaimVerdict::Refuted,
+            format!(
+                "{} of {gated} gated envmap rows failed: {}",
+                failed.len(),
+                failed.join(", ")
+            ),
+        ))
+    }
+}
+
+/// Each equal-area sampler against lat-long with sin(theta) on `scene`: by the figures over
+/// sun positions, and by the per-integral ones (either may be empty).
+fn comparisons(eff: &[Eff<'_>], scene: &str) -> (Vec<Versus>, Vec<Versus>) {
+    let of_scene: Vec<Eff<'_>> = eff.iter().copied().filter(|r| r.e.scene == scene).collect();
+    let (study, single): (Vec<Eff<'_>>, Vec<Eff<'_>>) = of_scene
+        .iter()
+        .partition(|r| r.e.over == EfficiencyOver::SunPositions);
+    let compare = |rows: &[Eff<'_>]| -> Vec<Versus> {
+        EQUAL_AREA_SAMPLERS
+            .iter()
+            .filter_map(|&s| versus(rows, s))
+            .collect()
+    };
+    (compare(&study), compare(&single))
+}
+
+/// The verdict of the `decisive` comparisons (see [`envmap_efficiency`]); a qualified one
+/// appends its caveats to `measured`.
+fn weigh(decisive: &[Versus], by_single: &[Versus], measured: &mut String) -> ClaimVerdict {
     let eff_ok = |v: &Versus| v.efficiency >= C7_TOLERANCE;
     let var_ok = |v: &Versus| v.variance >= C7_TOLERANCE;
     // Speed is judged on the timings themselves: the per-integral rows when there are any
@@ -216,7 +240,7 @@ pub(super) fn envmap_efficiency(
             .unwrap_or(v)
             .speed()
     };
-    let verdict = if decisive
+    if decisive
         .iter()
         .all(|v| eff_ok(v) && speed(v) == Speed::Faster)
     {
@@ -249,8 +273,7 @@ pub(super) fn envmap_efficiency(
             .collect();
         measured.push_str(&format!(". Caveat: {}", caveats.join("; ")));
         ClaimVerdict::Qualified
-    };
-    (verdict, measured)
+    }
 }
 
 #[cfg(test)]

@@ -43,9 +43,11 @@
 
 mod chi2;
 mod efficiency;
+mod unit_rows;
+
+use unit_rows::UnitRun;
 
 use crate::envmap::catalog::scene_by_name;
-use crate::envmap::checks::{lit_texel, pdf_consistency, pdf_integral, zero_variance};
 use crate::envmap::resample::default_size;
 use crate::envmap::{
     build_sampler, EnvMap, EnvSampler, EnvSamplerKind, Parametrization, SamplingMethod, Scene,
@@ -53,7 +55,7 @@ use crate::envmap::{
 use crate::error::HatboxError;
 use crate::real::Precision;
 use crate::results::{CheckResult, Expect, Outcome};
-use crate::rng::{chunk_rng, splitmix64};
+use crate::rng::splitmix64;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::TestSpec;
@@ -322,151 +324,6 @@ impl CheckKind for EnvmapKind {
     }
 }
 
-/// What the tests of one unit share.
-struct UnitRun<'a, 'b> {
-    unit: &'a PlannedUnit,
-    ctx: &'a RunContext<'b>,
-    scene_name: &'a str,
-    seed: u64,
-    /// Samplers in the unit (they share its progress budget).
-    samplers: usize,
-}
-
-impl UnitRun<'_, '_> {
-    /// The row of `test` for sampler `si` of the unit, `b`; `None` for `efficiency`, which
-    /// runs every sampler of the unit together.
-    fn test_row(
-        &self,
-        test: &str,
-        si: usize,
-        b: &Built,
-    ) -> Result<Option<CheckResult>, HatboxError> {
-        let (unit, ctx, scene_name, seed) = (self.unit, self.ctx, self.scene_name, self.seed);
-        let s = b.sampler.as_ref().as_ref();
-        let mut row = new_row(unit, test, b, scene_name);
-        let n = unit.samples.min(CHECK_SAMPLES);
-        match test {
-            "pdf" => {
-                let c = pdf_consistency(s, n, seed);
-                row.samples = n;
-                bound(
-                    &mut row,
-                    c.max_rel_diff <= PDF_BOUND && c.bad_pdf == 0,
-                    PDF_BOUND,
-                );
-                row.metrics
-                    .insert("max_rel_diff".into(), json!(c.max_rel_diff));
-                row.metrics.insert("over_1e12".into(), json!(c.over_1e12));
-                row.metrics.insert("bad_pdf".into(), json!(c.bad_pdf));
-                row.metrics
-                    .insert("worst_direction".into(), json!(c.worst_direction));
-            }
-            "pdf-integral" => {
-                let q = pdf_integral(s, 720, 360);
-                let d = s.distribution().map_or(1, |d| d.width() * d.height());
-                let terms = 4 * d;
-                let limit = (terms as f64 + 8.0) * f64::EPSILON;
-                let own = q.own_grid.unwrap_or(q.sphere_grid);
-                row.samples = terms as u64;
-                bound(&mut row, (own - 1.0).abs() <= limit, limit);
-                row.metrics.insert("own_grid".into(), json!(own));
-                row.metrics
-                    .insert("own_grid_error".into(), json!(own - 1.0));
-                row.metrics
-                    .insert("sphere_grid".into(), json!(q.sphere_grid));
-                row.metrics
-                    .insert("sphere_grid_cells".into(), json!(q.sphere_grid_cells));
-            }
-            "zero-variance" => {
-                let z = zero_variance(s, &b.map, n, seed);
-                row.samples = n;
-                if b.map.parametrization().is_equal_area() {
-                    bound(
-                        &mut row,
-                        z.rel_spread <= ZERO_VARIANCE_BOUND,
-                        ZERO_VARIANCE_BOUND,
-                    );
-                } else {
-                    informational(&mut row);
-                    row.metrics.insert(
-                        "why_informational".into(),
-                        json!("lat-long samples are uniform in theta inside a texel, so L / pdf varies as sin(theta_j) / sin(theta)"),
-                    );
-                }
-                row.metrics.insert("rel_spread".into(), json!(z.rel_spread));
-                row.metrics.insert("rel_std".into(), json!(z.rel_std));
-                row.metrics.insert("power".into(), json!(z.power));
-                row.metrics.insert("mean".into(), json!(z.mean));
-            }
-            "chi2" => {
-                let reference = if b.kind.defect().is_some() {
-                    let p = b.map.parametrization();
-                    match &b.scene {
-                        Some(scene) => {
-                            build(
-                                ctx,
-                                correct_sampler(p),
-                                scene,
-                                p,
-                                size_of(unit, p),
-                                unit.envmap.method,
-                            )?
-                            .sampler
-                        }
-                        None => Arc::new(build_sampler(
-                            correct_sampler(p),
-                            &b.map,
-                            unit.envmap.method,
-                        )?),
-                    }
-                } else {
-                    b.sampler.clone()
-                };
-                let share = 1.0 / self.samplers as f64;
-                let counts = chi2::count(s, unit.samples, unit, ctx, (si as u64) << 40, share)?;
-                chi2::fill_row(&mut row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
-            }
-            "lit-texel" => match b.scene {
-                Some(Scene::LitTexel { i, j, .. }) => {
-                    let c = lit_texel(s, &b.map, (i, j), n, seed);
-                    row.samples = n;
-                    bound(&mut row, c.outside == 0, 0.0);
-                    row.metrics.insert("texel".into(), json!([i, j]));
-                    row.metrics.insert("outside".into(), json!(c.outside));
-                    if let Some((d, t)) = c.first_outside {
-                        row.metrics.insert(
-                            "first_outside".into(),
-                            json!({"direction": d, "texel": [t.0, t.1]}),
-                        );
-                    }
-                }
-                _ => {
-                    // Not applicable, rather than evidence missing: the test has nothing to
-                    // check on this scene, so the row is shown and gates nothing.
-                    row.skip(format!("{scene_name} is not a single-lit-texel scene"));
-                    row.set_informational();
-                }
-            },
-            "ops" => {
-                informational(&mut row);
-                let info = s.info();
-                row.metrics.insert("warp_ops".into(), json!(info.warp_ops));
-                row.metrics.insert("uniforms_per_sample".into(), json!(2));
-                row.metrics.insert(
-                    "table_bytes".into(),
-                    json!(s.distribution().map_or(0, |d| d.heap_bytes())),
-                );
-                row.metrics
-                    .insert("build_seconds".into(), json!(b.build_seconds));
-                row.metrics
-                    .insert("sample_ns".into(), json!(sample_ns(s, seed)));
-            }
-            _ => return Ok(None),
-        }
-        Ok(Some(row))
-    }
-}
-
 impl EnvmapKind {
     /// The efficiency rows: every sampler of the unit (and the uniform baseline when the unit
     /// covers all three parametrizations) on one scene function. A lit-texel scene is the
@@ -548,26 +405,6 @@ impl EnvmapKind {
         ctx.advance(unit.samples / 2);
         Ok(((rows, typed), artifact))
     }
-}
-
-/// ns per `sample_with_pdf` alone: the median of 9 batches of 2^16 samples.
-fn sample_ns(s: &dyn EnvSampler, seed: u64) -> f64 {
-    let n = 1u64 << 16;
-    let mut times: Vec<f64> = (0..9)
-        .map(|k| {
-            let mut rng = chunk_rng(seed, 0x006f_7073, k);
-            let t0 = Instant::now();
-            let mut acc = 0.0;
-            for _ in 0..n {
-                let (d, p) = s.sample_with_pdf(&mut rng);
-                acc += d[0] + p;
-            }
-            std::hint::black_box(acc);
-            t0.elapsed().as_secs_f64() * 1e9 / n as f64
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
 }
 
 #[cfg(test)]
