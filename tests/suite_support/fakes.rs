@@ -5,7 +5,6 @@
 use hatbox::error::HatboxError;
 use hatbox::figures::{CellGrid, Heatmap, LinePlot, Series, SphereField};
 use hatbox::results::Outcome;
-use hatbox::suite::evidence::Figures;
 use hatbox::suite::{Artifact, CheckKind, PlannedUnit, Plot, RunContext, TestSpec, UnitOutput};
 use rayon::prelude::*;
 
@@ -37,15 +36,6 @@ impl CheckKind for FakeJacobian {
                     r.metrics.insert("max_rel_dev_4pi".into(), dev.into());
                     r.metrics.insert("grid".into(), format!("{w}x{h}").into());
                     r.threshold = Some(1e-9);
-                    // The claims read the typed figure, as they do the real kind's.
-                    out.figures.push((
-                        r.id.clone(),
-                        Figures::AreaElement {
-                            max_rel_dev_4pi: dev,
-                            bound: 1e-9,
-                            grid: format!("{w}x{h}"),
-                        },
-                    ));
                     r.outcome = if map.is_equal_area() && dev > 1e-9 {
                         Outcome::Reject
                     } else {
@@ -112,13 +102,6 @@ impl CheckKind for FakeJacobian {
                     r.metrics
                         .insert(format!("texel_ratio_{w}x{h}"), (hi / lo).into());
                     r.threshold = Some(1e-9);
-                    out.figures.push((
-                        r.id.clone(),
-                        Figures::TexelRatio {
-                            grid: format!("{w}x{h}"),
-                            ratio: hi / lo,
-                        },
-                    ));
                     r.outcome = if map.is_equal_area() && hi / lo - 1.0 > 1e-9 {
                         Outcome::Reject
                     } else {
