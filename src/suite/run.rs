@@ -1,6 +1,6 @@
 //! The runner: each planned unit goes to the [`CheckKind`] of its kind, in plan order; after
-//! each unit the rows so far are gated ([`super::gate`]), the claims decided
-//! ([`super::claims`]) and handed to a checkpoint (which rewrites results.json), so an
+//! each unit the rows so far are gated ([`crate::gate`]), the claims decided
+//! (`claims`) and handed to a checkpoint (which rewrites results.json), so an
 //! interrupted run keeps what finished.
 //!
 //! Determinism: units run one after the other in plan order, on a pool of the requested
@@ -8,13 +8,14 @@
 //! (seed, unit stream, chunk) ([`RunContext::chunk_rng`]) and merges them in chunk order, so
 //! the rows do not depend on the thread count.
 
+use super::claims;
 use super::evidence::{Figures, TypedEvidence};
 use super::plan::{Plan, PlannedUnit};
 use super::progress_sink::ProgressSink;
-use super::{claims, gate};
 use crate::error::HatboxError;
 use crate::figures::Artifact;
-use crate::results::{CheckResult, Results, RunInfo, Verdict, SCHEMA};
+use crate::gate;
+use crate::results::{CheckResult, Results, RunInfo, UnitArtifact, Verdict, SCHEMA};
 use crate::rng::HatRng;
 use std::any::Any;
 use std::collections::{BTreeMap, HashSet};
@@ -39,6 +40,7 @@ use std::time::Instant;
 pub trait CheckKind: Sync {
     /// The kind's name as written in suites: one of [`super::Kind::NAMES`].
     fn kind(&self) -> &'static str;
+    /// Runs one unit of this kind; see the contract above.
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError>;
 }
 
@@ -46,8 +48,11 @@ pub trait CheckKind: Sync {
 /// figures of some of its rows that a claim reads ([`super::evidence`]), by row id.
 #[derive(Debug, Default)]
 pub struct UnitOutput {
+    /// The unit's rows, one a test or more.
     pub results: Vec<CheckResult>,
+    /// The pictures the report draws for the unit.
     pub artifacts: Vec<Artifact>,
+    /// Typed figures of some rows, by row id, for the claims to read.
     pub figures: Vec<(String, Figures)>,
 }
 
@@ -58,15 +63,6 @@ impl From<Vec<CheckResult>> for UnitOutput {
             ..UnitOutput::default()
         }
     }
-}
-
-/// An artifact with the unit that made it and the PNG file name it is written to.
-#[derive(Clone, Debug)]
-pub struct UnitArtifact {
-    pub unit_id: String,
-    /// `<unit id>-<name>.png` with every character outside `[A-Za-z0-9._-]` made `-`.
-    pub file: String,
-    pub artifact: Artifact,
 }
 
 type Cell = Arc<Mutex<Option<Arc<dyn Any + Send + Sync>>>>;
@@ -157,7 +153,9 @@ pub type Checkpoint<'a> = dyn FnMut(&Results, &[UnitArtifact]) -> Result<(), Hat
 /// What a run produced.
 #[derive(Debug)]
 pub struct RunOutput {
+    /// The gated rows, the claims and the verdict.
     pub results: Results,
+    /// Every unit's pictures, with their PNG file names.
     pub artifacts: Vec<UnitArtifact>,
 }
 
@@ -170,15 +168,7 @@ pub fn run_plan(
     progress: &dyn ProgressSink,
     checkpoint: &mut Checkpoint<'_>,
 ) -> Result<RunOutput, HatboxError> {
-    let mut by_name: BTreeMap<&str, &dyn CheckKind> = BTreeMap::new();
-    for k in kinds {
-        if by_name.insert(k.kind(), *k).is_some() {
-            return Err(HatboxError::Invalid(format!(
-                "two implementations of check kind '{}' were given",
-                k.kind()
-            )));
-        }
-    }
+    let by_name = kinds_by_name(kinds)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(plan.threads)
         .build()
@@ -223,24 +213,7 @@ pub fn run_plan(
         if unit_rows.is_empty() {
             unit_rows.push(unit.skipped("the check kind returned no rows"));
         }
-        for r in &mut unit_rows {
-            if !ids.insert(r.id.clone()) {
-                return Err(HatboxError::Invalid(format!(
-                    "check kind '{}' returned the row id '{}' twice",
-                    unit.kind.name(),
-                    r.id
-                )));
-            }
-            r.metrics
-                .insert(gate::FAMILY.into(), unit.id.clone().into());
-            typed.record_row(&r.id, &unit.id, unit.precision);
-            r.metrics
-                .entry("precision")
-                .or_insert_with(|| unit.precision.name().into());
-            if r.seconds == 0.0 {
-                r.seconds = seconds;
-            }
-        }
+        stamp_rows(unit, &mut unit_rows, seconds, &mut ids, &mut typed)?;
         for (row, figures) in output.figures {
             if !unit_rows.iter().any(|r| r.id == row) {
                 return Err(HatboxError::Invalid(format!(
@@ -251,18 +224,7 @@ pub fn run_plan(
             typed.insert(row, &unit.id, figures);
         }
         for a in output.artifacts {
-            let mut file = file_safe(&format!("{}-{}", unit.id, a.name));
-            let stem = file.clone();
-            let mut n = 2;
-            while !files.insert(file.clone()) {
-                file = format!("{stem}-{n}");
-                n += 1;
-            }
-            artifacts.push(UnitArtifact {
-                unit_id: unit.id.clone(),
-                file: format!("{file}.png"),
-                artifact: a,
-            });
+            artifacts.push(name_artifact(unit, a, &mut files));
         }
         let first = rows.len();
         rows.extend(unit_rows);
@@ -272,6 +234,74 @@ pub fn run_plan(
     }
     progress.run_finished(&results);
     Ok(RunOutput { results, artifacts })
+}
+
+/// The kinds by name; two of one name are an error.
+fn kinds_by_name<'k>(
+    kinds: &[&'k dyn CheckKind],
+) -> Result<BTreeMap<&'static str, &'k dyn CheckKind>, HatboxError> {
+    let mut by_name: BTreeMap<&str, &dyn CheckKind> = BTreeMap::new();
+    for k in kinds {
+        if by_name.insert(k.kind(), *k).is_some() {
+            return Err(HatboxError::Invalid(format!(
+                "two implementations of check kind '{}' were given",
+                k.kind()
+            )));
+        }
+    }
+    Ok(by_name)
+}
+
+/// Marks each row of `unit` with its family (the unit id), its precision (unless the kind
+/// gave one) and, when the kind timed none, the unit's `seconds`; records its unit and float
+/// type for the claims. A row id seen before in the run is an error.
+fn stamp_rows(
+    unit: &PlannedUnit,
+    rows: &mut [CheckResult],
+    seconds: f64,
+    ids: &mut HashSet<String>,
+    typed: &mut TypedEvidence,
+) -> Result<(), HatboxError> {
+    for r in rows {
+        if !ids.insert(r.id.clone()) {
+            return Err(HatboxError::Invalid(format!(
+                "check kind '{}' returned the row id '{}' twice",
+                unit.kind.name(),
+                r.id
+            )));
+        }
+        r.metrics
+            .insert(gate::FAMILY.into(), unit.id.clone().into());
+        typed.record_row(&r.id, &unit.id, unit.precision);
+        r.metrics
+            .entry("precision")
+            .or_insert_with(|| unit.precision.name().into());
+        if r.seconds == 0.0 {
+            r.seconds = seconds;
+        }
+    }
+    Ok(())
+}
+
+/// `artifact` of `unit` with its PNG file name, `<unit id>-<name>.png` made file-safe, and
+/// `-2`, `-3` ... before `.png` when the name is taken in `files`.
+fn name_artifact(
+    unit: &PlannedUnit,
+    artifact: Artifact,
+    files: &mut HashSet<String>,
+) -> UnitArtifact {
+    let mut file = file_safe(&format!("{}-{}", unit.id, artifact.name));
+    let stem = file.clone();
+    let mut n = 2;
+    while !files.insert(file.clone()) {
+        file = format!("{stem}-{n}");
+        n += 1;
+    }
+    UnitArtifact {
+        unit_id: unit.id.clone(),
+        file: format!("{file}.png"),
+        artifact,
+    }
 }
 
 /// `<unix seconds>.<nanoseconds>-<process id>`: names one run (see [`RunInfo::run_id`]).
