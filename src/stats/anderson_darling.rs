@@ -64,6 +64,13 @@ const BOUNDARY: f64 = f64::EPSILON / 2.0;
 ///
 /// Metrics: `n`, `outside_support`, `log10_p` when the p-value underflows.
 pub fn anderson_darling_uniform(values: &mut [f64]) -> TestOutcome {
+    values.sort_unstable_by(f64::total_cmp);
+    anderson_darling_uniform_sorted(values)
+}
+
+/// [`anderson_darling_uniform`] of values already sorted by `f64::total_cmp` (a caller that
+/// runs several tests on one sample sorts it once).
+pub fn anderson_darling_uniform_sorted(values: &[f64]) -> TestOutcome {
     const NAME: &str = "ad";
     if values.len() < MIN_SAMPLES {
         return TestOutcome::skipped(
@@ -74,7 +81,6 @@ pub fn anderson_darling_uniform(values: &mut [f64]) -> TestOutcome {
             ),
         );
     }
-    values.sort_unstable_by(f64::total_cmp);
     let outside = values.iter().filter(|v| !(0.0..=1.0).contains(*v)).count();
     let a2 = ad_statistic_sorted(values);
     let n = values.len() as u64;

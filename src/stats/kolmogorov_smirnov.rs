@@ -44,11 +44,17 @@ const TAIL_SWITCH: f64 = 1e-3;
 /// Metrics: `n`, `d_plus`, `d_minus`, `method` (which row of the module table gave the
 /// p-value), `outside_support`, `log10_p` when the p-value underflows.
 pub fn ks_uniform(values: &mut [f64]) -> TestOutcome {
+    values.sort_unstable_by(f64::total_cmp);
+    ks_uniform_sorted(values)
+}
+
+/// [`ks_uniform`] of values already sorted by `f64::total_cmp` (a caller that runs several
+/// tests on one sample sorts it once).
+pub fn ks_uniform_sorted(values: &[f64]) -> TestOutcome {
     const NAME: &str = "ks";
     if values.is_empty() {
         return TestOutcome::skipped(NAME, "no values");
     }
-    values.sort_unstable_by(f64::total_cmp);
     let outside = values.iter().filter(|v| !(0.0..=1.0).contains(*v)).count();
     let (d, d_plus, d_minus) = ks_statistic_sorted(values);
     let n = values.len() as u64;

@@ -193,8 +193,7 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
     use rayon::slice::ParallelSliceMut;
     let m = data.marginal_w.len() as u64;
     for (label, values) in [("w", &data.marginal_w), ("phi", &data.marginal_phi)] {
-        // Sorted once, in parallel, for both tests: a total order has one sorted sequence, so
-        // the tests' own sort of it is a linear pass and the statistics are the same.
+        // Sorted once, in parallel, for both tests.
         let mut sorted: Vec<f64> = values.iter().map(|x| x.clamp(0.0, 1.0)).collect();
         sorted.par_sort_unstable_by(f64::total_cmp);
         for test in ["ks", "ad"] {
@@ -204,11 +203,10 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
                     "{m} directions; the {test} p-value needs at least {MARGINAL_MIN_SAMPLES}"
                 ))
             } else {
-                let mut v = sorted.clone();
                 let s = if test == "ks" {
-                    kolmogorov_smirnov::ks_uniform(&mut v)
+                    kolmogorov_smirnov::ks_uniform_sorted(&sorted)
                 } else {
-                    anderson_darling::anderson_darling_uniform(&mut v)
+                    anderson_darling::anderson_darling_uniform_sorted(&sorted)
                 };
                 as_result(Ok(s), &name)
             };
