@@ -530,6 +530,16 @@ pub fn facts(name: &str) -> SamplerFacts {
     entry(name).map_or_else(SamplerFacts::default, |e| e.facts)
 }
 
+/// A correct sampler that rejects from the cube (its catalog facts): the baseline the
+/// equal-area samplers are timed against (claim C5, and the report's timing chart), the
+/// rejection method CLAIMS.md names. A known defect is never a baseline.
+pub fn is_rejection_baseline(name: &str) -> bool {
+    facts(name)
+        .rejection
+        .is_some_and(|r| r.trials_in == TrialDomain::Cube)
+        && build(name, &SamplerParams::default()).is_ok_and(|s| s.info().defect.is_none())
+}
+
 /// The names of [`catalog`].
 pub fn names() -> Vec<&'static str> {
     catalog().iter().map(|e| e.name).collect()

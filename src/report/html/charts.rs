@@ -11,9 +11,10 @@ use crate::results::{CheckResult, Results};
 use std::collections::BTreeMap;
 
 /// Subjects drawn as baselines in the timing chart: rejection from the cube, the common
-/// alternative the equal-area samplers are measured against.
+/// alternative the equal-area samplers are measured against (the catalog's facts, not the
+/// name: `mutant:cube-no-rejection` is no baseline).
 fn is_baseline(subject: &str) -> bool {
-    subject.contains("rejection")
+    crate::samplers::is_rejection_baseline(subject)
 }
 
 fn timing_groups(rows: &[&CheckResult], key: &str) -> Vec<DotGroup> {

@@ -7,16 +7,7 @@ use crate::checks::timing::TimingData;
 use crate::results::{CheckResult, ClaimVerdict};
 use crate::suite::evidence::TypedEvidence;
 
-/// A correct sampler that rejects from the cube (its catalog facts), the baseline C5
-/// compares the equal-area samplers with: the rejection method CLAIMS.md names. A known
-/// defect is never a baseline.
-fn is_rejection_baseline(subject: &str) -> bool {
-    crate::samplers::facts(subject)
-        .rejection
-        .is_some_and(|r| r.trials_in == crate::samplers::TrialDomain::Cube)
-        && crate::samplers::build(subject, &crate::samplers::SamplerParams::default())
-            .is_ok_and(|s| s.info().defect.is_none())
-}
+use crate::samplers::is_rejection_baseline;
 
 /// C5: the equal-area samplers against the rejection samplers, compared within each
 /// (precision, test) of the timing rows: every equal-area row against the fastest
