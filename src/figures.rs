@@ -32,6 +32,8 @@ pub enum Plot {
     Bars(BarChart),
     /// log2 of the samples needed to reject, one bar per defect.
     SamplesToReject(RejectChart),
+    /// Counts per bin of a scalar against the counts expected, e.g. `cos theta` of a cone.
+    Histogram(Histogram),
 }
 
 /// The cells a [`SphereField`] has values on.
@@ -209,6 +211,8 @@ pub struct LinePlot {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
+    /// Logarithmic x axis (values must then be positive; others are left out).
+    pub log_x: bool,
     /// Logarithmic y axis (values must then be positive; others are left out).
     pub log_y: bool,
 }
@@ -257,4 +261,33 @@ pub struct RejectChart {
     pub title: String,
     /// One bar per defect.
     pub rows: Vec<RejectRow>,
+}
+
+/// Counts of a scalar in bins against the count each bin should have: observed as bars,
+/// expected as a line over them (Nori's warptest shows the same pair side by side).
+#[derive(Clone, Debug)]
+pub struct Histogram {
+    /// The title above the picture.
+    pub title: String,
+    /// The scalar binned, with its unit.
+    pub x_label: String,
+    /// What a count is, e.g. `"directions per bin"`.
+    pub y_label: String,
+    /// `bins + 1` ascending bin edges.
+    pub edges: Vec<f64>,
+    /// Values that fell in each bin.
+    pub observed: Vec<u64>,
+    /// The count each bin should have on average, `n p_i`.
+    pub expected: Vec<f64>,
+}
+
+impl Histogram {
+    /// Whether the bins, counts and expectations agree in number (one more edge than bins).
+    pub fn is_consistent(&self) -> bool {
+        let bins = self.observed.len();
+        bins > 0
+            && self.expected.len() == bins
+            && self.edges.len() == bins + 1
+            && self.edges.windows(2).all(|e| e[0] < e[1])
+    }
 }

@@ -119,7 +119,7 @@ fn a_small_envmap_suite_passes_catches_the_defect_and_decides_c7() {
         }
     }
     assert!(out
-        .join("efficiency-sun-and-sky-f64-rmse-vs-time.png")
+        .join("efficiency-sun-and-sky-f64-rmse-vs-time-power.png")
         .exists());
     let c7 = &r["claims"][0];
     assert_ne!(c7["verdict"], "pending", "{}", c7["measured"]);

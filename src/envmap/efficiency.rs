@@ -326,37 +326,35 @@ pub fn error_vs_time_curve(
         .collect()
 }
 
-/// The RMSE-against-time curve of the total power for every contestant, timed side by side
+/// The RMSE-against-time curves of every contestant on each of `known`, timed side by side
 /// at each of `sample_counts` (`repeats` estimates at each, streams of `side_by_side`
-/// under `stream`): per contestant, `(log10 seconds per estimate, relative RMSE)` at each
-/// count where both are positive. `None` when the power has no known value.
-pub(crate) fn power_curves(
+/// under `stream`): `out[k][c]` is contestant c's `(seconds per estimate, relative RMSE)` on
+/// integral k at each count where both are positive.
+pub(crate) fn error_curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
+    known: &[Known<'_>],
     sample_counts: &[u64],
     (repeats, seed): (u64, u64),
     stream: u64,
-) -> Option<Vec<Vec<(f64, f64)>>> {
-    let power = [Known {
-        label: "power",
-        integral: Integral::TotalPower,
-        exact: scene.integral(Integral::TotalPower)?,
-    }];
-    let mut curves = vec![Vec::new(); contestants.len()];
+) -> Vec<Vec<Vec<(f64, f64)>>> {
+    let mut curves = vec![vec![Vec::new(); contestants.len()]; known.len()];
     for &n in sample_counts {
         let plan = Repeats {
             samples: n,
             repeats,
             seed,
         };
-        let figures = side_by_side(contestants, Integrand::Scene(scene), &power, plan, stream);
-        for (c, r) in figures[0].iter().enumerate() {
-            if r.seconds > 0.0 && r.rmse > 0.0 {
-                curves[c].push((r.seconds.log10(), r.rel_rmse));
+        let figures = side_by_side(contestants, Integrand::Scene(scene), known, plan, stream);
+        for (of_k, curves_k) in figures.iter().zip(curves.iter_mut()) {
+            for (r, curve) in of_k.iter().zip(curves_k.iter_mut()) {
+                if r.seconds > 0.0 && r.rmse > 0.0 {
+                    curve.push((r.seconds, r.rel_rmse));
+                }
             }
         }
     }
-    Some(curves)
+    curves
 }
 
 /// One sampler's variance by quadrature over sun positions: geometric means over the

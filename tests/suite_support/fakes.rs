@@ -118,6 +118,7 @@ impl CheckKind for FakeJacobian {
                                 label: map.name().into(),
                                 points: rows,
                             }],
+                            log_x: false,
                             log_y: true,
                         }),
                     });

@@ -97,13 +97,14 @@ fn claim_picture(page: &Page<'_>, c: &ClaimResult) -> String {
     let id = format!("card-{}", c.id.to_lowercase());
     let picture = match c.id.as_str() {
         "C1" => png("area-element", "equal-area-cylindrical"),
-        "C2" => charts::merged_lines(&arts, "texel-rows", &id, false, true),
+        "C2" => charts::merged_lines_full(&arts, "texel-rows", &id, true),
         "C3" => png("residuals", "f64").map(|m| {
             m + &charts::p_value_qq(page.results, &format!("{id}-qq")).unwrap_or_default()
         }),
         "C4" => png("ratio", "f64"),
         "C5" => charts::timing(page.results, &id),
-        "C7" => charts::merged_lines(&arts, "rmse-vs-time", &id, true, true),
+        "C6" => charts::histogram_of(&arts, "cos-theta", "cone-wide/cone-versine/f64", &id),
+        "C7" => charts::rmse_panels(&arts, &id),
         _ => None,
     };
     picture
@@ -123,13 +124,20 @@ pub fn cards(s: &mut String, page: &Page<'_>) {
     let _ = writeln!(s, "<h2>Claims</h2><div class=\"cards\">");
     for c in &page.results.claims {
         let v = verdict_word(c.verdict);
+        let pic = claim_picture(page, c);
+        // Small multiples take the card's whole row.
+        let wide = if pic.contains("class=\"panels\"") {
+            " wide"
+        } else {
+            ""
+        };
         let _ = writeln!(
             s,
-            "<div class=\"card\" id=\"claim-{id}\"><h3>{id}<span class=\"badge v-{v}\">{v}</span></h3><p>{text}</p><p class=\"figure\"><b>{fig}</b></p><div class=\"picture\">{pic}</div><details><summary>What was measured, and the evidence</summary><p>{measured}</p><p>Units: {units}</p></details></div>",
+            "<div class=\"card{wide}\" id=\"claim-{id}\"><h3>{id}<span class=\"badge v-{v}\">{v}</span></h3><p>{text}</p><p class=\"figure\"><b>{fig}</b></p><div class=\"picture\">{pic}</div><details><summary>What was measured, and the evidence</summary><p>{measured}</p><p>Units: {units}</p></details></div>",
             id = escape(&c.id),
             text = escape(&c.text),
             fig = escape(&deciding_sentence(&c.measured)),
-            pic = claim_picture(page, c),
+            pic = pic,
             measured = escape(&c.measured),
             units = c
                 .evidence

@@ -2,7 +2,10 @@
 //! timing kind only), envmap time per sample apart from it, samples needed to reject each
 //! defect, every p-value against U(0, 1), texel solid angle per row, and RMSE against time.
 
-use super::svg::{dot_plot, line_chart, Axis, DotGroup, DotRow, Frame, Line};
+use super::svg::{
+    dot_plot, histogram, line_chart, line_chart_sized, Axis, DotGroup, DotRow, Frame, Line, Size,
+    FULL, PANEL,
+};
 use super::{metric, precision};
 use crate::figures::Plot;
 use crate::results::{CheckResult, Results};
@@ -207,11 +210,15 @@ pub fn p_value_qq(results: &Results, id: &str) -> Option<String> {
                 label: "p-values".into(),
                 points,
                 markers: true,
+                colour: None,
+                dashed: false,
             },
             Line {
                 label: "U(0, 1): the diagonal".into(),
                 points: vec![(0.0, 0.0), (top, top)],
                 markers: false,
+                colour: None,
+                dashed: false,
             },
         ],
     ))
@@ -232,55 +239,64 @@ pub fn of_units<'a>(
     })
 }
 
-/// The line plots named `name` of some units in one chart (their series side by side).
+/// The line plots named `name` of some units in one chart (their series side by side), on
+/// log axes where `log_x` / `log_y` say, else where the plots' own say. With more than one
+/// unit, a series is labelled with its unit; series of one label share a colour, and each
+/// unit after the first is dashed.
 pub fn merged_lines(
     artifacts: &[&UnitArtifact],
     name: &str,
     id: &str,
-    log_x_from_log10: bool,
-    log_y: bool,
+    (log_x, log_y): (Option<bool>, Option<bool>),
+    size: Size,
 ) -> Option<String> {
+    let of_name: Vec<(&UnitArtifact, &crate::figures::LinePlot)> = artifacts
+        .iter()
+        .filter(|a| a.artifact.name == name)
+        .filter_map(|a| match &a.artifact.plot {
+            Plot::Lines(l) => Some((*a, l)),
+            _ => None,
+        })
+        .collect();
+    let (_, first) = of_name.first()?;
+    let units: Vec<&str> = {
+        let mut u: Vec<&str> = of_name.iter().map(|(a, _)| a.unit_id.as_str()).collect();
+        u.dedup();
+        u
+    };
+    let mut labels: Vec<&str> = Vec::new();
     let mut lines = Vec::new();
-    let mut labels = None;
     let mut captions = Vec::new();
-    for a in artifacts.iter().filter(|a| a.artifact.name == name) {
-        let Plot::Lines(l) = &a.artifact.plot else {
-            continue;
-        };
-        labels.get_or_insert((l.title.clone(), l.x_label.clone(), l.y_label.clone()));
+    for (a, l) in &of_name {
         captions.push(a.artifact.caption.clone());
+        let unit = units.iter().position(|u| *u == a.unit_id).unwrap_or(0);
         for s in &l.series {
-            let prefix = if log_x_from_log10 {
-                format!("{}: ", a.unit_id)
-            } else {
-                String::new()
+            let colour = match labels.iter().position(|x| *x == s.label) {
+                Some(k) => k,
+                None => {
+                    labels.push(&s.label);
+                    labels.len() - 1
+                }
             };
             lines.push(Line {
-                label: format!("{prefix}{}", s.label),
-                points: s
-                    .points
-                    .iter()
-                    .map(|&(x, y)| (if log_x_from_log10 { 10f64.powf(x) } else { x }, y))
-                    .collect(),
+                label: if units.len() > 1 {
+                    format!("{}: {}", unit_segment(&a.unit_id), s.label)
+                } else {
+                    s.label.clone()
+                },
+                points: s.points.clone(),
                 markers: false,
+                colour: Some(colour),
+                dashed: unit > 0,
             });
         }
     }
-    let (title, x_label, y_label) = labels?;
-    let x_title = if log_x_from_log10 {
-        x_label
-            .trim_start_matches("log10(")
-            .trim_end_matches(')')
-            .to_string()
-    } else {
-        x_label
-    };
     captions.dedup();
     // One caption for the merged plots: the first's, without its plot's name.
     let caption = match captions.as_slice() {
         [one] => one.clone(),
         [first, ..] => format!(
-            "One line per plot ({}): {}",
+            "One line per sampler and unit ({} plots; later units dashed): {}",
             captions.len(),
             first
                 .split_once(": ")
@@ -291,26 +307,110 @@ pub fn merged_lines(
     let title = if captions.len() > 1 {
         format!(
             "{} ({} plots)",
-            title.split(": ").last().unwrap_or(&title),
+            first.title.split(": ").last().unwrap_or(&first.title),
             captions.len()
         )
     } else {
-        title
+        first.title.clone()
     };
-    Some(line_chart(
+    let (log_x, log_y) = (log_x.unwrap_or(first.log_x), log_y.unwrap_or(first.log_y));
+    Some(line_chart_sized(
         &Frame {
             id,
             title: &title,
             caption: &caption,
         },
         &Axis {
-            title: x_title,
-            log: log_x_from_log10,
+            title: first.x_label.clone(),
+            log: log_x,
         },
         &Axis {
-            title: y_label,
+            title: first.y_label.clone(),
             log: log_y,
         },
         &lines,
+        size,
     ))
+}
+
+/// The first segment of a unit id (the suite's check id).
+fn unit_segment(unit_id: &str) -> &str {
+    unit_id.split('/').next().unwrap_or(unit_id)
+}
+
+/// The RMSE-against-time panels of the efficiency units: one chart per integral (in the
+/// order the units drew them), each merging every unit's plot of that integral, on log-log
+/// axes, in a `.panels` grid.
+pub fn rmse_panels(artifacts: &[&UnitArtifact], id: &str) -> Option<String> {
+    let mut names: Vec<&str> = Vec::new();
+    for a in artifacts {
+        let n = a.artifact.name.as_str();
+        if n.starts_with("rmse-vs-time") && !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    let panels: Vec<String> = names
+        .iter()
+        .enumerate()
+        .filter_map(|(k, name)| {
+            merged_lines(
+                artifacts,
+                name,
+                &format!("{id}-{k}"),
+                (Some(true), Some(true)),
+                PANEL,
+            )
+        })
+        .collect();
+    (!panels.is_empty()).then(|| format!("<div class=\"panels\">{}</div>", panels.concat()))
+}
+
+/// A full-width chart of the line plots named `name`.
+pub fn merged_lines_full(
+    artifacts: &[&UnitArtifact],
+    name: &str,
+    id: &str,
+    log_y: bool,
+) -> Option<String> {
+    merged_lines(artifacts, name, id, (None, Some(log_y)), FULL)
+}
+
+/// The histogram named `name` of the first unit whose id contains `prefer` (else the first
+/// unit that drew one), as an SVG chart with the unit's caption.
+pub fn histogram_of(
+    artifacts: &[&UnitArtifact],
+    name: &str,
+    prefer: &str,
+    id: &str,
+) -> Option<String> {
+    let mut of_name: Vec<&&UnitArtifact> = artifacts
+        .iter()
+        .filter(|a| a.artifact.name == name)
+        .collect();
+    of_name.sort_by_key(|a| !a.unit_id.contains(prefer));
+    let a = of_name.first()?;
+    let Plot::Histogram(h) = &a.artifact.plot else {
+        return None;
+    };
+    h.is_consistent().then(|| {
+        histogram(
+            &Frame {
+                id,
+                title: &h.title,
+                caption: &a.artifact.caption,
+            },
+            &Axis {
+                title: h.x_label.clone(),
+                log: false,
+            },
+            &Axis {
+                title: h.y_label.clone(),
+                log: false,
+            },
+            &h.edges,
+            &h.observed,
+            &h.expected,
+            PANEL,
+        )
+    })
 }

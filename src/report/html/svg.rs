@@ -41,11 +41,34 @@ pub struct DotGroup {
 }
 
 /// One line of a line chart; with `markers` its points are drawn as dots and not joined.
+/// `colour` picks a series colour (by default the line's place), `dashed` a dashed stroke:
+/// lines of one thing in several runs share a colour and differ in dash.
 pub struct Line {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub markers: bool,
+    pub colour: Option<usize>,
+    pub dashed: bool,
 }
+
+/// The size of a line chart: its width and the height of its plot area, CSS pixels.
+#[derive(Clone, Copy)]
+pub struct Size {
+    pub width: f64,
+    pub plot_height: f64,
+}
+
+/// A full-width chart.
+pub const FULL: Size = Size {
+    width: WIDTH,
+    plot_height: 300.0,
+};
+
+/// A panel of small multiples, several to a row.
+pub const PANEL: Size = Size {
+    width: 390.0,
+    plot_height: 210.0,
+};
 
 /// What every chart has: an id (for the page's self-test), a title and a caption.
 pub struct Frame<'a> {
@@ -182,13 +205,13 @@ fn fit(label: &str, chars: usize) -> String {
     }
 }
 
-fn open(s: &mut String, frame: &Frame<'_>, height: f64) {
+fn open(s: &mut String, frame: &Frame<'_>, width: f64, height: f64) {
     let _ = write!(
         s,
-        "<figure class=\"chart\" id=\"{id}\"><svg viewBox=\"0 0 {WIDTH} {height}\" width=\"{WIDTH}\" height=\"{height}\" role=\"img\" aria-label=\"{t}\" font-size=\"{FONT}\"><text x=\"{x}\" y=\"16\" text-anchor=\"middle\" font-weight=\"bold\" font-size=\"13\">{t}</text>",
+        "<figure class=\"chart\" id=\"{id}\"><svg viewBox=\"0 0 {width} {height}\" width=\"{width}\" height=\"{height}\" role=\"img\" aria-label=\"{t}\" font-size=\"{FONT}\"><text x=\"{x}\" y=\"16\" text-anchor=\"middle\" font-weight=\"bold\" font-size=\"13\">{t}</text>",
         id = escape(frame.id),
-        t = escape(&fit(frame.title, (WIDTH / (13.0 * 0.62)) as usize - 2)),
-        x = WIDTH / 2.0
+        t = escape(&fit(frame.title, (width / (13.0 * 0.62)) as usize - 2)),
+        x = width / 2.0
     );
 }
 
@@ -253,7 +276,7 @@ pub fn dot_plot(frame: &Frame<'_>, axis: &Axis, groups: &[DotGroup]) -> String {
         WIDTH - 20.0,
     );
     let mut s = String::new();
-    open(&mut s, frame, height);
+    open(&mut s, frame, WIDTH, height);
     x_axis(&mut s, &x, axis, plot_bottom, plot_top);
     let chars = (LABELS / GLYPH) as usize;
     let mut y = plot_top;
@@ -310,30 +333,43 @@ pub fn dot_plot(frame: &Frame<'_>, axis: &Axis, groups: &[DotGroup]) -> String {
     s
 }
 
-/// A line chart: lines (or dots) on `x` and `y`, a legend below with a line per entry.
+/// A full-width line chart: lines (or dots) on `x` and `y`, a legend below with a line per
+/// entry.
 pub fn line_chart(frame: &Frame<'_>, x_axis_of: &Axis, y_axis_of: &Axis, lines: &[Line]) -> String {
+    line_chart_sized(frame, x_axis_of, y_axis_of, lines, FULL)
+}
+
+/// A line chart of the given size. On a log axis the data are placed by log10 of their
+/// value and the ticks are the decades, labelled with the value (`1e-3`, `1`, `100`).
+pub fn line_chart_sized(
+    frame: &Frame<'_>,
+    x_axis_of: &Axis,
+    y_axis_of: &Axis,
+    lines: &[Line],
+    size: Size,
+) -> String {
     const LEFT: f64 = 70.0;
-    const PLOT_H: f64 = 300.0;
-    let (top, bottom) = (30.0, 30.0 + PLOT_H);
+    let (width, plot_h) = (size.width, size.plot_height);
+    let (top, bottom) = (30.0, 30.0 + plot_h);
     let legend_top = bottom + 52.0;
     let height = legend_top + lines.len() as f64 * 16.0 + 6.0;
     let points = || lines.iter().flat_map(|l| l.points.iter());
-    let x = Scale::new(points().map(|p| p.0), x_axis_of.log, LEFT, WIDTH - 20.0);
+    let x = Scale::new(points().map(|p| p.0), x_axis_of.log, LEFT, width - 20.0);
     let y = Scale::new(points().map(|p| p.1), y_axis_of.log, bottom, top);
     let mut s = String::new();
-    open(&mut s, frame, height);
+    open(&mut s, frame, width, height);
     x_axis(&mut s, &x, x_axis_of, bottom, top);
     let _ = write!(
         s,
         "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#444\"/>"
     );
     // A vertical axis has room for a label per 16 px.
-    for (v, label) in y.ticks_vertical(PLOT_H) {
+    for (v, label) in y.ticks_vertical(plot_h) {
         let Some(py) = y.px(v) else { continue };
         let _ = write!(
             s,
             "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
-            WIDTH - 20.0,
+            width - 20.0,
             LEFT - 8.0,
             py + 4.0,
             escape(&label)
@@ -343,10 +379,15 @@ pub fn line_chart(frame: &Frame<'_>, x_axis_of: &Axis, y_axis_of: &Axis, lines: 
         s,
         "<text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
         (top + bottom) / 2.0,
-        escape(&fit(&axis_title(y_axis_of), (PLOT_H / GLYPH) as usize))
+        escape(&fit(&axis_title(y_axis_of), (plot_h / GLYPH) as usize))
     );
     for (i, l) in lines.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
+        let colour = COLOURS[l.colour.unwrap_or(i) % COLOURS.len()];
+        let dash = if l.dashed {
+            " stroke-dasharray=\"6 4\""
+        } else {
+            ""
+        };
         let px: Vec<(f64, f64)> = l
             .points
             .iter()
@@ -363,18 +404,120 @@ pub fn line_chart(frame: &Frame<'_>, x_axis_of: &Axis, y_axis_of: &Axis, lines: 
             let path: Vec<String> = px.iter().map(|(a, b)| format!("{a:.1},{b:.1}")).collect();
             let _ = write!(
                 s,
-                "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.8\" points=\"{}\"/>",
+                "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.8\"{dash} points=\"{}\"/>",
                 path.join(" ")
             );
         }
         let ly = legend_top + i as f64 * 16.0;
         let _ = write!(
             s,
-            "<rect x=\"{LEFT}\" y=\"{:.1}\" width=\"14\" height=\"4\" fill=\"{colour}\"/><text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
-            ly - 6.0,
-            LEFT + 20.0,
+            "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{:.1}\" y2=\"{:.1}\" stroke=\"{colour}\" stroke-width=\"3\"{dash}/><text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            LEFT + 16.0,
+            ly - 4.0,
+            ly - 4.0,
+            LEFT + 22.0,
             ly,
-            escape(&fit(&l.label, ((WIDTH - LEFT - 40.0) / GLYPH) as usize))
+            escape(&fit(&l.label, ((width - LEFT - 40.0) / GLYPH) as usize))
+        );
+    }
+    close(&mut s, frame);
+    s
+}
+
+/// A histogram: `observed[k]` as a bar over `[edges[k], edges[k + 1]]`, `expected[k]` as a
+/// step line over the bars, a legend below.
+pub fn histogram(
+    frame: &Frame<'_>,
+    x_axis_of: &Axis,
+    y_axis_of: &Axis,
+    edges: &[f64],
+    observed: &[u64],
+    expected: &[f64],
+    size: Size,
+) -> String {
+    const LEFT: f64 = 70.0;
+    let (top, bottom) = (30.0, 30.0 + size.plot_height);
+    let legend_top = bottom + 52.0;
+    let height = legend_top + 2.0 * 16.0 + 6.0;
+    let x = Scale::new(edges.iter().copied(), false, LEFT, size.width - 20.0);
+    let y = Scale::new(
+        observed
+            .iter()
+            .map(|&c| c as f64)
+            .chain(expected.iter().copied())
+            .chain([0.0]),
+        false,
+        bottom,
+        top,
+    );
+    let mut s = String::new();
+    open(&mut s, frame, size.width, height);
+    x_axis(&mut s, &x, x_axis_of, bottom, top);
+    let _ = write!(
+        s,
+        "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#444\"/>"
+    );
+    for (v, label) in y.ticks_vertical(size.plot_height) {
+        let Some(py) = y.px(v) else { continue };
+        let _ = write!(
+            s,
+            "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+            size.width - 20.0,
+            LEFT - 8.0,
+            py + 4.0,
+            escape(&label)
+        );
+    }
+    let _ = write!(
+        s,
+        "<text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
+        (top + bottom) / 2.0,
+        escape(&fit(
+            &axis_title(y_axis_of),
+            (size.plot_height / GLYPH) as usize
+        ))
+    );
+    let zero = y.px(0.0).unwrap_or(bottom);
+    let mut steps = Vec::new();
+    for (k, &c) in observed.iter().enumerate() {
+        let (Some(a), Some(b), Some(h)) = (x.px(edges[k]), x.px(edges[k + 1]), y.px(c as f64))
+        else {
+            continue;
+        };
+        let e = expected.get(k).copied().unwrap_or(f64::NAN);
+        let _ = write!(
+            s,
+            "<rect x=\"{a:.1}\" y=\"{h:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\" fill-opacity=\"0.75\"><title>[{}, {}]: observed {c}, expected {}</title></rect>",
+            (b - a - 0.5).max(0.5),
+            (zero - h).max(0.0),
+            COLOURS[5],
+            short_number(edges[k]),
+            short_number(edges[k + 1]),
+            short_number(e)
+        );
+        if let Some(py) = y.px(e) {
+            steps.push(format!("{a:.1},{py:.1} {b:.1},{py:.1}"));
+        }
+    }
+    let _ = write!(
+        s,
+        "<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"2.5\" points=\"{}\"/>",
+        COLOURS[1],
+        steps.join(" ")
+    );
+    for (i, (label, colour)) in [
+        ("observed count", COLOURS[5]),
+        ("expected count", COLOURS[1]),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let ly = legend_top + i as f64 * 16.0;
+        let _ = write!(
+            s,
+            "<rect x=\"{LEFT}\" y=\"{:.1}\" width=\"14\" height=\"8\" fill=\"{colour}\"/><text x=\"{:.1}\" y=\"{ly:.1}\">{label}</text>",
+            ly - 8.0,
+            LEFT + 22.0
         );
     }
     close(&mut s, frame);

@@ -7,6 +7,7 @@ pub mod bars;
 pub mod colour;
 pub mod font;
 pub mod heatmap;
+pub mod histogram;
 pub mod lines;
 pub mod sphere;
 
@@ -30,6 +31,7 @@ pub fn render(plot: &Plot) -> Result<Vec<u8>, HatboxError> {
         Plot::Lines(l) => lines::draw(&mut canvas, l)?,
         Plot::Bars(b) => bars::draw_bars(&mut canvas, b)?,
         Plot::SamplesToReject(r) => bars::draw_reject(&mut canvas, r)?,
+        Plot::Histogram(h) => histogram::draw(&mut canvas, h)?,
     }
     canvas.png()
 }

@@ -308,11 +308,11 @@ impl CheckKind for EnvmapKind {
             row.set_informational();
             rows.push(row);
         } else if unit.tests.contains(&TestSpec::Named("efficiency")) {
-            let ((eff_rows, typed), artifact) =
+            let ((eff_rows, typed), pictures) =
                 self.efficiency(unit, ctx, scene_name, &kinds, seed)?;
             rows.extend(eff_rows);
             figures.extend(typed);
-            artifacts.extend(artifact);
+            artifacts.extend(pictures);
         }
         Ok(UnitOutput {
             results: rows,
@@ -478,7 +478,7 @@ impl EnvmapKind {
         scene_name: &str,
         kinds: &[EnvSamplerKind],
         seed: u64,
-    ) -> Result<(efficiency::Measured, Option<crate::suite::Artifact>), HatboxError> {
+    ) -> Result<(efficiency::Measured, Vec<crate::suite::Artifact>), HatboxError> {
         let mut kinds = kinds.to_vec();
         if unit.subject.map().is_none() && unit.expect == Expect::Accept {
             kinds.push(EnvSamplerKind::UniformSphere);
@@ -522,7 +522,7 @@ impl EnvmapKind {
             scene_name,
             new_row: &new,
         };
-        let ((mut rows, mut typed), figures, artifact) =
+        let ((mut rows, mut typed), figures, mut artifacts) =
             efficiency::measure(&contestants, &scene, unit.samples, seed, unit.stream, &out);
         if matches!(scene, Scene::SunAndSky { .. }) {
             let ns: Vec<f64> = (0..built.len())
@@ -541,12 +541,15 @@ impl EnvmapKind {
                         unit.envmap.method,
                     )?))
                 };
-            let (study_rows, study_typed) = efficiency::sun_position_rows(&ns, &rebuild, &out)?;
+            let shorts: Vec<&str> = contestants.iter().map(|c| c.short).collect();
+            let ((study_rows, study_typed), picture) =
+                efficiency::sun_position_rows(&ns, &shorts, &rebuild, &out)?;
             rows.extend(study_rows);
             typed.extend(study_typed);
+            artifacts.extend(picture);
         }
         ctx.advance(unit.samples / 2);
-        Ok(((rows, typed), artifact))
+        Ok(((rows, typed), artifacts))
     }
 }
 

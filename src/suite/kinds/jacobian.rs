@@ -263,6 +263,7 @@ fn pictures(map: &dyn SphereMap) -> Vec<Artifact> {
                     label: map.name().into(),
                     points: rows,
                 }],
+                log_x: false,
                 log_y: false,
             }),
         },

@@ -17,7 +17,7 @@ use crate::checks::uniformity::{
     FamilyData, FamilyResult, FamilySpec, UniformityFamily, DEFAULT_MARGINAL_CAP,
 };
 use crate::error::HatboxError;
-use crate::figures::{Artifact, CellCounts, CellGrid, Plot, SphereField};
+use crate::figures::{Artifact, CellCounts, CellGrid, Histogram, Plot, SphereField};
 use crate::results::{CheckResult, Expect, Outcome};
 use crate::samplers::build;
 use crate::stats::chi_square::pearson_residuals;
@@ -28,6 +28,7 @@ use crate::suite::evidence::Figures;
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use crate::suite::test_spec::{PartitionFamily, TestSpec};
+use crate::targets::Target;
 use serde_json::json;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -79,10 +80,7 @@ impl Wanted {
 impl UniformityKind {
     /// The family a unit's tests ask for, and the tests that do not apply to its target (those
     /// that need a probability integral transform, for a target given by its pdf alone).
-    fn family_spec(
-        unit: &PlannedUnit,
-        target: crate::targets::Target,
-    ) -> (FamilySpec, Wanted, Vec<String>) {
+    fn family_spec(unit: &PlannedUnit, target: Target) -> (FamilySpec, Wanted, Vec<String>) {
         let pit = target.has_pit();
         let mut spec = FamilySpec::default_for(target, unit.samples, unit.precision);
         spec.partitions.clear();
@@ -144,7 +142,7 @@ impl CheckKind for UniformityKind {
             .ok_or_else(|| HatboxError::Invalid(format!("unit {}: no sampler", unit.id)))?;
         let sampler = build(name, &unit.params)?;
         let target = sampler.info().claims.clone();
-        let (spec, wanted, dropped) = Self::family_spec(unit, target);
+        let (spec, wanted, dropped) = Self::family_spec(unit, target.clone());
         let key = format!("uniformity-family:{spec:?}");
         let family: Arc<UniformityFamily> =
             ctx.cached(&key, || UniformityFamily::new(spec.clone()))?;
@@ -180,6 +178,8 @@ impl CheckKind for UniformityKind {
         }
         vectors_row(unit, ctx, sampler.as_ref(), &result, seconds, &mut out)?;
         out.artifacts = residual_maps(unit, &family, &data)?;
+        out.artifacts
+            .extend(cap_histogram(unit, &target, &data.marginal_w));
         Ok(out)
     }
 }
@@ -369,6 +369,67 @@ fn residual_maps(
             ),
         },
     ])
+}
+
+/// Bins of the cap histogram.
+pub const CAP_BINS: usize = 40;
+
+/// For a cap target, the histogram of `cos theta` (angle to the cap's axis) of the directions
+/// the marginal tests kept, `marginal_w` (`w = (1 - cos theta) / (1 - cos theta_max)`, so
+/// `cos theta = 1 - w (1 - cos theta_max)`), in [`CAP_BINS`] equal bins of
+/// `[cos theta_max, 1]`: the cap's pdf `1 / (2 pi (1 - cos theta_max))` makes `cos theta`
+/// uniform there (CLAIMS.md C6), so each bin expects `n / CAP_BINS`. A cap narrower than
+/// `1 - cos theta_max = 1e-3` is binned in `1 - cos theta`, which keeps its digits. None for
+/// other targets or without kept directions.
+fn cap_histogram(unit: &PlannedUnit, target: &Target, marginal_w: &[f64]) -> Option<Artifact> {
+    let Target::Cap { theta_max, .. } = *target else {
+        return None;
+    };
+    if marginal_w.is_empty() {
+        return None;
+    }
+    let versine = target.support_versine();
+    let mut observed = vec![0u64; CAP_BINS];
+    for &w in marginal_w {
+        if (0.0..=1.0).contains(&w) {
+            observed[((w * CAP_BINS as f64) as usize).min(CAP_BINS - 1)] += 1;
+        }
+    }
+    let n: u64 = observed.iter().sum();
+    let narrow = versine < 1e-3;
+    // Bin k of w is [k, k + 1] / CAP_BINS: 1 - cos theta in versine times that, cos theta in
+    // 1 minus it (reversed, so that the edges ascend).
+    let (edges, observed, x_label) = if narrow {
+        let edges = (0..=CAP_BINS)
+            .map(|k| versine * k as f64 / CAP_BINS as f64)
+            .collect();
+        (edges, observed, "1 - cos theta (theta from the cap's axis)")
+    } else {
+        let edges = (0..=CAP_BINS)
+            .map(|k| 1.0 - versine * (CAP_BINS - k) as f64 / CAP_BINS as f64)
+            .collect();
+        observed.reverse();
+        (edges, observed, "cos theta (theta from the cap's axis)")
+    };
+    let subject = unit.subject.name();
+    let precision = unit.precision.name();
+    let axis = if narrow { "1 - cos theta" } else { "cos theta" };
+    Some(Artifact {
+        name: "cos-theta".into(),
+        caption: format!(
+            "{subject} ({precision}), theta_max = {theta_max}: the first {n} directions binned by {axis} in {CAP_BINS} equal bins of the cap (bars), against the {:.1} a bin the uniform cap expects (line): its pdf 1 / (2 pi (1 - cos theta_max)) makes cos theta uniform on [cos theta_max, 1]. Bars should scatter about the line by about sqrt({:.0}).",
+            n as f64 / CAP_BINS as f64,
+            n as f64 / CAP_BINS as f64
+        ),
+        plot: Plot::Histogram(Histogram {
+            title: format!("{subject} {precision}: {axis}"),
+            x_label: x_label.into(),
+            y_label: "directions per bin".into(),
+            edges,
+            observed,
+            expected: vec![n as f64 / CAP_BINS as f64; CAP_BINS],
+        }),
+    })
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@
 //! quadrature variance and of the efficiency at the sampler's measured ns per sample.
 
 use crate::envmap::efficiency::{
-    power_curves, side_by_side, sun_position_study, variance_by_quadrature, EfficiencyEvidence,
+    error_curves, side_by_side, sun_position_study, variance_by_quadrature, EfficiencyEvidence,
     ErrorVsTime, Integrand, Known, Repeats, SunPositionStudy,
 };
 use crate::envmap::figures::sun_positions;
@@ -97,7 +97,7 @@ pub type Measured = (Vec<CheckResult>, Vec<(String, Figures)>);
 
 /// The efficiency rows of a unit (one per sampler and integral with a known value), each
 /// row's figures for C7, the figures per sampler (integrals outer), and the
-/// RMSE-against-time picture of the total power.
+/// RMSE-against-time pictures, one per integral.
 pub fn measure(
     contestants: &[Contestant<'_>],
     scene: &Scene,
@@ -105,7 +105,7 @@ pub fn measure(
     seed: u64,
     stream: u64,
     out: &Rows<'_>,
-) -> (Measured, Vec<Vec<ErrorVsTime>>, Option<Artifact>) {
+) -> (Measured, Vec<Vec<ErrorVsTime>>, Vec<Artifact>) {
     let labelled = integrals();
     let known: Vec<Known<'_>> = labelled
         .iter()
@@ -139,8 +139,8 @@ pub fn measure(
             rows.push(row);
         }
     }
-    let artifact = curve(contestants, scene, out.scene_name, seed, stream);
-    ((rows, typed), figures, artifact)
+    let artifacts = curves(contestants, scene, &known, out.scene_name, (seed, stream));
+    ((rows, typed), figures, artifacts)
 }
 
 /// The row of contestant `si`'s figures `r` on `kn`, with `q` its variance by quadrature.
@@ -194,44 +194,120 @@ fn row_of(
     row
 }
 
-/// Relative RMSE of the total power against log10 of the seconds per estimate, one line per
-/// sampler, over [`CURVE_SAMPLES`].
-fn curve(
+/// The name of the RMSE-against-time picture of the integral labelled `label`, in letters
+/// a file name keeps apart: `irradiance+z` is `irradiance-plus-z`, `irradiance-z`
+/// `irradiance-minus-z`.
+pub fn curve_name(label: &str) -> String {
+    let label = match label.strip_prefix("irradiance") {
+        Some(axis) if axis.starts_with('+') => format!("irradiance-plus-{}", &axis[1..]),
+        Some(axis) if axis.len() == 2 && axis.starts_with('-') => {
+            format!("irradiance-minus-{}", &axis[1..])
+        }
+        _ => label.to_string(),
+    };
+    format!("rmse-vs-time-{label}")
+}
+
+/// Relative RMSE against the seconds per estimate on log-log axes, one picture per integral
+/// of `known`, one line per sampler, over [`CURVE_SAMPLES`].
+fn curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
+    known: &[Known<'_>],
     scene_name: &str,
-    seed: u64,
-    stream: u64,
-) -> Option<Artifact> {
-    let curves = power_curves(
+    (seed, stream): (u64, u64),
+) -> Vec<Artifact> {
+    let curves = error_curves(
         contestants,
         scene,
+        known,
         &CURVE_SAMPLES,
         (CURVE_REPEATS, seed),
         stream ^ 0xc0,
-    )?;
-    let series: Vec<Series> = contestants
+    );
+    known
         .iter()
         .zip(curves)
-        .map(|(c, points)| Series {
-            label: c.short.into(),
-            points,
+        .map(|(kn, of_k)| {
+            let series = contestants
+                .iter()
+                .zip(of_k)
+                .map(|(c, points)| Series {
+                    label: c.short.into(),
+                    points,
+                })
+                .collect();
+            rmse_picture(
+                &curve_name(kn.label),
+                format!(
+                    "{scene_name}: relative RMSE of {} against the wall time of one estimate ({CURVE_REPEATS} repeats at each of N = 2^8 .. 2^16 samples). Log-log axes: an unbiased estimator falls with slope -1/2; lower is better at equal time.",
+                    integral_words(kn.label)
+                ),
+                format!("{scene_name}: {}", kn.label),
+                series,
+            )
         })
-        .collect();
-    Some(Artifact {
-        name: "rmse-vs-time".into(),
-        caption: format!(
-            "{scene_name}: relative RMSE of the total power against the wall time of one estimate ({} repeats at each of N = 2^8 .. 2^16 samples; log-log: a slope of -1/2, and lower is better at equal time)",
-            CURVE_REPEATS
-        ),
+        .collect()
+}
+
+/// What the integral labelled `label` is, in words.
+fn integral_words(label: &str) -> String {
+    match label.strip_prefix("irradiance") {
+        Some(normal) => format!("the irradiance at normal {normal}"),
+        None if label == "power" => "the total power".into(),
+        None => label.into(),
+    }
+}
+
+fn rmse_picture(name: &str, caption: String, title: String, series: Vec<Series>) -> Artifact {
+    Artifact {
+        name: name.into(),
+        caption,
         plot: Plot::Lines(LinePlot {
-            title: format!("{scene_name}: power, RMSE against time"),
-            x_label: "log10(seconds per estimate)".into(),
+            title,
+            x_label: "seconds per estimate".into(),
             y_label: "relative RMSE".into(),
             series,
+            log_x: true,
             log_y: true,
         }),
-    })
+    }
+}
+
+/// The RMSE-against-time picture of the sun-position study: for each sampler, the relative
+/// RMSE `sqrt(v / N)` an estimate of N samples has when v is the geometric mean over the
+/// (position, integral) pairs of the relative variance per sample by quadrature, against its
+/// time `N t` at the sampler's measured `t` ns per sample.
+fn sun_position_curve(studies: &[(&str, &SunPositionStudy)], scene_name: &str) -> Artifact {
+    let series = studies
+        .iter()
+        .map(|(short, st)| {
+            let logs: Vec<f64> = st
+                .rel_variance_each
+                .iter()
+                .filter(|v| **v > 0.0 && v.is_finite())
+                .map(|v| v.ln())
+                .collect();
+            let v = (logs.iter().sum::<f64>() / logs.len().max(1) as f64).exp();
+            let points = CURVE_SAMPLES
+                .iter()
+                .map(|&n| (n as f64 * st.ns_per_sample * 1e-9, (v / n as f64).sqrt()))
+                .filter(|(t, e)| *t > 0.0 && t.is_finite() && *e > 0.0 && e.is_finite())
+                .collect();
+            Series {
+                label: (*short).into(),
+                points,
+            }
+        })
+        .collect();
+    rmse_picture(
+        &curve_name("sun-positions"),
+        format!(
+            "{scene_name}, mean over {SUN_POSITIONS} sun positions: the relative RMSE sqrt(v / N) of an estimate of N = 2^8 .. 2^16 samples, with v the geometric mean over positions and integrals (power, irradiance at +z) of the relative variance per sample by quadrature, against N times the sampler's measured time per sample. Predicted, not timed per position; log-log axes, slope -1/2, lower is better."
+        ),
+        format!("{scene_name}: mean over {SUN_POSITIONS} sun positions"),
+        series,
+    )
 }
 
 /// Builds a sampler of the kind of contestant `index` for a scene (its map in the
@@ -252,13 +328,15 @@ pub fn median_ns_per_sample(figures: &[Vec<ErrorVsTime>], s: usize) -> f64 {
 }
 
 /// The `efficiency-sun-positions` rows (see the module doc), one per contestant with a
-/// table, and their figures for C7: `ns_per_sample[s]` is contestant s's measured ns per
-/// sample at the scene's own sun position.
+/// table, their figures for C7, and their RMSE-against-time picture: `ns_per_sample[s]` is
+/// contestant s's measured ns per sample at the scene's own sun position, `shorts[s]` its
+/// short name.
 pub fn sun_position_rows(
     ns_per_sample: &[f64],
+    shorts: &[&str],
     rebuild: &Rebuild<'_>,
     out: &Rows<'_>,
-) -> Result<Measured, HatboxError> {
+) -> Result<(Measured, Option<Artifact>), HatboxError> {
     let scenes = sun_positions(SUN_POSITIONS);
     let studied = [
         Integral::TotalPower,
@@ -266,7 +344,7 @@ pub fn sun_position_rows(
             normal: [0.0, 0.0, 1.0],
         },
     ];
-    let (mut rows, mut typed) = (Vec::new(), Vec::new());
+    let (mut rows, mut typed, mut studies) = (Vec::new(), Vec::new(), Vec::new());
     for (si, &ns) in ns_per_sample.iter().enumerate() {
         let rebuild_one = |scene: &Scene| rebuild(si, scene);
         let Some(study) = sun_position_study(&scenes, &studied, ns, &rebuild_one)? else {
@@ -281,8 +359,11 @@ pub fn sun_position_rows(
         );
         typed.push((row.id.clone(), Figures::EnvmapEfficiency(ev)));
         rows.push(row);
+        studies.push((shorts.get(si).copied().unwrap_or("?"), study));
     }
-    Ok((rows, typed))
+    let of: Vec<(&str, &SunPositionStudy)> = studies.iter().map(|(s, st)| (*s, st)).collect();
+    let picture = (!of.is_empty()).then(|| sun_position_curve(&of, out.scene_name));
+    Ok(((rows, typed), picture))
 }
 
 fn study_row(study: &SunPositionStudy, out: &Rows<'_>, si: usize) -> CheckResult {
@@ -316,4 +397,20 @@ fn study_row(study: &SunPositionStudy, out: &Rows<'_>, si: usize) -> CheckResult
     }
     m.insert("positions".into(), json!(study.positions));
     row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_integral_has_its_own_picture_name() {
+        let names: Vec<String> = integrals().iter().map(|(l, _)| curve_name(l)).collect();
+        let mut unique = names.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len(), "{names:?}");
+        assert!(names.contains(&"rmse-vs-time-irradiance-minus-z".to_string()));
+        assert!(names.iter().all(|n| !n.contains('+')), "{names:?}");
+    }
 }
