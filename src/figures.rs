@@ -166,7 +166,9 @@ impl SphereField {
 
 /// A grid of `nx` x `ny` values, row-major from the bottom row (`values[j * nx + i]` is column
 /// i of row j), over `x_range` x `y_range`. With a `centre` the colour scale is diverging
-/// around it (e.g. area element / 4 pi around 1), else sequential from min to max.
+/// around it (e.g. area element / 4 pi around 1), else sequential from min to max, over
+/// whole decades of the positive values with `log` (e.g. a relative error; zero takes the
+/// lowest colour).
 #[derive(Clone, Debug)]
 pub struct Heatmap {
     /// The title above the picture.
@@ -189,6 +191,11 @@ pub struct Heatmap {
     pub y_range: (f64, f64),
     /// The neutral value of a diverging scale; `None` for a sequential one.
     pub centre: Option<f64>,
+    /// A logarithmic sequential scale (without a `centre`).
+    pub log: bool,
+    /// A logarithmic y axis: row j covers `[y0 r^j, y0 r^(j + 1)]`, `r = (y1 / y0)^(1 / ny)`
+    /// (`y_range` then positive).
+    pub log_y: bool,
 }
 
 /// One line of a [`LinePlot`].

@@ -55,6 +55,8 @@ impl CheckKind for FakeJacobian {
                             x_range: (0.0, 1.0),
                             y_range: (0.0, 1.0),
                             centre: Some(1.0),
+                            log: false,
+                            log_y: false,
                         }),
                     });
                     let (nt, np) = (45, 90);

@@ -96,7 +96,7 @@ fn claim_picture(page: &Page<'_>, c: &ClaimResult) -> String {
     };
     let id = format!("card-{}", c.id.to_lowercase());
     let picture = match c.id.as_str() {
-        "C1" => png("area-element", "equal-area-cylindrical"),
+        "C1" => png("area-element-deviation", "equal-area-cylindrical"),
         "C2" => charts::merged_lines_full(&arts, "texel-rows", &id, true),
         "C3" => png("residuals", "f64").map(|m| {
             m + &charts::p_value_qq(page.results, &format!("{id}-qq")).unwrap_or_default()

@@ -58,6 +58,9 @@ pub enum Scale {
     LogDiverging { centre: f64, factor: f64 },
     /// Viridis from `min` to `max`.
     Sequential { min: f64, max: f64 },
+    /// Viridis over log10 of the value, from `min` to `max` (> 0); zero and negative values
+    /// take the lowest colour.
+    LogSequential { min: f64, max: f64 },
 }
 
 impl Scale {
@@ -113,6 +116,26 @@ impl Scale {
         Scale::Sequential { min, max }
     }
 
+    /// A log-sequential scale over the whole decades that hold the positive finite values.
+    pub fn log_sequential(values: &[f64]) -> Scale {
+        let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in values.iter().filter(|v| v.is_finite() && **v > 0.0) {
+            min = min.min(*v);
+            max = max.max(*v);
+        }
+        if !min.is_finite() {
+            (min, max) = (0.1, 1.0);
+        }
+        let (lo, hi) = (
+            min.log10().floor(),
+            max.log10().ceil().max(min.log10().floor() + 1.0),
+        );
+        Scale::LogSequential {
+            min: 10f64.powf(lo),
+            max: 10f64.powf(hi),
+        }
+    }
+
     pub fn colour(&self, v: f64) -> RGBColor {
         if !v.is_finite() {
             return MISSING;
@@ -129,6 +152,13 @@ impl Scale {
                 }
             }
             Scale::Sequential { min, max } => interpolate(&VIRIDIS, (v - min) / (max - min)),
+            Scale::LogSequential { min, max } => {
+                if v <= 0.0 {
+                    interpolate(&VIRIDIS, 0.0)
+                } else {
+                    interpolate(&VIRIDIS, (v / min).log10() / (max / min).log10())
+                }
+            }
         }
     }
 
@@ -137,7 +167,7 @@ impl Scale {
         match *self {
             Scale::Diverging { centre, range } => (centre - range, centre + range),
             Scale::LogDiverging { centre, factor } => (centre / factor, centre * factor),
-            Scale::Sequential { min, max } => (min, max),
+            Scale::Sequential { min, max } | Scale::LogSequential { min, max } => (min, max),
         }
     }
 }
@@ -164,6 +194,14 @@ mod tests {
         assert_eq!(s.colour(0.25), RGBColor(5, 48, 97));
         assert_eq!(s.colour(4.0), RGBColor(103, 0, 31));
         assert_eq!(s.colour(0.0), RGBColor(5, 48, 97));
+    }
+
+    #[test]
+    fn log_sequential_spans_whole_decades() {
+        let s = Scale::log_sequential(&[3e-15, 0.0, 2e-10, f64::NAN]);
+        assert_eq!(s.bounds(), (1e-15, 1e-9));
+        assert_eq!(s.colour(1e-15), s.colour(0.0));
+        assert_eq!(s.colour(1e-9), RGBColor(253, 231, 37));
     }
 
     #[test]

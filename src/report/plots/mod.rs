@@ -99,7 +99,10 @@ pub fn colour_bar(
 ) -> Result<(), HatboxError> {
     let (lo, hi) = scale.bounds();
     // A log scale draws in log10(value) and labels with the value.
-    let log = matches!(scale, Scale::LogDiverging { .. });
+    let log = matches!(
+        scale,
+        Scale::LogDiverging { .. } | Scale::LogSequential { .. }
+    );
     let (a0, a1) = if log {
         (lo.log10(), hi.log10())
     } else {

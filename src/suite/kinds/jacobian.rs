@@ -10,11 +10,12 @@
 
 use crate::checks::distortion::{default_grid, texel_distortion};
 use crate::checks::jacobian::{
-    jacobian_check, Grid, JacobianConfig, JacobianReport, AREA_ELEMENT_BOUND,
+    deviation_map, jacobian_check, pole_deviation_map, Grid, JacobianConfig, JacobianReport,
+    AREA_ELEMENT_BOUND,
 };
 use crate::error::HatboxError;
 use crate::figures::{Artifact, Heatmap, LinePlot, Plot, Series};
-use crate::maps::{by_name, SphereMap};
+use crate::maps::{by_name, Smoothness, SphereMap};
 use crate::results::Outcome;
 use crate::suite::evidence::Figures;
 use crate::suite::plan::PlannedUnit;
@@ -212,25 +213,70 @@ fn distortion_row(unit: &PlannedUnit, map: &dyn SphereMap, start: Instant, out: 
     out.results.push(row);
 }
 
-/// The area element over (u, v) in units of 4 pi, and the texel solid angle per row of a
+/// The relative deviation of the finite-difference area element from the analytic one over
+/// (u, v) on a log colour scale (where the check is tight and where loose), the analytic
+/// area element itself in units of 4 pi for a map that is not equal-area (an equal-area
+/// map's is 1 everywhere, a blank picture), and the texel solid angle per row of a
 /// 512-wide grid in units of the equal-area texel 4 pi / (W H).
 fn pictures(map: &dyn SphereMap) -> Vec<Artifact> {
     let (nx, ny) = (128usize, 64usize);
-    let mut values = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        for i in 0..nx {
-            let (u, v) = ((i as f64 + 0.5) / nx as f64, (j as f64 + 0.5) / ny as f64);
-            values.push(map.area_element(u, v) / (4.0 * std::f64::consts::PI));
+    // A cylindrical map's poles are the edges v = 0, 1: its rows go by the distance to the
+    // nearer pole on a log axis, down to the check grid's 1e-7 from a pole, where the
+    // differences loosen; other maps on the plain (u, v) square.
+    let by_pole = matches!(
+        map.facts().smoothness,
+        Smoothness::Cylindrical | Smoothness::Entire
+    );
+    let closest = 1e-7;
+    let deviation = if by_pole {
+        pole_deviation_map(map, nx, ny, closest)
+    } else {
+        deviation_map(map, nx, ny)
+    };
+    let largest = deviation
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let (y_label, y_range, rows) = if by_pole {
+        (
+            "distance to the nearer pole, min(v, 1 - v)",
+            (closest, 0.5),
+            format!("{ny} rows of distance {closest:.0e} to 1/2 from the nearer pole (v or 1 - v, the larger deviation of the two)"),
+        )
+    } else {
+        ("v", (0.0, 1.0), format!("{ny} rows of v"))
+    };
+    let mut out = vec![Artifact {
+        name: "area-element-deviation".into(),
+        caption: format!(
+            "{}: relative deviation |J_fd / J - 1| of the area element by Richardson-extrapolated finite differences of the map from the analytic J = |dF/du x dF/dv|, on {nx} columns of u and {rows}; log colour scale, largest {largest:.1e} against the C1 bound {AREA_ELEMENT_BOUND:.0e}. Dark: the differences agree to round-off; brighter: looser, as where a stencil must shrink near a pole or fold. Grey: no stencil fits (on a kink).",
+            map.name()
+        ),
+        plot: Plot::Heatmap(Heatmap {
+            title: format!("{}: |J_fd / J - 1|", map.name()),
+            x_label: "u".into(),
+            y_label: y_label.into(),
+            value_label: "|J_fd / J - 1| (relative)".into(),
+            nx,
+            ny,
+            values: deviation,
+            x_range: (0.0, 1.0),
+            y_range,
+            centre: None,
+            log: true,
+            log_y: by_pole,
+        }),
+    }];
+    if !map.is_equal_area() {
+        let mut values = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (u, v) = ((i as f64 + 0.5) / nx as f64, (j as f64 + 0.5) / ny as f64);
+                values.push(map.area_element(u, v) / (4.0 * std::f64::consts::PI));
+            }
         }
-    }
-    let w = 512usize;
-    let h = w / map.aspect();
-    let unit_texel = 4.0 * std::f64::consts::PI / (w * h) as f64;
-    let rows: Vec<(f64, f64)> = (0..h)
-        .map(|j| (j as f64, map.texel_solid_angle(w, h, 0, j) / unit_texel))
-        .collect();
-    vec![
-        Artifact {
+        out.push(Artifact {
             name: "area-element".into(),
             caption: format!(
                 "{}: analytic area element |dF/du x dF/dv| over (u, v), in units of 4 pi (1 = equal-area)",
@@ -247,8 +293,18 @@ fn pictures(map: &dyn SphereMap) -> Vec<Artifact> {
                 x_range: (0.0, 1.0),
                 y_range: (0.0, 1.0),
                 centre: Some(1.0),
+                log: false,
+                log_y: false,
             }),
-        },
+        });
+    }
+    let w = 512usize;
+    let h = w / map.aspect();
+    let unit_texel = 4.0 * std::f64::consts::PI / (w * h) as f64;
+    let rows: Vec<(f64, f64)> = (0..h)
+        .map(|j| (j as f64, map.texel_solid_angle(w, h, 0, j) / unit_texel))
+        .collect();
+    out.push(
         Artifact {
             name: "texel-rows".into(),
             caption: format!(
@@ -266,8 +322,8 @@ fn pictures(map: &dyn SphereMap) -> Vec<Artifact> {
                 log_x: false,
                 log_y: false,
             }),
-        },
-    ]
+        });
+    out
 }
 
 #[cfg(test)]
