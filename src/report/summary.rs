@@ -24,19 +24,24 @@ fn label(r: &crate::results::CheckResult) -> String {
 /// Bars a PNG holds at most, so that each row keeps a legible line of its own.
 const BARS_PER_PNG: usize = 24;
 
+/// The file of page `i` (from 0) of a paged plot: `STEM.png`, `STEM-2.png`, ...
+fn page_file(stem: &str, i: usize) -> String {
+    if i == 0 {
+        format!("{stem}.png")
+    } else {
+        format!("{stem}-{}.png", i + 1)
+    }
+}
+
 /// `bars` as PNGs of at most [`BARS_PER_PNG`] bars: `STEM.png`, `STEM-2.png`, ...
 fn paged_bars(out: &mut Vec<UnitArtifact>, bars: Vec<Bar>, stem: &str, title: &str, caption: &str) {
     let pages = bars.len().div_ceil(BARS_PER_PNG);
     for (i, chunk) in bars.chunks(BARS_PER_PNG).enumerate() {
         let (file, title) = if pages == 1 {
-            (format!("{stem}.png"), title.to_string())
+            (page_file(stem, i), title.to_string())
         } else {
             (
-                if i == 0 {
-                    format!("{stem}.png")
-                } else {
-                    format!("{stem}-{}.png", i + 1)
-                },
+                page_file(stem, i),
                 format!("{title} ({} of {pages})", i + 1),
             )
         };
@@ -110,23 +115,31 @@ pub fn plots(results: &Results) -> Vec<UnitArtifact> {
             entry.1 = Some(entry.1.map_or(l, |e: f64| e.min(l)));
         }
     }
-    if !families.is_empty() {
+    // As many rows a PNG as the timing bars, each page named like them.
+    let rows: Vec<RejectRow> = families
+        .into_values()
+        .map(|(label, log2_samples, log2_max_tried)| RejectRow {
+            label,
+            log2_samples,
+            log2_max_tried,
+        })
+        .collect();
+    let pages = rows.len().div_ceil(BARS_PER_PNG);
+    for (i, chunk) in rows.chunks(BARS_PER_PNG).enumerate() {
+        let title = "Samples needed to reject each known defect";
         out.push(UnitArtifact {
             unit_id: String::new(),
-            file: "summary-samples-to-reject.png".into(),
+            file: page_file("summary-samples-to-reject", i),
             artifact: Artifact {
                 name: "samples-to-reject".into(),
-                caption: "Smallest power-of-two sample count at which each defect's family rejected it (grey: not rejected up to the largest count tried).".into(),
+                caption: "Smallest power-of-two sample count at which each known defect's family of tests rejected it, on a log2 axis (tick k: 2^k samples); grey: not rejected up to the largest count tried, shown there.".into(),
                 plot: Plot::SamplesToReject(RejectChart {
-                    title: "Samples needed to reject each known defect".into(),
-                    rows: families
-                        .into_values()
-                        .map(|(label, log2_samples, log2_max_tried)| RejectRow {
-                            label,
-                            log2_samples,
-                            log2_max_tried,
-                        })
-                        .collect(),
+                    title: if pages > 1 {
+                        format!("{title} ({} of {pages})", i + 1)
+                    } else {
+                        title.into()
+                    },
+                    rows: chunk.to_vec(),
                 }),
             },
         });

@@ -33,7 +33,9 @@ pub fn draw_bars(canvas: &mut Canvas, chart: &BarChart) -> Result<(), HatboxErro
             note: short_number(b.value),
         })
         .collect();
-    hbars(canvas, &chart.title, &chart.y_label, &rows)
+    hbars(canvas, &chart.title, &chart.y_label, &rows, &|v| {
+        short_number(v)
+    })
 }
 
 pub fn draw_reject(canvas: &mut Canvas, chart: &RejectChart) -> Result<(), HatboxError> {
@@ -46,7 +48,7 @@ pub fn draw_reject(canvas: &mut Canvas, chart: &RejectChart) -> Result<(), Hatbo
                 value: v,
                 whisker: None,
                 colour: CAUGHT,
-                note: format!("2^{}", short_number(v)),
+                note: format!("2^{} = {} samples", short_number(v), short_number(v.exp2())),
             },
             None => Row {
                 label: r.label.clone(),
@@ -60,15 +62,27 @@ pub fn draw_reject(canvas: &mut Canvas, chart: &RejectChart) -> Result<(), Hatbo
     hbars(
         canvas,
         &chart.title,
-        "log2 of the samples needed to reject",
+        "samples needed to reject (log2 axis: tick k is 2^k samples)",
         &rows,
+        &|v| format!("2^{}", short_number(v)),
     )
 }
 
-/// Rows top to bottom in the given order. plotters' segmented `0..k` has k + 1 segments, so
-/// `n` rows use `0..n - 1`, and a single row is drawn beside an empty one.
-fn hbars(canvas: &mut Canvas, title: &str, x_label: &str, rows: &[Row]) -> Result<(), HatboxError> {
-    let n = rows.len().max(2);
+/// Fewest row slots of a bar chart: a chart of few rows keeps bars of the height they would
+/// have among this many, with the slots below them empty, not bars that fill the canvas.
+pub const MIN_SLOTS: usize = 10;
+
+/// Rows top to bottom in the given order, `ticks` labelling the value axis. plotters'
+/// segmented `0..k` has k + 1 segments, so `n` slots use `0..n - 1`; there are at least
+/// [`MIN_SLOTS`].
+fn hbars(
+    canvas: &mut Canvas,
+    title: &str,
+    x_label: &str,
+    rows: &[Row],
+    ticks: &dyn Fn(f64) -> String,
+) -> Result<(), HatboxError> {
+    let n = rows.len().max(MIN_SLOTS);
     // Segment of row i, counted from the bottom.
     let seg = |i: usize| n - 1 - i;
     let x_max = rows
@@ -103,7 +117,7 @@ fn hbars(canvas: &mut Canvas, title: &str, x_label: &str, rows: &[Row]) -> Resul
                 }
                 _ => String::new(),
             })
-            .x_label_formatter(&|v| short_number(*v))
+            .x_label_formatter(&|v| ticks(*v))
             .x_desc(x_label)
             .label_style(title_font(13))
             .axis_desc_style(title_font(15))
