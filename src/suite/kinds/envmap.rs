@@ -293,7 +293,7 @@ impl CheckKind for EnvmapKind {
             for t in &unit.tests {
                 let TestSpec::Named(test) = t else { continue };
                 let t0 = Instant::now();
-                let Some(mut row) = u.test_row(test, si, b)? else {
+                let Some(mut row) = u.test_row(test, si, b, &mut artifacts)? else {
                     continue;
                 };
                 if row.seconds == 0.0 {
@@ -333,13 +333,15 @@ struct UnitRun<'a, 'b> {
 }
 
 impl UnitRun<'_, '_> {
-    /// The row of `test` for sampler `si` of the unit, `b`; `None` for `efficiency`, which
-    /// runs every sampler of the unit together.
+    /// The row of `test` for sampler `si` of the unit, `b`, and its picture (the chi2
+    /// residuals) in `pictures`; `None` for `efficiency`, which runs every sampler of the
+    /// unit together.
     fn test_row(
         &self,
         test: &str,
         si: usize,
         b: &Built,
+        pictures: &mut Vec<crate::suite::Artifact>,
     ) -> Result<Option<CheckResult>, HatboxError> {
         let (unit, ctx, scene_name, seed) = (self.unit, self.ctx, self.scene_name, self.seed);
         let s = b.sampler.as_ref().as_ref();
@@ -424,7 +426,13 @@ impl UnitRun<'_, '_> {
                 };
                 let share = 1.0 / self.samplers as f64;
                 let counts = chi2::count(s, unit.samples, unit, ctx, (si as u64) << 40, share)?;
-                chi2::fill_row(&mut row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
+                let p = chi2::fill_row(&mut row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
+                pictures.push(chi2::residual_picture(
+                    format!("chi2-{}", s.info().name),
+                    &format!("{} on {scene_name}", s.info().name),
+                    &counts,
+                    &p,
+                )?);
             }
             "lit-texel" => match b.scene {
                 Some(Scene::LitTexel { i, j, .. }) => {

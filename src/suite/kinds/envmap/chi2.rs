@@ -25,17 +25,19 @@ use crate::envmap::checks::map_probability_of_zone_sector;
 use crate::envmap::parametrization::{lat_long_row_z, ZoneSector};
 use crate::envmap::{EnvMap, EnvSampler};
 use crate::error::HatboxError;
+use crate::figures::{Artifact, CellCounts, CellGrid, Plot, SphereField};
 use crate::geometry::Vec3;
 use crate::results::CheckResult;
 use crate::rng::HatRng;
-use crate::stats::chi_square::{pearson_chi_square, DEFAULT_MIN_EXPECTED};
+use crate::stats::chi_square::{pearson_chi_square, pearson_residuals, DEFAULT_MIN_EXPECTED};
 use crate::stats::noncentrality::chi_square_noncentrality;
 use crate::stats::partitions::LatLongCells;
-use crate::stats::TestOutcome;
+use crate::stats::{Partition, TestOutcome};
 use crate::suite::plan::PlannedUnit;
 use crate::suite::run::RunContext;
 use serde_json::json;
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 /// `(n_phi, n_theta)` of the partition.
 pub const CELLS: (usize, usize) = (73, 37);
@@ -125,14 +127,15 @@ pub fn count(
 }
 
 /// Fills `row` (a p-value row: threshold and outcome are the runner's) with the chi-square
-/// of `sampler`'s samples against `reference`'s density on `map`.
+/// of `sampler`'s samples against `reference`'s density on `map`; returns the cells'
+/// probabilities under the reference (the test's expectation, `n p_i` a cell).
 pub fn fill_row(
     row: &mut CheckResult,
     sampler: &dyn EnvSampler,
     reference: &dyn EnvSampler,
     map: &EnvMap,
     counts: &[u64],
-) -> Result<(), HatboxError> {
+) -> Result<Vec<f64>, HatboxError> {
     let n: u64 = counts.iter().sum();
     let expected = cell_probabilities(reference)?;
     row.metrics.insert(
@@ -175,7 +178,38 @@ pub fn fill_row(
         }
         TestOutcome::Skipped(s) => row.skip(s.reason),
     }
-    Ok(())
+    Ok(expected)
+}
+
+/// The picture of a chi2 row (`name`, unique in its unit): the Pearson residuals
+/// `(O - E) / sqrt(E)` of `counts` against `E = n p_i` on the test's cells, with the counts,
+/// so that the report draws the Hammer map and the interactive sphere of the binned field.
+pub fn residual_picture(
+    name: String,
+    what: &str,
+    counts: &[u64],
+    probabilities: &[f64],
+) -> Result<Artifact, HatboxError> {
+    let cells: Arc<dyn Partition> = Arc::new(LatLongCells::new(CELLS.0, CELLS.1)?);
+    let n: u64 = counts.iter().sum();
+    Ok(Artifact {
+        name,
+        caption: format!(
+            "{what}: Pearson residuals (O - E)/sqrt(E) of {n} samples on the chi2 test's {} x {} cells (equal steps in phi and theta), against the correct sampler's density",
+            CELLS.0, CELLS.1
+        ),
+        plot: Plot::Sphere(
+            SphereField::residual(
+                format!("{what}: chi2 residuals"),
+                CellGrid::Partition(cells),
+                pearson_residuals(counts, probabilities),
+            )
+            .with_counts(CellCounts {
+                observed: counts.to_vec(),
+                expected: probabilities.iter().map(|p| p * n as f64).collect(),
+            }),
+        ),
+    })
 }
 
 #[cfg(test)]
