@@ -149,6 +149,16 @@ fn check_page(chromium: &str, dir: &Path, cards: usize, pictures: usize) -> serd
     v
 }
 
+/// The markup of claim card `id`, up to the next card.
+fn card<'a>(html: &'a str, id: &str) -> &'a str {
+    let start = html
+        .find(&format!("id=\"claim-{id}\""))
+        .unwrap_or_else(|| panic!("no card {id}"));
+    let rest = &html[start..];
+    let end = rest[1..].find("id=\"claim-").map_or(rest.len(), |e| e + 1);
+    &rest[..end]
+}
+
 #[test]
 fn the_claims_report_works_in_a_browser() {
     let dir = run_suite("suites/claims.toml", "0.001", "claims-report");
@@ -160,8 +170,58 @@ fn the_claims_report_works_in_a_browser() {
     for id in ["C1", "C2", "C3", "C4", "C5", "C6", "C7"] {
         assert!(html.contains(&format!("id=\"claim-{id}\"")), "no card {id}");
     }
+    // The cards' pictures, from the page's markup: C1 the area-element deviation map, C6
+    // the histogram of cos theta with its expected line, C7 one RMSE-against-time panel per
+    // integral on log-log axes; an interactive sphere for the envmap units too.
+    assert!(
+        html.contains("area-element-deviation.png"),
+        "C1 has no deviation map"
+    );
+    let c6 = card(&html, "C6");
+    assert!(
+        c6.contains("id=\"card-c6\"")
+            && c6.contains("directions per bin")
+            && c6.contains("<polyline"),
+        "C6 has no histogram: {c6}"
+    );
+    let c7 = card(&html, "C7");
+    let panels = c7.matches("<figure class=\"chart\" id=\"card-c7-").count();
+    assert!(
+        panels >= 6,
+        "C7 has {panels} panels, want power, 4 irradiances and the sun positions"
+    );
+    assert_eq!(
+        c7.matches("seconds per estimate (log scale)").count(),
+        panels,
+        "every C7 panel has a log time axis"
+    );
+    assert_eq!(c7.matches("relative RMSE (log scale)").count(), panels);
+    assert!(html.contains("summary-samples-to-reject.png"));
     let Some(chromium) = chromium() else { return };
-    check_page(&chromium, &dir, claims, claims);
+    let v = check_page(&chromium, &dir, claims, claims);
+    // Every new chart is drawn with its labels (the overlap check above covers them).
+    for id in ["card-c6", "card-c7-0", "card-c7-5", "card-c2", "card-c5"] {
+        let labels = v["chart_labels"][id].as_u64().unwrap_or(0);
+        assert!(labels >= 8, "chart {id} shows {labels} labels: {v}");
+    }
+    assert_eq!(v["card_images_loaded"], true, "{v}");
+    let images = v["card_images"].as_array().unwrap();
+    assert!(
+        images
+            .iter()
+            .any(|i| i.as_str().unwrap().ends_with("area-element-deviation.png")),
+        "{v}"
+    );
+    let sphere_units: Vec<&str> = v["sphere_units"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| u.as_str().unwrap())
+        .collect();
+    assert!(
+        sphere_units.contains(&"unit-envmap") && sphere_units.contains(&"unit-envmap-defect"),
+        "no sphere for the envmap units: {sphere_units:?}"
+    );
     if let Ok(file) = std::env::var("HATBOX_SCREENSHOT") {
         let out = headless(&chromium, &dir.join("chromium-profile"))
             .args(["--window-size=1280,900", "--virtual-time-budget=5000"])

@@ -263,11 +263,23 @@
     out.charts = document.querySelectorAll("figure.chart").length;
     out.images = document.images.length;
     out.overlaps = [];
+    // Each chart by id: how many text labels it shows (so a chart that lost its labels, or
+    // was drawn empty, is seen), then every pair of them that overlaps.
+    out.chart_labels = {};
     document.querySelectorAll("figure.chart").forEach((fig) => {
       const rects = Array.from(fig.querySelectorAll("text"))
         .map((t) => ({ t: t.textContent, r: t.getBoundingClientRect() }))
         .filter((x) => x.r.width > 0 && x.r.height > 0);
+      out.chart_labels[fig.id] = rects.length;
       overlaps(rects).forEach((o) => out.overlaps.push(fig.id + ": " + o));
+    });
+    // The card pictures drawn as images: their files.
+    out.card_images = Array.from(document.querySelectorAll(".card .picture img")).map((i) => i.getAttribute("src"));
+    out.card_images_loaded = Array.from(document.querySelectorAll(".card .picture img")).every((i) => i.complete && i.naturalWidth > 0);
+    // Which units have an interactive sphere.
+    out.sphere_units = Array.from(document.querySelectorAll("canvas.sphere")).map((c) => {
+      const d = c.closest("details.unit");
+      return d ? d.id : "";
     });
     // Sort: the first unit table with two or more numbers in its samples column.
     out.sorted = false;

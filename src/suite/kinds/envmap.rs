@@ -23,11 +23,12 @@
 //!   spread `(max - min) / power` held to [`ZERO_VARIANCE_BOUND`] = 1e-12; for the lat-long
 //!   samplers (uniform in theta inside a texel) the spread is reported, `gate = false`;
 //! - `chi2`: `samples` directions against the correct sampler's density on an independent
-//!   partition ([`chi2`]): a p-value row, held to the run's Holm gate;
+//!   partition ([`chi2`]): a p-value row, held to the run's Holm gate, with its residuals
+//!   and counts per cell as a picture (the report's Hammer map and interactive sphere);
 //! - `lit-texel`: for the single-lit-texel scenes, min(samples, 2^20) samples must all land in
 //!   the lit texel (bound 0 outside); skipped for other scenes;
 //! - `efficiency`: RMSE against time for the total power and irradiance at four normals
-//!   ([`efficiency`]), every sampler of the unit interleaved, plus the uniform-sphere baseline
+//!   ([`efficiency`], with a log-log picture of each), every sampler of the unit interleaved, plus the uniform-sphere baseline
 //!   when the unit covers all three parametrizations; `samples` is the budget of each
 //!   (sampler, integral) pair; informational (`gate = false`); claim C7 reads the same
 //!   figures typed ([`crate::suite::evidence`]), not the rows' metrics;
