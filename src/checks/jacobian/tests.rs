@@ -272,3 +272,62 @@ fn lat_long_near_pole_is_relative() {
     let j = LatLong::area_element(0.3, 1e-9);
     assert!(j > 1e3 * ANALYTIC_FLOOR);
 }
+
+#[test]
+fn deviation_maps_hold_the_bound_and_see_a_wrong_element() {
+    // The cylindrical map's finite differences match its analytic element everywhere, even
+    // 1e-7 from a pole; a map whose analytic element is off by 1e-6 shows that everywhere.
+    let pole = pole_deviation_map(&EqualAreaCylindrical, 16, 12, 1e-7);
+    assert_eq!(pole.len(), 16 * 12);
+    assert!(
+        pole.iter()
+            .all(|d| d.is_finite() && *d < AREA_ELEMENT_BOUND),
+        "{pole:?}"
+    );
+    let plain = deviation_map(&LatLong, 16, 8);
+    assert!(plain
+        .iter()
+        .all(|d| d.is_finite() && *d < AREA_ELEMENT_BOUND));
+
+    struct Scaled;
+    impl SphereMap for Scaled {
+        fn name(&self) -> &'static str {
+            "scaled"
+        }
+        fn summary(&self) -> &'static str {
+            "equal-area cylindrical with an analytic element 1e-6 too large"
+        }
+        fn is_equal_area(&self) -> bool {
+            true
+        }
+        fn aspect(&self) -> usize {
+            2
+        }
+        fn facts(&self) -> crate::maps::MapFacts {
+            EqualAreaCylindrical.facts()
+        }
+        fn forward_f64(&self, u: f64, v: f64) -> Vec3<f64> {
+            EqualAreaCylindrical.forward_f64(u, v)
+        }
+        fn forward_f32(&self, u: f32, v: f32) -> Vec3<f32> {
+            EqualAreaCylindrical.forward_f32(u, v)
+        }
+        fn inverse_f64(&self, omega: Vec3<f64>) -> [f64; 2] {
+            EqualAreaCylindrical.inverse_f64(omega)
+        }
+        fn inverse_f32(&self, omega: Vec3<f32>) -> [f32; 2] {
+            EqualAreaCylindrical.inverse_f32(omega)
+        }
+        fn area_element(&self, u: f64, v: f64) -> f64 {
+            EqualAreaCylindrical.area_element(u, v) * (1.0 + 1e-6)
+        }
+        fn texel_solid_angle(&self, w: usize, h: usize, i: usize, j: usize) -> f64 {
+            EqualAreaCylindrical.texel_solid_angle(w, h, i, j)
+        }
+    }
+    let wrong = deviation_map(&Scaled, 8, 4);
+    assert!(
+        wrong.iter().all(|d| (d / 1e-6 - 1.0).abs() < 1e-3),
+        "{wrong:?}"
+    );
+}

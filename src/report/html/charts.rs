@@ -240,9 +240,9 @@ pub fn of_units<'a>(
 }
 
 /// The line plots named `name` of some units in one chart (their series side by side), on
-/// log axes where `log_x` / `log_y` say, else where the plots' own say. With more than one
-/// unit, a series is labelled with its unit; series of one label share a colour, and each
-/// unit after the first is dashed.
+/// log axes where `log_x` / `log_y` say, else where the plots' own say. With units of more
+/// than one check, a series is labelled with its check; series of one label share a colour, dashed in
+/// the units after the first that has it.
 pub fn merged_lines(
     artifacts: &[&UnitArtifact],
     name: &str,
@@ -264,22 +264,31 @@ pub fn merged_lines(
         u.dedup();
         u
     };
+    // Series are labelled with their unit where the units' check ids tell them apart.
+    let by_unit = {
+        let mut segments: Vec<&str> = units.iter().map(|u| unit_segment(u)).collect();
+        segments.sort();
+        segments.dedup();
+        segments.len() > 1
+    };
     let mut labels: Vec<&str> = Vec::new();
     let mut lines = Vec::new();
     let mut captions = Vec::new();
+    let mut dashed_any = false;
     for (a, l) in &of_name {
         captions.push(a.artifact.caption.clone());
         let unit = units.iter().position(|u| *u == a.unit_id).unwrap_or(0);
         for s in &l.series {
-            let colour = match labels.iter().position(|x| *x == s.label) {
-                Some(k) => k,
+            let (colour, again) = match labels.iter().position(|x| *x == s.label) {
+                Some(k) => (k, true),
                 None => {
                     labels.push(&s.label);
-                    labels.len() - 1
+                    (labels.len() - 1, false)
                 }
             };
+            dashed_any |= again && unit > 0;
             lines.push(Line {
-                label: if units.len() > 1 {
+                label: if by_unit {
                     format!("{}: {}", unit_segment(&a.unit_id), s.label)
                 } else {
                     s.label.clone()
@@ -287,7 +296,7 @@ pub fn merged_lines(
                 points: s.points.clone(),
                 markers: false,
                 colour: Some(colour),
-                dashed: unit > 0,
+                dashed: again && unit > 0,
             });
         }
     }
@@ -296,8 +305,13 @@ pub fn merged_lines(
     let caption = match captions.as_slice() {
         [one] => one.clone(),
         [first, ..] => format!(
-            "One line per sampler and unit ({} plots; later units dashed): {}",
+            "One line per series and unit ({} plots{}): {}",
             captions.len(),
+            if dashed_any {
+                "; a series again in a later unit is dashed, in its colour"
+            } else {
+                ""
+            },
             first
                 .split_once(": ")
                 .map_or(first.as_str(), |(_, rest)| rest)

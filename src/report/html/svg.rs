@@ -582,4 +582,30 @@ mod tests {
         assert_eq!(svg.matches("<circle").count(), 1);
         assert!(svg.contains("how to read it") && svg.contains("ns (log scale)"));
     }
+
+    #[test]
+    fn a_histogram_has_a_bar_per_bin_the_expected_line_and_its_axes() {
+        let frame = Frame {
+            id: "h",
+            title: "cos theta",
+            caption: "bars against the line",
+        };
+        let axis = |t: &str| Axis {
+            title: t.into(),
+            log: false,
+        };
+        let svg = histogram(
+            &frame,
+            &axis("cos theta"),
+            &axis("directions per bin"),
+            &[0.5, 0.75, 1.0],
+            &[9, 11],
+            &[10.0, 10.0],
+            PANEL,
+        );
+        assert_eq!(svg.matches("<title>[").count(), 2, "{svg}");
+        assert!(svg.contains("observed 11, expected 10"), "{svg}");
+        assert_eq!(svg.matches("<polyline").count(), 1);
+        assert!(svg.contains("directions per bin") && svg.contains(">cos theta<"));
+    }
 }
