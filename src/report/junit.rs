@@ -6,12 +6,13 @@
 //! `hatbox.run/complete`, with an `<error>` saying how many units ran, so that a CI system
 //! reading the file never counts it a pass.
 
-use super::atomic::write_atomic;
+use crate::atomic_file::write_atomic;
 use crate::error::HatboxError;
 use crate::results::{CheckResult, Expect, Outcome, Results, Verdict};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// The file's name in the report directory.
 pub const FILE: &str = "junit.xml";
 
 /// Escapes text for an XML attribute or element.
@@ -62,8 +63,10 @@ fn metrics_text(r: &CheckResult) -> String {
     serde_json::to_string_pretty(&r.metrics).unwrap_or_default()
 }
 
+/// The results as JUnit XML (see the module header): failing rows, and skipped rows that
+/// leave the gate undecided, are failures; an incomplete run adds a testcase with an error.
 pub fn to_string(results: &Results) -> String {
-    let counted = |r: &&CheckResult| crate::suite::gate::counts(r);
+    let counted = |r: &&CheckResult| crate::gate::counts(r);
     let tests = results.checks.len();
     let failures = results
         .checks
@@ -72,8 +75,8 @@ pub fn to_string(results: &Results) -> String {
         .filter(|r| !r.passed)
         .count();
     // A skipped row that leaves the gate undecided is a failure to a CI that reads only this
-    // file: the evidence asked for is missing (crate::suite::gate::missing_evidence).
-    let missing: Vec<&str> = crate::suite::gate::missing_evidence(&results.checks)
+    // file: the evidence asked for is missing (crate::gate::missing_evidence).
+    let missing: Vec<&str> = crate::gate::missing_evidence(&results.checks)
         .iter()
         .map(|r| r.id.as_str())
         .collect();
@@ -181,6 +184,7 @@ pub fn to_string(results: &Results) -> String {
     s
 }
 
+/// Writes `dir/junit.xml` atomically.
 pub fn write(dir: &Path, results: &Results) -> Result<(), HatboxError> {
     write_atomic(&dir.join(FILE), to_string(results).as_bytes())
 }

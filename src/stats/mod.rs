@@ -3,8 +3,6 @@
 //! Everything here works on directions in f64 and is independent of how they were made: no
 //! partition is built from any sampler's map, so binning cannot be circular.
 
-#![warn(missing_docs)]
-
 pub(crate) mod density_cells;
 pub mod partitions;
 pub mod quadrature;
@@ -16,14 +14,12 @@ use crate::targets::Target;
 pub mod anderson_darling;
 pub mod chi_square;
 pub mod holm;
-#[warn(missing_docs)]
 pub mod inverse_pdf;
 pub mod kolmogorov_smirnov;
 pub mod max_cell;
 pub mod noncentrality;
 pub mod sobolev;
 pub mod spherical_harmonics;
-#[warn(missing_docs)]
 pub mod two_sample;
 pub mod vectors;
 
@@ -206,6 +202,15 @@ pub trait Partition: Send + Sync {
     /// The cell holding the unit direction `omega` (any finite nonzero vector is accepted;
     /// the result is always `< len()`).
     fn cell(&self, omega: Vec3<f64>) -> usize;
+    /// Adds one to `counts[self.cell(omega)]` for every direction of `dirs`. The engine calls
+    /// it once a chunk, so that behind a `dyn Partition` the look-up loop still runs with
+    /// `cell` inlined: this default body is compiled for each partition type.
+    #[inline]
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+        for &omega in dirs {
+            counts[self.cell(omega)] += 1;
+        }
+    }
     /// Exact cell probabilities under `target`.
     /// An error when the partition cannot give exact probabilities for this target (say so,
     /// naming the target; never return approximate numbers silently).

@@ -14,16 +14,22 @@ use std::fmt::Write as _;
 /// What one unit is run on.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Subject {
+    /// A sampler, by catalog name.
     Sampler(String),
+    /// A map, by name (the jacobian and precision kinds).
     Map(String),
     /// An environment-map scene, in one parametrization or (None) in every one the kind has.
     Scene {
+        /// The scene's name or file.
         scene: String,
+        /// The parametrization, or `None` for every one.
         map: Option<String>,
     },
     /// A compare check's two samplers, each `NAME` or `NAME@f32` / `NAME@f64`.
     Pair {
+        /// The first sampler.
         a: String,
+        /// The second sampler.
         b: String,
     },
 }
@@ -41,12 +47,14 @@ impl Subject {
             Subject::Pair { a, b } => format!("{a}-vs-{b}"),
         }
     }
+    /// The sampler's name, for a sampler subject.
     pub fn sampler(&self) -> Option<&str> {
         match self {
             Subject::Sampler(s) => Some(s),
             _ => None,
         }
     }
+    /// The map's name, for a map subject or a scene in one parametrization.
     pub fn map(&self) -> Option<&str> {
         match self {
             Subject::Map(m) => Some(m),
@@ -54,6 +62,7 @@ impl Subject {
             _ => None,
         }
     }
+    /// The scene, for a scene subject.
     pub fn scene(&self) -> Option<&str> {
         match self {
             Subject::Scene { scene, .. } => Some(scene),
@@ -68,14 +77,21 @@ impl Subject {
 pub struct PlannedUnit {
     /// `<check id>/<subject>/<precision>`, e.g. `uniformity/equal-area-cylindrical/f64`.
     pub id: String,
+    /// The id of the check it comes from.
     pub check_id: String,
+    /// The check's kind.
     pub kind: Kind,
+    /// What it runs on.
     pub subject: Subject,
+    /// The float type the subject runs in.
     pub precision: Precision,
     /// The budget after `--scale` (at least 1).
     pub samples: u64,
+    /// The tests to run, each giving one row or more.
     pub tests: Vec<TestSpec>,
+    /// The sampler parameters of the check.
     pub params: SamplerParams,
+    /// What the check expects of the subject: accept, or reject for a known defect.
     pub expect: Expect,
     /// Map size and table method of an envmap unit (the check's `size` and `method`).
     pub envmap: super::EnvmapOptions,
@@ -130,9 +146,13 @@ impl PlannedUnit {
 /// What a run must build: only these.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Needs {
+    /// Kind names that have units.
     pub kinds: BTreeSet<&'static str>,
+    /// Sampler names the units run.
     pub samplers: BTreeSet<String>,
+    /// Map names the units run, or scenes are parametrized by.
     pub maps: BTreeSet<String>,
+    /// Scene names or files the units run.
     pub scenes: BTreeSet<String>,
     /// Partition names (`cube-64`, `healpix-16@rot1` ...), each with exact cell probabilities.
     pub partitions: BTreeSet<String>,
@@ -141,113 +161,45 @@ pub struct Needs {
 /// Options that change a plan; all default to the suite's own values.
 #[derive(Clone, Debug, Default)]
 pub struct PlanOptions {
+    /// Replaces the suite's seed (`--seed`).
     pub seed: Option<u64>,
+    /// Multiplies every sample budget (`--scale`, default 1).
     pub scale: Option<f64>,
+    /// Keeps only the units matching these comma-separated patterns (`--only`).
     pub only: Option<String>,
     /// Threads the run will use (for the estimate); default: the machine's.
     pub threads: Option<usize>,
 }
 
 #[derive(Clone, Debug)]
+/// A suite expanded into units, ready to run ([`plan`]).
 pub struct Plan {
+    /// The suite it was planned from.
     pub suite: Suite,
     /// The suite's seed, or `--seed`.
     pub seed: u64,
+    /// The factor every budget was multiplied by.
     pub scale: f64,
+    /// The `--only` filter, if any.
     pub only: Option<String>,
+    /// Worker threads of the run.
     pub threads: usize,
+    /// The units, in run order.
     pub units: Vec<PlannedUnit>,
+    /// What the units need built.
     pub needs: Needs,
 }
 
 /// Expands `suite` into units, in file order: checks, then subjects in the order listed, then
 /// precisions in the order listed.
 pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
-    let scale = opts.scale.unwrap_or(1.0);
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(HatboxError::Invalid(format!(
-            "--scale must be a positive number, got {scale}"
-        )));
-    }
-    match opts.threads {
-        Some(0) => return Err(HatboxError::Invalid("--threads must be at least 1".into())),
-        Some(t) if t > MAX_THREADS => {
-            return Err(HatboxError::Invalid(format!(
-                "--threads must be at most {MAX_THREADS}, got {t}"
-            )))
-        }
-        _ => {}
-    }
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (scale, threads) = scale_and_threads(opts)?;
     let mut units = Vec::new();
     for check in &suite.checks {
-        let subjects: Vec<Subject> = match check.kind {
-            Kind::Uniformity | Kind::Timing | Kind::Density => check
-                .samplers
-                .iter()
-                .cloned()
-                .map(Subject::Sampler)
-                .collect(),
-            Kind::Jacobian => check.maps.iter().cloned().map(Subject::Map).collect(),
-            Kind::Precision => check
-                .samplers
-                .iter()
-                .cloned()
-                .map(Subject::Sampler)
-                .chain(check.maps.iter().cloned().map(Subject::Map))
-                .collect(),
-            Kind::Compare => check
-                .pair
-                .iter()
-                .map(|(a, b)| Subject::Pair {
-                    a: a.clone(),
-                    b: b.clone(),
-                })
-                .collect(),
-            Kind::Envmap => {
-                let maps: Vec<Option<String>> = if check.maps.is_empty() {
-                    vec![None]
-                } else {
-                    check.maps.iter().cloned().map(Some).collect()
-                };
-                check
-                    .scenes
-                    .iter()
-                    .flat_map(|s| {
-                        maps.iter().map(move |m| Subject::Scene {
-                            scene: s.clone(),
-                            map: m.clone(),
-                        })
-                    })
-                    .collect()
-            }
-        };
         let samples = scaled_budget(suite, check, scale)?;
-        for subject in subjects {
+        for subject in subjects(check) {
             for &precision in &check.precision {
-                // A precision check may name a sampler and a map alike (the note's map is
-                // both): the map's unit is then `map:NAME`, so every id stays unique.
-                let shown = match &subject {
-                    Subject::Map(m) if check.samplers.contains(m) => format!("map:{m}"),
-                    _ => subject.name(),
-                };
-                let id = format!("{}/{}/{}", check.id, shown, precision.name());
-                let mut unit = PlannedUnit {
-                    stream: crate::rng::stream_id(&id),
-                    id,
-                    check_id: check.id.clone(),
-                    kind: check.kind,
-                    subject: subject.clone(),
-                    precision,
-                    samples,
-                    tests: check.tests.clone(),
-                    params: check.params,
-                    expect: check.expect,
-                    envmap: check.envmap,
-                    estimate_seconds: 0.0,
-                };
+                let mut unit = unit_of(check, &subject, precision, samples);
                 // What validation looks at (subject, parameters, expectation) is the same
                 // in every precision: once per subject is enough.
                 if precision == check.precision[0] {
@@ -278,6 +230,107 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
         units,
         needs,
     })
+}
+
+/// `--scale` (default 1) and `--threads` (default: one per core), each checked.
+fn scale_and_threads(opts: &PlanOptions) -> Result<(f64, usize), HatboxError> {
+    let scale = opts.scale.unwrap_or(1.0);
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(HatboxError::Invalid(format!(
+            "--scale must be a positive number, got {scale}"
+        )));
+    }
+    match opts.threads {
+        Some(0) => return Err(HatboxError::Invalid("--threads must be at least 1".into())),
+        Some(t) if t > MAX_THREADS => {
+            return Err(HatboxError::Invalid(format!(
+                "--threads must be at most {MAX_THREADS}, got {t}"
+            )))
+        }
+        _ => {}
+    }
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    Ok((scale, threads))
+}
+
+/// What a check runs on, in the order it lists them: its samplers, its maps (a precision
+/// check: samplers, then maps), its pair, or each scene in each of its maps (or in every
+/// parametrization, when it names none).
+fn subjects(check: &CheckSpec) -> Vec<Subject> {
+    match check.kind {
+        Kind::Uniformity | Kind::Timing | Kind::Density => check
+            .samplers
+            .iter()
+            .cloned()
+            .map(Subject::Sampler)
+            .collect(),
+        Kind::Jacobian => check.maps.iter().cloned().map(Subject::Map).collect(),
+        Kind::Precision => check
+            .samplers
+            .iter()
+            .cloned()
+            .map(Subject::Sampler)
+            .chain(check.maps.iter().cloned().map(Subject::Map))
+            .collect(),
+        Kind::Compare => check
+            .pair
+            .iter()
+            .map(|(a, b)| Subject::Pair {
+                a: a.clone(),
+                b: b.clone(),
+            })
+            .collect(),
+        Kind::Envmap => {
+            let maps: Vec<Option<String>> = if check.maps.is_empty() {
+                vec![None]
+            } else {
+                check.maps.iter().cloned().map(Some).collect()
+            };
+            check
+                .scenes
+                .iter()
+                .flat_map(|s| {
+                    maps.iter().map(move |m| Subject::Scene {
+                        scene: s.clone(),
+                        map: m.clone(),
+                    })
+                })
+                .collect()
+        }
+    }
+}
+
+/// The unit of `check` on `subject` in `precision`, with its id and stream; its estimate is
+/// left at 0.
+fn unit_of(
+    check: &CheckSpec,
+    subject: &Subject,
+    precision: Precision,
+    samples: u64,
+) -> PlannedUnit {
+    // A precision check may name a sampler and a map alike (the note's map is both): the
+    // map's unit is then `map:NAME`, so every id stays unique.
+    let shown = match subject {
+        Subject::Map(m) if check.samplers.contains(m) => format!("map:{m}"),
+        _ => subject.name(),
+    };
+    let id = format!("{}/{}/{}", check.id, shown, precision.name());
+    PlannedUnit {
+        stream: crate::rng::stream_id(&id),
+        id,
+        check_id: check.id.clone(),
+        kind: check.kind,
+        subject: subject.clone(),
+        precision,
+        samples,
+        tests: check.tests.clone(),
+        params: check.params,
+        expect: check.expect,
+        envmap: check.envmap,
+        estimate_seconds: 0.0,
+    }
 }
 
 /// The most worker threads a run starts (the engine's limit, for every command).
