@@ -65,6 +65,8 @@ impl CheckKind for FakeJacobian {
                             x_range: (0.0, 1.0),
                             y_range: (0.0, 1.0),
                             centre: Some(1.0),
+                            log: false,
+                            log_y: false,
                         }),
                     });
                     let (nt, np) = (45, 90);
@@ -135,6 +137,7 @@ impl CheckKind for FakeJacobian {
                                 label: map.name().into(),
                                 points: rows,
                             }],
+                            log_x: false,
                             log_y: true,
                         }),
                     });

@@ -23,11 +23,12 @@
 //!   spread `(max - min) / power` held to [`ZERO_VARIANCE_BOUND`] = 1e-12; for the lat-long
 //!   samplers (uniform in theta inside a texel) the spread is reported, `gate = false`;
 //! - `chi2`: `samples` directions against the correct sampler's density on an independent
-//!   partition ([`chi2`]): a p-value row, held to the run's Holm gate;
+//!   partition ([`chi2`]): a p-value row, held to the run's Holm gate, with its residuals
+//!   and counts per cell as a picture (the report's Hammer map and interactive sphere);
 //! - `lit-texel`: for the single-lit-texel scenes, min(samples, 2^20) samples must all land in
 //!   the lit texel (bound 0 outside); skipped for other scenes;
 //! - `efficiency`: RMSE against time for the total power and irradiance at four normals
-//!   ([`efficiency`]), every sampler of the unit interleaved, plus the uniform-sphere baseline
+//!   ([`efficiency`], with a log-log picture of each), every sampler of the unit interleaved, plus the uniform-sphere baseline
 //!   when the unit covers all three parametrizations; `samples` is the budget of each
 //!   (sampler, integral) pair; informational (`gate = false`); claim C7 reads the same
 //!   figures typed ([`crate::suite::evidence`]), not the rows' metrics;
@@ -295,7 +296,7 @@ impl CheckKind for EnvmapKind {
             for t in &unit.tests {
                 let TestSpec::Named(test) = t else { continue };
                 let t0 = Instant::now();
-                let Some(mut row) = u.test_row(test, si, b)? else {
+                let Some(mut row) = u.test_row(test, si, b, &mut artifacts)? else {
                     continue;
                 };
                 if row.seconds == 0.0 {
@@ -310,11 +311,11 @@ impl CheckKind for EnvmapKind {
             row.set_informational();
             rows.push(row);
         } else if unit.tests.contains(&TestSpec::Named("efficiency")) {
-            let ((eff_rows, typed), artifact) =
+            let ((eff_rows, typed), pictures) =
                 self.efficiency(unit, ctx, scene_name, &kinds, seed)?;
             rows.extend(eff_rows);
             figures.extend(typed);
-            artifacts.extend(artifact);
+            artifacts.extend(pictures);
         }
         Ok(UnitOutput {
             results: rows,
@@ -335,7 +336,7 @@ impl EnvmapKind {
         scene_name: &str,
         kinds: &[EnvSamplerKind],
         seed: u64,
-    ) -> Result<(efficiency::Measured, Option<crate::suite::Artifact>), HatboxError> {
+    ) -> Result<(efficiency::Measured, Vec<crate::suite::Artifact>), HatboxError> {
         let mut kinds = kinds.to_vec();
         if unit.subject.map().is_none() && unit.expect == Expect::Accept {
             kinds.push(EnvSamplerKind::UniformSphere);
@@ -379,7 +380,7 @@ impl EnvmapKind {
             scene_name,
             new_row: &new,
         };
-        let ((mut rows, mut typed), figures, artifact) =
+        let ((mut rows, mut typed), figures, mut artifacts) =
             efficiency::measure(&contestants, &scene, unit.samples, seed, unit.stream, &out);
         if matches!(scene, Scene::SunAndSky { .. }) {
             let ns: Vec<f64> = (0..built.len())
@@ -398,12 +399,15 @@ impl EnvmapKind {
                         unit.envmap.method,
                     )?))
                 };
-            let (study_rows, study_typed) = efficiency::sun_position_rows(&ns, &rebuild, &out)?;
+            let shorts: Vec<&str> = contestants.iter().map(|c| c.short).collect();
+            let ((study_rows, study_typed), picture) =
+                efficiency::sun_position_rows(&ns, &shorts, &rebuild, &out)?;
             rows.extend(study_rows);
             typed.extend(study_typed);
+            artifacts.extend(picture);
         }
         ctx.advance(unit.samples / 2);
-        Ok(((rows, typed), artifact))
+        Ok(((rows, typed), artifacts))
     }
 }
 

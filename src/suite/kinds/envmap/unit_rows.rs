@@ -28,13 +28,15 @@ pub(super) struct UnitRun<'a, 'b> {
 }
 
 impl UnitRun<'_, '_> {
-    /// The row of `test` for sampler `si` of the unit, `b`; `None` for `efficiency`, which
-    /// runs every sampler of the unit together.
+    /// The row of `test` for sampler `si` of the unit, `b`, and its picture (the chi2
+    /// residuals) in `pictures`; `None` for `efficiency`, which runs every sampler of the
+    /// unit together.
     pub(super) fn test_row(
         &self,
         test: &str,
         si: usize,
         b: &Built,
+        pictures: &mut Vec<crate::suite::Artifact>,
     ) -> Result<Option<CheckResult>, HatboxError> {
         let mut row = new_row(self.unit, test, b, self.scene_name);
         let row_ref = &mut row;
@@ -42,7 +44,7 @@ impl UnitRun<'_, '_> {
             "pdf" => self.pdf(row_ref, b),
             "pdf-integral" => pdf_integral_row(row_ref, b),
             "zero-variance" => self.zero_variance(row_ref, b),
-            "chi2" => self.chi2(row_ref, si, b)?,
+            "chi2" => pictures.push(self.chi2(row_ref, si, b)?),
             "lit-texel" => self.lit_texel(row_ref, b),
             "ops" => self.ops(row_ref, b),
             _ => return Ok(None),
@@ -100,8 +102,14 @@ impl UnitRun<'_, '_> {
     }
 
     /// `chi2`: the sampler's counts on its map's texels against the probabilities of a
-    /// correct sampler's tables (its own, unless it is a known defect).
-    fn chi2(&self, row: &mut CheckResult, si: usize, b: &Built) -> Result<(), HatboxError> {
+    /// correct sampler's tables (its own, unless it is a known defect), and the picture of
+    /// its residuals with the counts.
+    fn chi2(
+        &self,
+        row: &mut CheckResult,
+        si: usize,
+        b: &Built,
+    ) -> Result<crate::suite::Artifact, HatboxError> {
         let (unit, ctx) = (self.unit, self.ctx);
         let s = b.sampler.as_ref().as_ref();
         let reference = if b.kind.defect().is_some() {
@@ -129,8 +137,13 @@ impl UnitRun<'_, '_> {
         };
         let share = 1.0 / self.samplers as f64;
         let counts = chi2::count(s, unit.samples, unit, ctx, (si as u64) << 40, share)?;
-        chi2::fill_row(row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
-        Ok(())
+        let p = chi2::fill_row(row, s, reference.as_ref().as_ref(), &b.map, &counts)?;
+        chi2::residual_picture(
+            format!("chi2-{}", s.info().name),
+            &format!("{} on {}", s.info().name, self.scene_name),
+            &counts,
+            &p,
+        )
     }
 
     /// `lit-texel`: on a scene with one lit texel, every sample falls in it.
