@@ -29,7 +29,7 @@ pub const PRECISION_TESTS: &[&str] = &["round-trip", "unit-norm", "poles", "seam
 pub const TIMING_TESTS: &[&str] = &["batch", "single"];
 /// The compare kind's tests: `family`, the two-sample family ([`crate::checks::compare`])
 /// without the serial tests; `serial`, the serial tests of each stream.
-pub const COMPARE_TESTS: &[&str] = &["family", "serial"];
+pub const COMPARE_TESTS: &[&str] = &["family", "serial", "cost"];
 /// Named envmap tests (suites/README.md): `pdf` (the pdf returned with a sample against the
 /// pdf evaluated at its direction), `pdf-integral` (the pdf integrated by quadrature),
 /// `zero-variance` (L / pdf for the map's own texel lookup), `chi2` (samples against the

@@ -3,8 +3,11 @@
 //! from two streams of the unit. `expect = "same"` is the uniformity kinds' `accept` (every
 //! row must hold), `"differ"` their `reject` (some row of the unit must reject).
 //!
-//! Tests: `family` (the default: chi-square homogeneity, harmonics, marginals) and `serial`
-//! (the serial tests of each stream, which a uniformity check of the sampler already runs).
+//! Tests: `family` (the default: chi-square homogeneity, harmonics, marginals), `serial`
+//! (the serial tests of each stream, which a uniformity check of the sampler already runs),
+//! `equivalence:E` (the equivalence row gated on `tv_upper < E`) and `cost` (an informational
+//! `cost` row: both samplers timed side by side in the timing kind's rounds, ns per sample,
+//! uniforms per sample and B's speed-up, with the one line that says it).
 //!
 //! Rows: every test run (`<partition>-chi2`, `harmonics-*`, `ks-*`, `ad-*`, and with `serial`
 //! `a:serial-*`, `b:serial-*`), each a p-value row in the run's Holm family; `vectors`
@@ -13,7 +16,9 @@
 //! `1 - alpha` (`tv_upper`, `tv_observed`, `tv_resolution`), the density ratio bound
 //! (`ratio_upper`, `ratio_observed`) and the cells (`cells`, `empty_cells`).
 
-use crate::checks::compare::{ComparisonFamily, ComparisonResult, ComparisonSpec};
+use crate::checks::compare::{
+    cost_side_by_side, ComparisonFamily, ComparisonResult, ComparisonSpec,
+};
 use crate::error::HatboxError;
 use crate::real::Precision;
 use crate::results::{CheckResult, Outcome};
@@ -143,6 +148,13 @@ impl CheckKind for CompareKind {
             .collect();
         rows.push(vectors_row(unit, &result, [pa, pb]));
         rows.push(equivalence_row(unit, &result, 2 * n));
+        if unit.tests.contains(&TestSpec::Named("cost")) {
+            rows.push(cost_row(
+                unit,
+                [(a.as_ref(), pa), (b.as_ref(), pb)],
+                ctx.seed(),
+            )?);
+        }
         Ok(UnitOutput {
             results: rows,
             ..UnitOutput::default()
@@ -173,6 +185,45 @@ fn equivalence_row(unit: &PlannedUnit, result: &ComparisonResult, samples: u64) 
         }
     }
     eq
+}
+
+/// The informational `cost` row: A and B timed side by side ([`cost_side_by_side`], each in
+/// its own rounds against the two-uniform baseline, so a load change between them cancels),
+/// when both run in one precision; a skipped row otherwise (an f32 time says nothing about an
+/// f64 one).
+fn cost_row(
+    unit: &PlannedUnit,
+    [(a, pa), (b, pb)]: [(&dyn Sampler, Precision); 2],
+    seed: u64,
+) -> Result<CheckResult, HatboxError> {
+    let mut row = unit.result("cost");
+    row.outcome = Outcome::Accept;
+    row.set_informational();
+    if pa != pb {
+        row.skip(format!(
+            "A runs in {} and B in {}: their times are not comparable",
+            pa.name(),
+            pb.name()
+        ));
+        return Ok(row);
+    }
+    let start = Instant::now();
+    let c = cost_side_by_side(a, b, pa, unit.samples.clamp(1 << 16, 1 << 21), seed)?;
+    row.seconds = start.elapsed().as_secs_f64();
+    let m = &mut row.metrics;
+    m.insert("summary".into(), json!(c.one_line()));
+    m.insert("a_ns_per_sample".into(), json!(c.a.ns_per_sample.median));
+    m.insert("b_ns_per_sample".into(), json!(c.b.ns_per_sample.median));
+    m.insert("b_speedup".into(), json!(c.b_speedup));
+    m.insert(
+        "a_uniforms_per_sample".into(),
+        json!(c.a.uniforms_per_sample),
+    );
+    m.insert(
+        "b_uniforms_per_sample".into(),
+        json!(c.b.uniforms_per_sample),
+    );
+    Ok(row)
 }
 
 #[cfg(test)]
@@ -226,6 +277,34 @@ mod tests {
         assert_eq!(out.results.len(), 19);
         let u = unit("marsaglia@f16", "gaussian", &["family"], Expect::Accept);
         assert!(CompareKind.run(&u, &ctx).is_err());
+    }
+
+    #[test]
+    fn cost_is_an_informational_row_in_one_precision_and_skipped_across_two() {
+        let ctx = RunContext::standalone(1, 1e-3);
+        let cost = |a: &str, b: &str| {
+            let u = unit(a, b, &["family", "cost"], Expect::Accept);
+            let out = CompareKind.run(&u, &ctx).unwrap();
+            out.results
+                .into_iter()
+                .find(|r| r.test == "cost")
+                .expect("a cost row")
+        };
+        let same = cost("marsaglia", "cube-rejection");
+        assert!(same.is_informational());
+        let speedup = same.metrics["b_speedup"].as_f64().unwrap();
+        assert!(speedup.is_finite() && speedup > 0.0, "{speedup}");
+        // Cube rejection draws 3 / (pi / 6) = 5.73 uniforms a sample, Marsaglia 2 / (pi / 4).
+        let ub = same.metrics["b_uniforms_per_sample"].as_f64().unwrap();
+        assert!((ub - 18.0 / std::f64::consts::PI).abs() < 1e-9, "{ub}");
+        assert!(same.metrics["summary"]
+            .as_str()
+            .unwrap()
+            .contains("uniforms per sample"));
+        let across = cost("marsaglia@f32", "marsaglia@f64");
+        assert!(across
+            .skip_reason()
+            .is_some_and(|r| r.contains("not comparable")));
     }
 
     #[test]
