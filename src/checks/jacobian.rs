@@ -45,6 +45,7 @@ mod richardson;
 mod smoothness;
 mod texels;
 
+pub use deviations::{deviation_map, pole_deviation_map};
 pub use smoothness::Grid;
 
 use crate::geometry::{cross, norm};
@@ -331,63 +332,6 @@ fn fd_area_element(
     let err = du.error * norm(dv.value) + norm(du.value) * dv.error;
     let central = su == richardson::Stencil::Central && sv == richardson::Stencil::Central;
     Some((j, err, central))
-}
-
-/// The deviation `|J_fd - J| / max(J, ANALYTIC_FLOOR)` of the finite-difference element from
-/// the analytic one (as the check measures it, see the module doc) at the centres of an `nx`
-/// x `ny` grid of (u, v) cells: `out[j * nx + i]` at `((i + 0.5) / nx, (j + 0.5) / ny)`, NaN
-/// where no stencil fits (on a kink) or the element is not finite. It shows where the finite
-/// differences are tight and where they loosen (near the poles and folds).
-pub fn deviation_map(map: &dyn SphereMap, nx: usize, ny: usize) -> Vec<f64> {
-    let shape = map.facts().smoothness;
-    (0..nx * ny)
-        .into_par_iter()
-        .map(|k| {
-            let (u, v) = (
-                ((k % nx) as f64 + 0.5) / nx as f64,
-                ((k / nx) as f64 + 0.5) / ny as f64,
-            );
-            match fd_area_element(map, shape, u, v) {
-                Some((j_fd, _, _)) if j_fd.is_finite() => {
-                    let j = map.area_element(u, v);
-                    (j_fd - j).abs() / j.abs().max(ANALYTIC_FLOOR)
-                }
-                _ => f64::NAN,
-            }
-        })
-        .collect()
-}
-
-/// For a map whose poles are the edges v = 0 and v = 1 (the cylindrical maps), the
-/// deviation of [`deviation_map`] against the distance `d` to the nearer pole: `out[j * nx +
-/// i]` is the larger of the deviations at `(u, d)` and `(u, 1 - d)`, with `u = (i + 0.5) /
-/// nx` and `d` geometric from `closest` to 1/2 over `ny` rows (row j at `closest (0.5 /
-/// closest)^((j + 0.5) / ny)`), so the rows reach as near a pole as the check's grid does.
-pub fn pole_deviation_map(map: &dyn SphereMap, nx: usize, ny: usize, closest: f64) -> Vec<f64> {
-    let shape = map.facts().smoothness;
-    let dev = |u: f64, v: f64| match fd_area_element(map, shape, u, v) {
-        Some((j_fd, _, _)) if j_fd.is_finite() => {
-            let j = map.area_element(u, v);
-            (j_fd - j).abs() / j.abs().max(ANALYTIC_FLOOR)
-        }
-        _ => f64::NAN,
-    };
-    let ratio = 0.5 / closest;
-    (0..nx * ny)
-        .into_par_iter()
-        .map(|k| {
-            let u = ((k % nx) as f64 + 0.5) / nx as f64;
-            let d = closest * ratio.powf(((k / nx) as f64 + 0.5) / ny as f64);
-            let (a, b) = (dev(u, d), dev(u, 1.0 - d));
-            if a.is_nan() {
-                b
-            } else if b.is_nan() {
-                a
-            } else {
-                a.max(b)
-            }
-        })
-        .collect()
 }
 
 /// The two texel grids of [`TEXEL_WIDTHS`] (height = width / aspect) with their statistics,

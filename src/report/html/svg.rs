@@ -248,6 +248,37 @@ fn x_axis(s: &mut String, x: &Scale, axis: &Axis, y: f64, top: f64) {
     );
 }
 
+/// The left edge of the plot area of a line chart or histogram, in px: room for tick labels
+/// and the rotated axis title.
+const LEFT: f64 = 70.0;
+
+/// The vertical axis at `LEFT` from `top` down `plot_h`, its ticks with grid lines across to
+/// `width - 20`, and its title, rotated (a vertical axis has room for a label per 16 px).
+fn y_axis(s: &mut String, y: &Scale, axis: &Axis, top: f64, plot_h: f64, width: f64) {
+    let bottom = top + plot_h;
+    let _ = write!(
+        s,
+        "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#444\"/>"
+    );
+    for (v, label) in y.ticks_vertical(plot_h) {
+        let Some(py) = y.px(v) else { continue };
+        let _ = write!(
+            s,
+            "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+            width - 20.0,
+            LEFT - 8.0,
+            py + 4.0,
+            escape(&label)
+        );
+    }
+    let _ = write!(
+        s,
+        "<text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
+        (top + bottom) / 2.0,
+        escape(&fit(&axis_title(axis), (plot_h / GLYPH) as usize))
+    );
+}
+
 fn axis_title(axis: &Axis) -> String {
     if axis.log {
         format!("{} (log scale)", axis.title)
@@ -348,7 +379,6 @@ pub fn line_chart_sized(
     lines: &[Line],
     size: Size,
 ) -> String {
-    const LEFT: f64 = 70.0;
     let (width, plot_h) = (size.width, size.plot_height);
     let (top, bottom) = (30.0, 30.0 + plot_h);
     let legend_top = bottom + 52.0;
@@ -359,28 +389,7 @@ pub fn line_chart_sized(
     let mut s = String::new();
     open(&mut s, frame, width, height);
     x_axis(&mut s, &x, x_axis_of, bottom, top);
-    let _ = write!(
-        s,
-        "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#444\"/>"
-    );
-    // A vertical axis has room for a label per 16 px.
-    for (v, label) in y.ticks_vertical(plot_h) {
-        let Some(py) = y.px(v) else { continue };
-        let _ = write!(
-            s,
-            "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
-            width - 20.0,
-            LEFT - 8.0,
-            py + 4.0,
-            escape(&label)
-        );
-    }
-    let _ = write!(
-        s,
-        "<text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
-        (top + bottom) / 2.0,
-        escape(&fit(&axis_title(y_axis_of), (plot_h / GLYPH) as usize))
-    );
+    y_axis(&mut s, &y, y_axis_of, top, plot_h, width);
     for (i, l) in lines.iter().enumerate() {
         let colour = COLOURS[l.colour.unwrap_or(i) % COLOURS.len()];
         let dash = if l.dashed {
@@ -435,7 +444,6 @@ pub fn histogram(
     expected: &[f64],
     size: Size,
 ) -> String {
-    const LEFT: f64 = 70.0;
     let (top, bottom) = (30.0, 30.0 + size.plot_height);
     let legend_top = bottom + 52.0;
     let height = legend_top + 2.0 * 16.0 + 6.0;
@@ -453,30 +461,7 @@ pub fn histogram(
     let mut s = String::new();
     open(&mut s, frame, size.width, height);
     x_axis(&mut s, &x, x_axis_of, bottom, top);
-    let _ = write!(
-        s,
-        "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#444\"/>"
-    );
-    for (v, label) in y.ticks_vertical(size.plot_height) {
-        let Some(py) = y.px(v) else { continue };
-        let _ = write!(
-            s,
-            "<line x1=\"{LEFT}\" x2=\"{:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\" stroke=\"#e4e4e4\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
-            size.width - 20.0,
-            LEFT - 8.0,
-            py + 4.0,
-            escape(&label)
-        );
-    }
-    let _ = write!(
-        s,
-        "<text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
-        (top + bottom) / 2.0,
-        escape(&fit(
-            &axis_title(y_axis_of),
-            (size.plot_height / GLYPH) as usize
-        ))
-    );
+    y_axis(&mut s, &y, y_axis_of, top, size.plot_height, size.width);
     let zero = y.px(0.0).unwrap_or(bottom);
     let mut steps = Vec::new();
     for (k, &c) in observed.iter().enumerate() {

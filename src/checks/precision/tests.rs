@@ -1,0 +1,65 @@
+use super::*;
+
+#[test]
+fn small_sweep_reaches_the_figures() {
+    let r = precision_sweep(&PrecisionConfig {
+        random_inputs: 3000,
+        cone_samples: 20_000,
+        ..PrecisionConfig::default()
+    })
+    .unwrap();
+    assert!(r.passed, "{:#?}", r.failures);
+    assert_eq!(r.maps.len(), 6);
+    for s in r.samplers.iter().filter(|s| !s.defect) {
+        let nf = s.random.non_finite + s.special.as_ref().map_or(0, |v| v.non_finite);
+        assert_eq!(nf, 0, "{}", s.sampler);
+    }
+    let versine: Vec<&ConeRow> = r
+        .cones
+        .iter()
+        .filter(|c| c.sampler == "cone-versine")
+        .collect();
+    assert_eq!(versine.len(), 10);
+    assert!(versine
+        .iter()
+        .all(|c| c.meets_bound && c.distinct_polar_angles > 1000));
+    let f32_collapse = &r.cone_naive_collapse[0];
+    assert_eq!(f32_collapse.precision, Precision::F32);
+    // Collapsed onto the axis at and below 1e-4; at 1e-2 it is quantized to ~839 levels of
+    // cos theta, which a KS test of this size may or may not see, so only >= is asserted.
+    assert!(f32_collapse.largest_failing_theta_max >= Some(1e-4));
+    for c in r.cones.iter().filter(|c| {
+        c.sampler == "cone-naive" && c.precision == Precision::F32 && c.theta_max <= 1e-4
+    }) {
+        assert!(!c.meets_bound && c.distinct_polar_angles == 1, "{c:?}");
+    }
+    // The non-unit mutant is caught by the norm bound; the naive cone, shown, loses
+    // digits near its axis in f32 even at theta_max = 0.5.
+    let row = |name: &str, p: Precision| {
+        r.samplers
+            .iter()
+            .find(|s| s.sampler == name && s.precision == p)
+            .unwrap()
+    };
+    let nu = row("mutant:non-unit", Precision::F64);
+    assert!(!nu.passed && !nu.gated && nu.random.max_norm_dev > 0.1);
+    // At u0 = 2^-24 the naive cone's cos theta = 1 - 2^-24 (1 - cos 0.5) rounds to 1: theta
+    // = 0 instead of 1.2e-4 rad. The versine form stays within ulps.
+    let chosen_max = |name: &str| {
+        let row = row(name, Precision::F32);
+        row.special.as_ref().unwrap().angle.as_ref().unwrap().max
+    };
+    assert!(!row("cone-naive", Precision::F32).gated);
+    assert!(chosen_max("cone-naive") > 5e-5);
+    assert!(chosen_max("cone-versine") < 1e-6);
+    assert!(row("cone-versine", Precision::F32).passed);
+}
+
+#[test]
+fn a_sweep_without_samples_is_an_error() {
+    let c = PrecisionConfig {
+        cone_samples: 0,
+        ..PrecisionConfig::default()
+    };
+    assert!(precision_sweep(&c).is_err());
+}
