@@ -37,13 +37,14 @@ use crate::checks::binning::{
     self, add_counts, ChunkSource, Generated, ReadAhead, SamplerDraw, Tally,
 };
 use crate::error::HatboxError;
+use crate::fastmath::with_widest_vectors;
 use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::partitions::CubeFacePartition;
 use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
-use crate::stats::spherical_harmonics::polynomials;
+use crate::stats::spherical_harmonics::{polynomials, COUNT as HARMONICS};
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::stats::{PValue, Partition, TestStat};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
@@ -61,6 +62,11 @@ pub use verdict::{FamilyVerdict, GateRow};
 pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave; bounds memory for file input and for Sobolev partials.
 const WAVE: usize = 64;
+/// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
+/// and in the uniform space (24 bytes a direction each) stay in the core's L2 cache beside
+/// the partitions' count tables from pass to pass, where a whole chunk's (1.5 MB a copy)
+/// would not.
+const BLOCK: usize = 2048;
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
 pub const SOBOLEV_MIN_SAMPLES: u64 = 100;
 /// Below this many directions the KS and AD p-values are not trusted.
@@ -103,6 +109,32 @@ impl SerialPairs {
     /// Pair cells: `K^2` for the `K = 6 M^2` cells of the cube partition.
     fn cells(&self) -> usize {
         self.partition.len() * self.partition.len()
+    }
+
+    /// Counts the non-overlapping pairs of `dirs` into `counts`, the first pair opened by
+    /// `pending` (the cell of a direction left over from the block before) when there is one;
+    /// returns the cell of the direction left over at the end.
+    fn count_pairs(
+        &self,
+        dirs: &[Vec3<f64>],
+        pending: Option<usize>,
+        counts: &mut [u64],
+    ) -> Option<usize> {
+        let k = self.partition.len();
+        let mut rest = dirs;
+        if let (Some(a), Some((&d, tail))) = (pending, dirs.split_first()) {
+            counts[a * k + self.partition.cell(d)] += 1;
+            rest = tail;
+        } else if dirs.is_empty() {
+            return pending;
+        }
+        let pairs = rest.chunks_exact(2);
+        let left = pairs.remainder().first().map(|&d| self.partition.cell(d));
+        for pair in pairs {
+            let (a, c) = (self.partition.cell(pair[0]), self.partition.cell(pair[1]));
+            counts[a * k + c] += 1;
+        }
+        left
     }
 }
 
@@ -317,67 +349,88 @@ impl UniformityFamily {
             pit,
             ..
         } = acc;
-        let (marginal_w, marginal_phi) =
-            self.testable_directions(first, dirs, keep, vectors, local, pit);
-        let pit: &[Vec3<f64>] = if self.needs_pit { pit } else { local };
-        for (b, counts) in self.binnings.iter().zip(counts.iter_mut()) {
-            let x = match b.space {
-                Space::Local => &local[..],
-                Space::Pit => pit,
-            };
-            b.partition.count_into(x, counts);
-        }
-        let mut sobolev = SobolevAccumulator::default();
-        let mut serial = SerialMoments::default();
-        if self.spec.sobolev || self.serial_pairs.is_some() {
-            for &x in pit {
-                let p = polynomials(x);
-                if self.spec.sobolev {
-                    sobolev.push_polynomials(&p);
-                }
-                if self.serial_pairs.is_some() {
-                    serial.push_polynomials(&p);
-                }
-            }
-        }
-        if let Some(sp) = &self.serial_pairs {
-            // The pairs do not overlap: every other testable direction opens one, and an odd
-            // one left at the end of the chunk pairs with nothing.
-            let k = sp.partition.len();
-            for pair in pit.chunks_exact(2) {
-                let (a, c) = (sp.partition.cell(pair[0]), sp.partition.cell(pair[1]));
-                serial_counts[a * k + c] += 1;
-            }
-        }
-        ChunkSums {
+        let mut sums = ChunkSums {
             k,
-            sobolev,
-            serial,
-            marginal_w,
-            marginal_phi,
+            sobolev: SobolevAccumulator::default(),
+            serial: SerialMoments::default(),
+            marginal_w: Vec::with_capacity(keep),
+            marginal_phi: Vec::with_capacity(keep),
+        };
+        // The first member of a serial pair whose second is in the next block.
+        let mut pending: Option<usize> = None;
+        for (b, block) in dirs.chunks(BLOCK).enumerate() {
+            let start = b * BLOCK;
+            let keep = keep.saturating_sub(start).min(block.len());
+            self.testable_directions(
+                first + start as u64,
+                block,
+                keep,
+                vectors,
+                (local, pit),
+                (&mut sums.marginal_w, &mut sums.marginal_phi),
+            );
+            let pit: &[Vec3<f64>] = if self.needs_pit { pit } else { local };
+            for (b, counts) in self.binnings.iter().zip(counts.iter_mut()) {
+                let x = match b.space {
+                    Space::Local => &local[..],
+                    Space::Pit => pit,
+                };
+                b.partition.count_into(x, counts);
+            }
+            if self.spec.sobolev || self.serial_pairs.is_some() {
+                self.harmonic_sums(pit, &mut sums);
+            }
+            if let Some(sp) = &self.serial_pairs {
+                pending = sp.count_pairs(pit, pending, serial_counts);
+            }
         }
+        sums
     }
 
-    /// The vector-check pass of a chunk whose first direction has stream index `first`:
+    /// The harmonic pass: the polynomials of a few hundred directions at a time, then the
+    /// Sobolev and serial sums over them, each sum in stream order (vectorized for the
+    /// widest unit the CPU has, with the same bits).
+    fn harmonic_sums(&self, pit: &[Vec3<f64>], sums: &mut ChunkSums) {
+        const HARMONIC_BLOCK: usize = 256;
+        let (sobolev, serial) = (self.spec.sobolev, self.serial_pairs.is_some());
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut polys = [[0.0; HARMONICS]; HARMONIC_BLOCK];
+                for block in pit.chunks(HARMONIC_BLOCK) {
+                    for (p, &x) in polys.iter_mut().zip(block) {
+                        *p = polynomials(x);
+                    }
+                    let polys = &polys[..block.len()];
+                    if sobolev {
+                        sums.sobolev.push_block(polys);
+                    }
+                    if serial {
+                        sums.serial.push_block(polys);
+                    }
+                }
+            },
+        )
+    }
+
+    /// The vector-check pass of a block whose first direction has stream index `first`:
     /// records every direction in `vectors`, and puts each testable one, in the target's frame
     /// and nudged into its support, in `local` (and its probability integral transform in
-    /// `pit` when the family needs it). Returns the marginal values `(w, phi / 2 pi)` of the
-    /// testable directions among the chunk's first `keep`.
+    /// `pit` when the family needs it). Appends the marginal values `(w, phi / 2 pi)` of the
+    /// testable directions among the block's first `keep` to `marginals`.
     fn testable_directions<F: Real>(
         &self,
         first: u64,
         dirs: &[Vec3<F>],
         keep: usize,
         vectors: &mut VectorStats,
-        local: &mut Vec<Vec3<f64>>,
-        pit: &mut Vec<Vec3<f64>>,
-    ) -> (Vec<f64>, Vec<f64>) {
+        (local, pit): (&mut Vec<Vec3<f64>>, &mut Vec<Vec3<f64>>),
+        (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
+    ) {
         let tol = norm_tolerance(self.spec.precision);
         let target = &self.spec.target;
         local.clear();
         pit.clear();
-        let mut mw = Vec::with_capacity(keep);
-        let mut mphi = Vec::with_capacity(keep);
         for (i, &d) in dirs.iter().enumerate() {
             let Some(unit) = vectors.record(first + i as u64, to_f64(d), tol, target) else {
                 continue;
@@ -399,7 +452,6 @@ impl UniformityFamily {
                 }
             }
         }
-        (mw, mphi)
     }
 
     /// Runs the family over `n` directions drawn from `sampler` in `precision`, chunk `k`

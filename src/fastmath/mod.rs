@@ -9,9 +9,13 @@
 
 mod coefficients;
 mod quarter_turns;
+mod select;
 mod sincos_2pi;
+mod vector_dispatch;
 
 pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
+pub(crate) use select::{select_f64, select_usize, truncate_clamped};
+pub(crate) use vector_dispatch::with_widest_vectors;
 
 pub use sincos_2pi::{
     sincos_2pi_f32, sincos_2pi_f64, SINCOS_2PI_F32_MAX_ULP, SINCOS_2PI_F64_MAX_ABS_ERROR,

@@ -189,6 +189,10 @@ impl CellProbabilities {
     }
 }
 
+/// Directions whose cells [`Partition::count_into`] looks up before it counts them: 1 KB of
+/// cell indices, in L1 beside the directions.
+pub(crate) const LOOKUP_BLOCK: usize = 256;
+
 /// A partition of the sphere into cells, computed from the direction alone.
 pub trait Partition: Send + Sync {
     /// E.g. `"cube-64"`, `"healpix-32"`, `"lat-long-64x32"`, `"cube-64@rot1"`.
@@ -205,11 +209,26 @@ pub trait Partition: Send + Sync {
     /// Adds one to `counts[self.cell(omega)]` for every direction of `dirs`. The engine calls
     /// it once a chunk, so that behind a `dyn Partition` the look-up loop still runs with
     /// `cell` inlined: this default body is compiled for each partition type.
+    ///
+    /// The look-ups of a block go into a buffer first and the counts after, so that a
+    /// branch-free `cell` vectorizes, compiled for the widest vector unit the CPU has
+    /// ([`crate::fastmath::with_widest_vectors`]).
     #[inline]
     fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
-        for &omega in dirs {
-            counts[self.cell(omega)] += 1;
-        }
+        crate::fastmath::with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut cells = [0u32; LOOKUP_BLOCK];
+                for block in dirs.chunks(LOOKUP_BLOCK) {
+                    for (c, &omega) in cells.iter_mut().zip(block) {
+                        *c = self.cell(omega) as u32;
+                    }
+                    for &c in &cells[..block.len()] {
+                        counts[c as usize] += 1;
+                    }
+                }
+            },
+        )
     }
     /// Exact cell probabilities under `target`.
     /// An error when the partition cannot give exact probabilities for this target (say so,

@@ -95,6 +95,41 @@ pub struct SerialMoments {
     cross: [[f64; DIM]; DIM],
 }
 
+/// Rows `a..a + R` of [`SerialMoments`]' sums, held apart (in registers) while a block goes
+/// through ([`SerialMoments::push_block`]).
+struct MomentRows<const R: usize> {
+    sum: [f64; R],
+    square: [[f64; DIM]; R],
+    sum_first: [f64; R],
+    sum_second: [f64; R],
+    cross: [[f64; DIM]; R],
+}
+
+impl<const R: usize> MomentRows<R> {
+    /// A direction with features `f`: the same operations as [`SerialMoments::push_polynomials`].
+    #[inline(always)]
+    fn add(&mut self, a: usize, f: &[f64; DIM]) {
+        for r in 0..R {
+            self.sum[r] += f[a + r];
+            for (s, &fb) in self.square[r].iter_mut().zip(f) {
+                *s += f[a + r] * fb;
+            }
+        }
+    }
+
+    /// A successive pair `(prev, f)`.
+    #[inline(always)]
+    fn add_pair(&mut self, a: usize, prev: &[f64; DIM], f: &[f64; DIM]) {
+        for r in 0..R {
+            self.sum_first[r] += prev[a + r];
+            self.sum_second[r] += f[a + r];
+            for (c, &fb) in self.cross[r].iter_mut().zip(f) {
+                *c += prev[a + r] * fb;
+            }
+        }
+    }
+}
+
 impl SerialMoments {
     /// No directions seen yet.
     pub fn new() -> SerialMoments {
@@ -131,6 +166,61 @@ impl SerialMoments {
             self.pairs += 1;
         }
         self.previous = Some(f);
+    }
+
+    /// [`SerialMoments::push_polynomials`] for each of a block of consecutive directions, in
+    /// order, with the same sums bit for bit. The sums are kept in registers for two rows of
+    /// the products at a time, through the whole block, where one direction at a time loads
+    /// and stores all 160 of them: each sum still adds its terms in stream order, only the
+    /// order in which different sums are worked on changes.
+    #[inline(always)]
+    pub(crate) fn push_block(&mut self, block: &[[f64; sh::COUNT]]) {
+        let Some(last) = block.last() else {
+            return;
+        };
+        let f = |p: &[f64; sh::COUNT]| -> [f64; DIM] { std::array::from_fn(|i| p[i]) };
+        let first_pair = self.previous;
+        for a in (0..DIM).step_by(2) {
+            self.push_rows::<2>(a, first_pair, block);
+        }
+        self.n += block.len() as u64;
+        self.pairs += block.len() as u64 - 1 + first_pair.is_some() as u64;
+        self.previous = Some(f(last));
+    }
+
+    /// Rows `a..a + R` of the sums over `block`, the pair opened by `previous` first.
+    #[inline(always)]
+    fn push_rows<const R: usize>(
+        &mut self,
+        a: usize,
+        previous: Option<[f64; DIM]>,
+        block: &[[f64; sh::COUNT]],
+    ) {
+        let features = |p: &[f64; sh::COUNT]| -> [f64; DIM] { std::array::from_fn(|i| p[i]) };
+        let mut rows = MomentRows::<R> {
+            sum: std::array::from_fn(|r| self.sum[a + r]),
+            square: std::array::from_fn(|r| self.square[a + r]),
+            sum_first: std::array::from_fn(|r| self.sum_first[a + r]),
+            sum_second: std::array::from_fn(|r| self.sum_second[a + r]),
+            cross: std::array::from_fn(|r| self.cross[a + r]),
+        };
+        let f0 = features(&block[0]);
+        rows.add(a, &f0);
+        if let Some(prev) = previous {
+            rows.add_pair(a, &prev, &f0);
+        }
+        for w in block.windows(2) {
+            let (prev, f) = (features(&w[0]), features(&w[1]));
+            rows.add(a, &f);
+            rows.add_pair(a, &prev, &f);
+        }
+        for r in 0..R {
+            self.sum[a + r] = rows.sum[r];
+            self.square[a + r] = rows.square[r];
+            self.sum_first[a + r] = rows.sum_first[r];
+            self.sum_second[a + r] = rows.sum_second[r];
+            self.cross[a + r] = rows.cross[r];
+        }
     }
 
     /// Adds the directions and pairs of another stretch (no pair is formed across the join).

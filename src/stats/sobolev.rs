@@ -86,6 +86,20 @@ impl SobolevAccumulator {
         self.n += 1;
     }
 
+    /// [`SobolevAccumulator::push_polynomials`] for each of a block of directions, in order,
+    /// with the same sums bit for bit: the 24 sums stay in registers through the block.
+    #[inline(always)]
+    pub(crate) fn push_block(&mut self, block: &[[f64; COUNT]]) {
+        let mut sums = self.sums;
+        for p in block {
+            for (s, v) in sums.iter_mut().zip(p) {
+                *s += v;
+            }
+        }
+        self.sums = sums;
+        self.n += block.len() as u64;
+    }
+
     /// Adds many unit directions; the same sums as pushing them one by one up to rounding
     /// order, about twice as fast (four independent partial sums let the compiler vectorise).
     pub fn push_all(&mut self, omegas: &[Vec3<f64>]) {

@@ -40,6 +40,7 @@
 use super::cube_face_cap::cap_solid_angle;
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
+use crate::fastmath::{select_f64, select_usize, truncate_clamped};
 use crate::geometry::Vec3;
 use crate::stats::{CellProbabilities, Partition};
 use crate::targets::Target;
@@ -258,27 +259,38 @@ impl Partition for CubeFacePartition {
         6 * self.m2
     }
 
-    /// Branch-light: argmax |component| by two compares (selects, not jumps, once compiled),
-    /// one division, two truncations and clamps. (A fully branch-free form, the face table's
-    /// entries picked by bit masks, is slower in `cargo bench --bench binning`.)
-    #[inline]
+    /// Branch-free, so that a loop over directions vectorizes: the major axis by two
+    /// compares, the face's two in-face coordinates and their signs by masked selects
+    /// ([`crate::fastmath::select_f64`]) in place of the [`FACES`] table, one division, two
+    /// truncations and clamps. (A jump on the octant of a random direction is mispredicted
+    /// half the time, and a table look-up by face does not vectorize.) Each coordinate is
+    /// `omega[FACES[face].sc_axis] * (FACES[face].sc_sign * k)` bit for bit: a sign flip is
+    /// exact.
+    #[inline(always)]
     fn cell(&self, omega: Vec3<f64>) -> usize {
+        let [x, y, z] = omega;
         let [ax, ay, az] = omega.map(f64::abs);
         let x_ge_y = ax >= ay;
-        let a1 = if x_ge_y { 0 } else { 1 };
-        let m1 = if x_ge_y { ax } else { ay };
+        let m1 = select_f64(x_ge_y, ax, ay);
         let z_major = az > m1;
-        let axis = if z_major { 2 } else { a1 };
-        let ma = if z_major { az } else { m1 };
-        let face = 2 * axis + (omega[axis].to_bits() >> 63) as usize;
-        let fa = FACES[face];
-        // s = sc / ma in [-1, 1]; column = floor((s + 1) M / 2). `as usize` saturates, so a
-        // value rounded just below 0 (or a NaN) gives 0.
+        let ma = select_f64(z_major, az, m1);
+        let (on_x, on_y) = (!z_major & x_ge_y, !z_major & !x_ge_y);
+        let major = select_f64(z_major, z, select_f64(x_ge_y, x, y));
+        let negative = major.is_sign_negative();
+        let axis = select_usize(z_major, 2, (!x_ge_y) as usize);
+        let face = 2 * axis + negative as usize;
+        // FACES: sc is -z, +z on the x faces and +x, -x otherwise (negated on +x and -z);
+        // tc is +z, -z on the y faces and -y otherwise (positive on +y only).
         let k = self.half_m / ma;
-        let s = omega[fa.sc_axis] * (fa.sc_sign * k) + self.half_m;
-        let t = omega[fa.tc_axis] * (fa.tc_sign * k) + self.half_m;
-        let i = (s as usize).min(self.m - 1);
-        let j = (t as usize).min(self.m - 1);
+        let sc = select_f64(on_x, z, x);
+        let tc = select_f64(on_y, z, y);
+        let flip_s = (on_x & !negative) | (z_major & negative);
+        let sk = select_f64(flip_s, -k, k);
+        let tk = select_f64(on_y & !negative, k, -k);
+        let s = sc * sk + self.half_m;
+        let t = tc * tk + self.half_m;
+        let i = truncate_clamped(s, self.m - 1);
+        let j = truncate_clamped(t, self.m - 1);
         face * self.m2 + j * self.m + i
     }
 

@@ -32,12 +32,14 @@
 
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
-use crate::fastmath::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
+use crate::fastmath::with_widest_vectors;
 use crate::geometry::Vec3;
 use crate::stats::quadrature::gauss_legendre_3;
-use crate::stats::{CellProbabilities, Partition};
+use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
 use crate::targets::Target;
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
+
+mod fast_cell;
 
 /// The integers that fix a polar-cap cell ([`Healpix::polar_lines`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -153,48 +155,18 @@ impl Healpix {
         }
     }
 
-    /// [`Partition::cell`] of a unit direction with the azimuth always from libm's `atan2`
-    /// (for tests: the fast path must agree with it everywhere).
-    #[cfg(test)]
-    pub(super) fn cell_exact(&self, omega: Vec3<f64>) -> usize {
+    /// [`Partition::cell`] with the azimuth from libm's `atan2`: for the directions the fast
+    /// look-up does not certify, and for tests (the fast path must agree with it everywhere).
+    pub(super) fn cell_by_exact_azimuth(&self, omega: Vec3<f64>) -> usize {
+        // Scale by the largest component so that r neither overflows nor underflows.
         let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
+        if !(m > 0.0 && m.is_finite()) {
+            return 0;
+        }
         let [x, y, z] = omega.map(|c| c / m);
         let rxy2 = x * x + y * y;
         let r = (rxy2 + z * z).sqrt();
         self.cell_by_atan2(x, y, z / r, rxy2 / (r * (r + z.abs())))
-    }
-
-    /// The cell from an azimuth known only to within `err` of `tt` (quarter turns): `Some`
-    /// when every azimuth in `[tt - err, tt + err]` gives the same cell, `None` when the
-    /// interval may hold a boundary (or the wrap at 0 / 4), and only the exact azimuth can
-    /// tell. The indices are monotone in `tt` within a quadrant, so equal indices at both
-    /// ends of the interval are equal throughout it. Every value floored here is checked to
-    /// be non-negative, so truncation (`as i64`, one instruction) is the floor the exact
-    /// path takes (a library call on baseline x86-64).
-    #[inline]
-    fn cell_within(&self, zn: f64, polar_v: f64, tt: f64, err: f64) -> Option<usize> {
-        let (lo, hi) = (tt - err, tt + err);
-        if !(lo >= 0.0 && hi < 4.0 && lo as i64 == hi as i64) {
-            return None;
-        }
-        let nf = self.nside as f64;
-        if zn.abs() <= 2.0 / 3.0 {
-            let b = nf * 0.75 * zn;
-            let lines = |tt: f64| {
-                let a = nf * (0.5 + tt);
-                (a - b, a + b)
-            };
-            let ((p0, m0), (p1, m1)) = (lines(lo), lines(hi));
-            if p0 < 0.0 || m0 < 0.0 {
-                return None;
-            }
-            let (jp, jm) = (p0 as i64, m0 as i64);
-            ((jp, jm) == (p1 as i64, m1 as i64)).then(|| self.equatorial_cell(jp, jm))
-        } else {
-            // Equal lines at both ends fix the ring throughout, and then the step is monotone.
-            let l = self.polar_lines(polar_v, lo);
-            (l == self.polar_lines(polar_v, hi)).then(|| self.polar_cell(zn > 0.0, l.ring, l.step))
-        }
     }
 
     /// The centre of pixel `p` (ring scheme) as a unit vector (Gorski et al. 2005, sec. 5).
@@ -361,26 +333,41 @@ impl Partition for Healpix {
     /// The azimuth comes from [`quarter_turns`], a bounded polynomial `atan2`; only where a
     /// cell boundary lies within its error bound of the direction (about one direction in
     /// `1e10 / N`) does the cell come from libm's `atan2`. Either way the cell is the one the
-    /// exact azimuth gives.
+    /// exact azimuth gives (the `fast_cell` module).
     #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
-        // Scale by the largest component so that r neither overflows nor underflows.
-        let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
-        if !(m > 0.0 && m.is_finite()) {
-            return 0;
+        match self.fast_cell(omega) {
+            (c, true) => c as usize,
+            _ => self.cell_by_exact_azimuth(omega),
         }
-        let [x, y, z] = omega.map(|c| c / m);
-        let rxy2 = x * x + y * y;
-        let r = (rxy2 + z * z).sqrt();
-        let zn = z / r;
-        let polar_v = rxy2 / (r * (r + z.abs()));
-        if rxy2 > 0.0 {
-            let fast = quarter_turns(x, y);
-            if let Some(c) = self.cell_within(zn, polar_v, fast, QUARTER_TURNS_MAX_ABS_ERROR) {
-                return c;
-            }
-        }
-        self.cell_by_atan2(x, y, zn, polar_v)
+    }
+
+    /// The fast look-ups of a block first, in vector lanes (compiled for the widest vector
+    /// unit the CPU has), then the counts, with the exact look-up for the few directions the
+    /// fast one does not certify.
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                // A copy, so that the compiler sees that the stores below cannot change it.
+                let h = *self;
+                let mut cells = [0u32; LOOKUP_BLOCK];
+                let mut certified = [false; LOOKUP_BLOCK];
+                for block in dirs.chunks(LOOKUP_BLOCK) {
+                    for ((c, ok), &omega) in cells.iter_mut().zip(&mut certified).zip(block) {
+                        (*c, *ok) = h.fast_cell(omega);
+                    }
+                    for ((&c, &ok), &omega) in cells.iter().zip(&certified).zip(block) {
+                        let c = if ok {
+                            c as usize
+                        } else {
+                            h.cell_by_exact_azimuth(omega)
+                        };
+                        counts[c] += 1;
+                    }
+                }
+            },
+        )
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {

@@ -11,7 +11,7 @@ use super::no_exact_probabilities;
 use crate::error::HatboxError;
 use crate::geometry::{Rotation, Vec3};
 use crate::rng::{chunk_rng, stream_id, uniform_f64};
-use crate::stats::{CellProbabilities, Partition};
+use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
 use crate::targets::Target;
 
 /// `inner` seen through a fixed rotation.
@@ -57,6 +57,19 @@ impl<P: Partition> Partition for Rotated<P> {
     #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         self.inner.cell(self.rotation.apply(omega))
+    }
+
+    /// A block at a time: the rotated directions into a buffer, then the inner partition's
+    /// own `count_into` on it, so that an inner partition behind a `dyn` is called once a
+    /// block and keeps its vectorized look-up.
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+        let mut rotated = [[0.0; 3]; LOOKUP_BLOCK];
+        for block in dirs.chunks(LOOKUP_BLOCK) {
+            for (r, &omega) in rotated.iter_mut().zip(block) {
+                *r = self.rotation.apply(omega);
+            }
+            self.inner.count_into(&rotated[..block.len()], counts);
+        }
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {

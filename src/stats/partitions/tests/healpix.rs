@@ -164,7 +164,7 @@ fn the_fast_azimuth_gives_the_exact_cell_everywhere_and_on_the_boundaries() {
         let mut rng = chunk_rng(0x4ea1 + n as u64, 0, 0);
         for _ in 0..200_000 {
             let d = random_unit(&mut rng);
-            assert_eq!(h.cell(d), h.cell_exact(d), "nside {n}, {d:?}");
+            assert_eq!(h.cell(d), h.cell_by_exact_azimuth(d), "nside {n}, {d:?}");
         }
         for _ in 0..20_000 {
             let u = uniform_f64(&mut rng);
@@ -185,7 +185,7 @@ fn the_fast_azimuth_gives_the_exact_cell_everywhere_and_on_the_boundaries() {
                 dirs.push(at(zc, q + j / t + e));
                 dirs.push(at(-zc, q + 1.0 - j / t + e));
                 for d in dirs {
-                    let (fast, exact) = (h.cell(d), h.cell_exact(d));
+                    let (fast, exact) = (h.cell(d), h.cell_by_exact_azimuth(d));
                     assert_eq!(fast, exact, "nside {n}, {d:?}");
                 }
             }

@@ -1,0 +1,30 @@
+//! Run-time dispatch of the engine's pass loops to AVX2.
+//!
+//! The crate is built for baseline x86-64 (SSE2: two f64 lanes). [`with_widest_vectors`]
+//! runs a closure inside a function compiled with `#[target_feature(enable = "avx2")]`, into
+//! which LLVM inlines the closure and everything it calls inline (a callee's features are a
+//! subset of the caller's), so the loops in it vectorize four f64 lanes wide. The CPU is asked
+//! once (`is_x86_feature_detected!` caches CPUID in an atomic), a few ns against a loop of
+//! thousands of directions. AVX-512 machines have AVX2 and take the same path.
+//!
+//! The two compilations give the same bits: Rust never contracts `a * b + c` into a fused
+//! multiply-add by itself and never reassociates float sums, so a vectorized loop computes
+//! each lane exactly as the scalar loop would (the same reasoning as the samplers' dispatch,
+//! [`crate::samplers`]' `dispatch` module).
+
+/// Runs `f`, compiled for AVX2 when the running CPU has it and for the baseline otherwise.
+#[inline(always)]
+pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has the one feature `avx2` is compiled for.
+            return unsafe { avx2(f) };
+        }
+    }
+    f()
+}
