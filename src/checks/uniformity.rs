@@ -46,7 +46,7 @@ use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::{polynomials, COUNT as HARMONICS};
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::stats::{PValue, Partition, TestStat};
+use crate::stats::{PValue, Partition, TestStat, LOOKUP_BLOCK};
 use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
 use binnings::TargetKind;
 
@@ -113,7 +113,8 @@ impl SerialPairs {
 
     /// Counts the non-overlapping pairs of `dirs` into `counts`, the first pair opened by
     /// `pending` (the cell of a direction left over from the block before) when there is one;
-    /// returns the cell of the direction left over at the end.
+    /// returns the cell of the direction left over at the end. The cells of a few hundred
+    /// directions are looked up first, in vector lanes, then paired.
     fn count_pairs(
         &self,
         dirs: &[Vec3<f64>],
@@ -121,20 +122,30 @@ impl SerialPairs {
         counts: &mut [u64],
     ) -> Option<usize> {
         let k = self.partition.len();
-        let mut rest = dirs;
-        if let (Some(a), Some((&d, tail))) = (pending, dirs.split_first()) {
-            counts[a * k + self.partition.cell(d)] += 1;
-            rest = tail;
-        } else if dirs.is_empty() {
-            return pending;
-        }
-        let pairs = rest.chunks_exact(2);
-        let left = pairs.remainder().first().map(|&d| self.partition.cell(d));
-        for pair in pairs {
-            let (a, c) = (self.partition.cell(pair[0]), self.partition.cell(pair[1]));
-            counts[a * k + c] += 1;
-        }
-        left
+        let partition = self.partition;
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut pending = pending;
+                let mut cells = [0u32; LOOKUP_BLOCK];
+                for block in dirs.chunks(LOOKUP_BLOCK) {
+                    for (c, &omega) in cells.iter_mut().zip(block) {
+                        *c = partition.cell(omega) as u32;
+                    }
+                    let mut rest = &cells[..block.len()];
+                    if let Some(a) = pending.take() {
+                        counts[a * k + rest[0] as usize] += 1;
+                        rest = &rest[1..];
+                    }
+                    let pairs = rest.chunks_exact(2);
+                    pending = pairs.remainder().first().map(|&c| c as usize);
+                    for pair in pairs {
+                        counts[pair[0] as usize * k + pair[1] as usize] += 1;
+                    }
+                }
+                pending
+            },
+        )
     }
 }
 

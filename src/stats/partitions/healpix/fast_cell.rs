@@ -60,12 +60,13 @@ impl Healpix {
             tt - QUARTER_TURNS_MAX_ABS_ERROR,
             tt + QUARTER_TURNS_MAX_ABS_ERROR,
         );
-        let mut certified = m > 0.0
-            && m.is_finite()
-            && rxy2 > 0.0
-            && lo >= 0.0
-            && hi < 4.0
-            && floor_i32(lo) == floor_i32(hi);
+        // `&`, not `&&`: no jumps, so that the loop over a block vectorizes.
+        let in_one_quadrant = (m > 0.0)
+            & m.is_finite()
+            & (rxy2 > 0.0)
+            & (lo >= 0.0)
+            & (hi < 4.0)
+            & (floor_i32(lo) == floor_i32(hi));
         let nf = self.nside as f64;
         let n = self.nside as i32;
 
@@ -75,7 +76,7 @@ impl Healpix {
         let (p0, m0, p1, m1) = (a_lo - b, a_lo + b, a_hi - b, a_hi + b);
         let (jp, jm) = (floor_i32(p0), floor_i32(m0));
         let equatorial_certain =
-            p0 >= 0.0 && m0 >= 0.0 && jp == floor_i32(p1) && jm == floor_i32(m1);
+            (p0 >= 0.0) & (m0 >= 0.0) & (jp == floor_i32(p1)) & (jm == floor_i32(m1));
         let ir = (n + 1 + jp - jm).clamp(1, 2 * n + 1);
         let shift = 1 - (ir & 1);
         let q = (jp + jm - n + shift + 1) >> 1;
@@ -93,18 +94,15 @@ impl Healpix {
         };
         let (jp_lo, jm_lo, ring, step) = lines(lo);
         let (jp_hi, jm_hi, _, step_hi) = lines(hi);
-        let polar_certain = jp_lo == jp_hi && jm_lo == jm_hi && step == step_hi;
+        let polar_certain = (jp_lo == jp_hi) & (jm_lo == jm_hi) & (step == step_hi);
         let step = select_i32(step >= 4 * ring, step - 4 * ring, step);
         let north_cell = 2 * ring * (ring - 1) + step;
         let south_cell = self.npix as i32 - (2 * ring * (ring + 1) - step);
         let polar_cell = select_i32(zn > 0.0, north_cell, south_cell);
 
         let equatorial = zn.abs() <= 2.0 / 3.0;
-        certified &= if equatorial {
-            equatorial_certain
-        } else {
-            polar_certain
-        };
+        let certified =
+            in_one_quadrant & ((equatorial & equatorial_certain) | (!equatorial & polar_certain));
         let cell = select_i32(equatorial, equatorial_cell, polar_cell);
         (cell as u32, certified)
     }
