@@ -440,29 +440,67 @@ impl UniformityFamily {
     ) {
         let tol = norm_tolerance(self.spec.precision);
         let target = &self.spec.target;
+        pit.clear();
+        let in_place = !matches!(target, Target::UniformSphere)
+            || !matches!(self.target_z, Target::UniformSphere)
+            || self.frame.is_some()
+            || self.needs_pit
+            || keep > 0;
+        // The usual block, every direction finite and unit: the unit vectors in vector lanes,
+        // then what the target needs of each, in place.
+        let usual = with_widest_vectors(
+            #[inline(always)]
+            || vectors.record_unit_block(dirs, tol, local),
+        );
+        if usual {
+            if in_place {
+                let support_tol = target.support_versine() * tol + tol;
+                for (i, l) in local.iter_mut().enumerate() {
+                    if !target.in_support(*l, support_tol) {
+                        vectors.record_out_of_support(first + i as u64);
+                    }
+                    *l = self.in_target_frame(*l, i < keep, pit, (mw, mphi));
+                }
+            }
+            return;
+        }
         local.clear();
         pit.clear();
         for (i, &d) in dirs.iter().enumerate() {
             let Some(unit) = vectors.record(first + i as u64, to_f64(d), tol, target) else {
                 continue;
             };
-            let l = match &self.frame {
-                Some(f) => to_frame(f, unit),
-                None => unit,
-            };
-            let l = self.target_z.nudge_into_support(l);
-            local.push(l);
-            if self.needs_pit || i < keep {
-                let (w, phi) = self.target_z.own_coordinates(l);
-                if self.needs_pit {
-                    pit.push(uniform_from_own_coordinates(w, phi));
-                }
-                if i < keep {
-                    mw.push(w);
-                    mphi.push(phi / std::f64::consts::TAU);
-                }
+            local.push(self.in_target_frame(unit, i < keep, pit, (mw, mphi)));
+        }
+    }
+
+    /// A testable unit direction in the target's frame, nudged into its support; its
+    /// transform goes into `pit` when the family needs it, and its marginal values into
+    /// `marginals` when it is `kept`.
+    #[inline(always)]
+    fn in_target_frame(
+        &self,
+        unit: Vec3<f64>,
+        kept: bool,
+        pit: &mut Vec<Vec3<f64>>,
+        (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
+    ) -> Vec3<f64> {
+        let l = match &self.frame {
+            Some(f) => to_frame(f, unit),
+            None => unit,
+        };
+        let l = self.target_z.nudge_into_support(l);
+        if self.needs_pit || kept {
+            let (w, phi) = self.target_z.own_coordinates(l);
+            if self.needs_pit {
+                pit.push(uniform_from_own_coordinates(w, phi));
+            }
+            if kept {
+                mw.push(w);
+                mphi.push(phi / std::f64::consts::TAU);
             }
         }
+        l
     }
 
     /// Runs the family over `n` directions drawn from `sampler` in `precision`, chunk `k`

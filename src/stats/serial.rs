@@ -95,6 +95,12 @@ pub struct SerialMoments {
     cross: [[f64; DIM]; DIM],
 }
 
+/// The serial features of a direction: its first [`DIM`] harmonic polynomials.
+#[inline(always)]
+fn features(p: &[f64; sh::COUNT]) -> &[f64; DIM] {
+    p[..DIM].try_into().expect("DIM <= COUNT")
+}
+
 /// Rows `a..a + R` of [`SerialMoments`]' sums, held apart (in registers) while a block goes
 /// through ([`SerialMoments::push_block`]).
 struct MomentRows<const R: usize> {
@@ -178,48 +184,47 @@ impl SerialMoments {
         let Some(last) = block.last() else {
             return;
         };
-        let f = |p: &[f64; sh::COUNT]| -> [f64; DIM] { std::array::from_fn(|i| p[i]) };
         let first_pair = self.previous;
-        for a in (0..DIM).step_by(2) {
-            self.push_rows::<2>(a, first_pair, block);
-        }
+        // Two rows of the products at a time, each pass specialised for its rows.
+        self.push_rows::<0, 2>(first_pair, block);
+        self.push_rows::<2, 2>(first_pair, block);
+        self.push_rows::<4, 2>(first_pair, block);
+        self.push_rows::<6, 2>(first_pair, block);
         self.n += block.len() as u64;
         self.pairs += block.len() as u64 - 1 + first_pair.is_some() as u64;
-        self.previous = Some(f(last));
+        self.previous = Some(*features(last));
     }
 
-    /// Rows `a..a + R` of the sums over `block`, the pair opened by `previous` first.
+    /// Rows `A..A + R` of the sums over `block`, the pair opened by `previous` first.
     #[inline(always)]
-    fn push_rows<const R: usize>(
+    fn push_rows<const A: usize, const R: usize>(
         &mut self,
-        a: usize,
         previous: Option<[f64; DIM]>,
         block: &[[f64; sh::COUNT]],
     ) {
-        let features = |p: &[f64; sh::COUNT]| -> [f64; DIM] { std::array::from_fn(|i| p[i]) };
         let mut rows = MomentRows::<R> {
-            sum: std::array::from_fn(|r| self.sum[a + r]),
-            square: std::array::from_fn(|r| self.square[a + r]),
-            sum_first: std::array::from_fn(|r| self.sum_first[a + r]),
-            sum_second: std::array::from_fn(|r| self.sum_second[a + r]),
-            cross: std::array::from_fn(|r| self.cross[a + r]),
+            sum: std::array::from_fn(|r| self.sum[A + r]),
+            square: std::array::from_fn(|r| self.square[A + r]),
+            sum_first: std::array::from_fn(|r| self.sum_first[A + r]),
+            sum_second: std::array::from_fn(|r| self.sum_second[A + r]),
+            cross: std::array::from_fn(|r| self.cross[A + r]),
         };
         let f0 = features(&block[0]);
-        rows.add(a, &f0);
-        if let Some(prev) = previous {
-            rows.add_pair(a, &prev, &f0);
+        rows.add(A, f0);
+        if let Some(prev) = &previous {
+            rows.add_pair(A, prev, f0);
         }
-        for w in block.windows(2) {
-            let (prev, f) = (features(&w[0]), features(&w[1]));
-            rows.add(a, &f);
-            rows.add_pair(a, &prev, &f);
+        for i in 1..block.len() {
+            let (prev, f) = (features(&block[i - 1]), features(&block[i]));
+            rows.add(A, f);
+            rows.add_pair(A, prev, f);
         }
         for r in 0..R {
-            self.sum[a + r] = rows.sum[r];
-            self.square[a + r] = rows.square[r];
-            self.sum_first[a + r] = rows.sum_first[r];
-            self.sum_second[a + r] = rows.sum_second[r];
-            self.cross[a + r] = rows.cross[r];
+            self.sum[A + r] = rows.sum[r];
+            self.square[A + r] = rows.square[r];
+            self.sum_first[A + r] = rows.sum_first[r];
+            self.sum_second[A + r] = rows.sum_second[r];
+            self.cross[A + r] = rows.cross[r];
         }
     }
 

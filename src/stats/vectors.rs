@@ -2,8 +2,8 @@
 //! the target's support? A NaN or a non-unit vector is a measured failure with a count and the
 //! first offending index, never a crash.
 
-use crate::geometry::{dot, Vec3};
-use crate::real::Precision;
+use crate::geometry::{dot, to_f64, Vec3};
+use crate::real::{Precision, Real};
 use crate::targets::Target;
 
 /// Tolerance on `| |omega| - 1 |` for directions stored in each precision.
@@ -97,6 +97,49 @@ impl VectorStats {
             self.first_out_of_support.get_or_insert(index);
         }
         Some(unit)
+    }
+
+    /// [`VectorStats::record`] for a block of directions that are all finite, of a usual
+    /// length and unit to within `norm_tol`, in vector lanes: their unit vectors (the same
+    /// bits as `record` gives) replace `units`, and the stats take them in bulk. Returns
+    /// `false`, with the stats untouched and `units` unspecified, when any direction is not
+    /// such a vector; the caller then records the block one direction at a time. The support
+    /// is the caller's to check ([`VectorStats::record_out_of_support`]).
+    #[inline(always)]
+    pub(crate) fn record_unit_block<F: Real>(
+        &mut self,
+        dirs: &[Vec3<F>],
+        norm_tol: f64,
+        units: &mut Vec<Vec3<f64>>,
+    ) -> bool {
+        units.clear();
+        units.resize(dirs.len(), [0.0; 3]);
+        let mut usual = true;
+        let mut max_err: f64 = 0.0;
+        for (u, &d) in units.iter_mut().zip(dirs) {
+            let omega = to_f64(d);
+            let n2 = dot(omega, omega);
+            let len = n2.sqrt();
+            *u = [omega[0] / len, omega[1] / len, omega[2] / len];
+            let err = (len - 1.0).abs();
+            // `&`, not `&&`, and a select for the maximum: no jumps, so the loop vectorizes.
+            usual &= n2.is_finite() & (n2 > 1e-200) & (err <= norm_tol);
+            max_err = if err > max_err { err } else { max_err };
+        }
+        if !usual {
+            return false;
+        }
+        self.n += dirs.len() as u64;
+        if max_err > self.max_norm_error {
+            self.max_norm_error = max_err;
+        }
+        true
+    }
+
+    /// Counts direction number `index`, already recorded, as outside the target's support.
+    pub(crate) fn record_out_of_support(&mut self, index: u64) {
+        self.out_of_support += 1;
+        self.first_out_of_support.get_or_insert(index);
     }
 
     pub(crate) fn merge(&mut self, o: &VectorStats) {
