@@ -224,6 +224,23 @@ mod tests {
     }
 
     #[test]
+    fn push_block_is_push_one_at_a_time_bit_for_bit() {
+        let mut rng = chunk_rng(8, 0, 0);
+        let polys: Vec<[f64; COUNT]> = (0..700)
+            .map(|_| sh::polynomials(gaussian_direction(&mut rng)))
+            .collect();
+        let (mut one, mut blocks) = (SobolevAccumulator::new(), SobolevAccumulator::new());
+        for p in &polys {
+            one.push_polynomials(p);
+        }
+        for block in polys.chunks(256) {
+            blocks.push_block(block);
+        }
+        assert_eq!(blocks.sums, one.sums);
+        assert_eq!(blocks.n, one.n);
+    }
+
+    #[test]
     fn rayleigh_and_bingham_match_their_closed_forms() {
         // S_1 = 3 n |mean ω|^2; S_2 = (15 n / 2) (tr(T^2) - 1/3), T = mean ω ω^T.
         let mut rng = chunk_rng(3, 0, 0);

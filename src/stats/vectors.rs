@@ -188,6 +188,50 @@ impl VectorStats {
 mod tests {
     use super::*;
 
+    /// The block form gives `record`'s unit vectors and stats bit for bit on usual vectors,
+    /// and declines, touching nothing, a block with one vector that is not.
+    #[test]
+    fn record_unit_block_is_record_on_usual_blocks_and_declines_the_rest() {
+        let t = Target::UniformSphere;
+        let tol = 1e-5;
+        let dirs: Vec<Vec3<f64>> = (0..300)
+            .map(|i| {
+                let (a, b) = (0.37 * i as f64, 0.11 * i as f64);
+                let len = 1.0 + 9e-6 * ((i % 7) as f64 / 7.0 - 0.5);
+                [
+                    a.cos() * b.sin() * len,
+                    a.sin() * b.sin() * len,
+                    b.cos() * len,
+                ]
+            })
+            .collect();
+        let (mut one, mut block) = (VectorStats::default(), VectorStats::default());
+        let units: Vec<Vec3<f64>> = dirs
+            .iter()
+            .enumerate()
+            .map(|(i, &d)| one.record(i as u64, d, tol, &t).unwrap())
+            .collect();
+        let mut out = Vec::new();
+        assert!(block.record_unit_block(&dirs, tol, &mut out));
+        assert_eq!(out, units);
+        assert_eq!(block, one);
+        for bad in [
+            [f64::NAN, 0.0, 1.0],
+            [0.0, 0.0, 1.1],
+            [0.0; 3],
+            [1e300, 0.0, 0.0],
+        ] {
+            let mut with_bad = dirs.clone();
+            with_bad[123] = bad;
+            let mut untouched = VectorStats::default();
+            assert!(
+                !untouched.record_unit_block(&with_bad, tol, &mut out),
+                "{bad:?}"
+            );
+            assert_eq!(untouched, VectorStats::default());
+        }
+    }
+
     #[test]
     fn counts_and_first_indices_merge_in_any_order() {
         let t = Target::UniformHemisphere {

@@ -223,3 +223,22 @@ fn the_pair_partition_grows_with_n() {
     assert_eq!(default_pair_cube(100_000), 2);
     assert_eq!(default_pair_cube(10_000_000), 4);
 }
+
+/// The block form keeps every sum in stream order: the same bits as one direction at a time,
+/// across block boundaries (the pair that straddles two blocks included).
+#[test]
+fn push_block_is_push_one_at_a_time_bit_for_bit() {
+    let mut rng = chunk_rng(5, 0, 0);
+    let dirs: Vec<Vec3<f64>> = (0..1000).map(|_| uniform_direction(&mut rng)).collect();
+    let polys: Vec<[f64; sh::COUNT]> = dirs.iter().map(|&d| sh::polynomials(d)).collect();
+    let mut one = SerialMoments::new();
+    for p in &polys {
+        one.push_polynomials(p);
+    }
+    let mut blocks = SerialMoments::new();
+    for block in polys.chunks(333) {
+        blocks.push_block(block);
+    }
+    blocks.push_block(&[]);
+    assert_eq!(blocks, one);
+}

@@ -341,3 +341,61 @@ fn probability_timing() {
         }
     }
 }
+
+/// `count_into` goes through blocks, vector lanes and (for HEALPix) a certified fast path:
+/// it must count exactly the cells `cell` gives one direction at a time, for every partition,
+/// on axes, ties between components, cell edges and vectors of any length, with a length that
+/// is not a multiple of the block.
+#[test]
+fn count_into_counts_exactly_the_cells_of_cell() {
+    let mut rng = chunk_rng(11, 0, 0);
+    let mut dirs: Vec<Vec3<f64>> = Vec::new();
+    for k in 0..5000 {
+        dirs.push(scale(
+            random_unit(&mut rng),
+            [1.0, 1e-300, 1e300, 3.7][k % 4],
+        ));
+    }
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    for special in [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+        [s, s, 0.0],
+        [-s, s, 0.0],
+        [s, -s, 0.0],
+        [0.0, s, s],
+        [s, 0.0, -s],
+        [1.0, 1.0, 1.0],
+        [-1.0, -1.0, -1.0],
+        [0.6, 0.0, 0.8],
+        [0.0, -0.6, 0.8],
+        [1e-17, 0.0, 1.0],
+        [-1e-17, -1e-17, -1.0],
+    ] {
+        dirs.push(special);
+    }
+    for spec in [
+        "cube:1",
+        "cube:7",
+        "cube:64",
+        "healpix:1",
+        "healpix:5",
+        "healpix:64",
+        "lat-long:128x64",
+        "cube:16@rot:3",
+        "healpix:8@rot:1",
+    ] {
+        let p = parse_partition(spec, 2007).unwrap();
+        let mut one_at_a_time = vec![0u64; p.len()];
+        for &d in &dirs {
+            one_at_a_time[p.cell(d)] += 1;
+        }
+        let mut counted = vec![0u64; p.len()];
+        p.count_into(&dirs, &mut counted);
+        assert_eq!(counted, one_at_a_time, "{spec}");
+    }
+}
