@@ -32,7 +32,7 @@ use crate::geometry::{to_f64, Vec3};
 use crate::real::{Precision, Real};
 use crate::rng::{chunk_rng, HatRng};
 use crate::samplers::Sampler;
-use crate::stats::Partition;
+use crate::stats::{Partition, LOOKUP_BLOCK};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -222,13 +222,16 @@ impl<'p, P: Partition + ?Sized> CellCounts<'p, P> {
     }
 }
 
-/// Adds the cells of `dirs` to `counts`: the whole inner loop, on a slice and a partition
-/// borrowed apart so nothing is reloaded a direction. (Compiling this loop for AVX2 was tried
-/// and was slower: 13.2 ns a direction against 11.9 with the baseline instruction set.)
+/// Adds the cells of `dirs` to `counts`, a block at a time through the partition's own
+/// [`Partition::count_into`] (its look-ups in vector lanes, with the same cells as `cell`).
 #[inline(always)]
 fn bin<F: Real, P: Partition + ?Sized>(p: &P, dirs: &[Vec3<F>], counts: &mut [u64]) {
-    for &d in dirs {
-        counts[p.cell(to_f64(d))] += 1;
+    let mut block = [[0.0; 3]; LOOKUP_BLOCK];
+    for chunk in dirs.chunks(LOOKUP_BLOCK) {
+        for (b, &d) in block.iter_mut().zip(chunk) {
+            *b = to_f64(d);
+        }
+        p.count_into(&block[..chunk.len()], counts);
     }
 }
 

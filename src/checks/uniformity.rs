@@ -339,10 +339,14 @@ impl UniformityFamily {
     /// the chunk's floating-point sums and, for chunks within the marginal cap, its marginal
     /// values.
     ///
-    /// The chunk goes through in passes, one test at a time over the whole chunk: first the
-    /// vector checks (and the frame and transform), then each partition's cell look-ups
-    /// (one dynamic call a chunk, the look-up inlined into its loop), the harmonic sums, and
-    /// the serial pairs. The sums still add the directions in stream order.
+    /// The chunk goes through [`BLOCK`] directions at a time, and each block in passes, one
+    /// test at a time: first the vector checks (and the frame and transform), then each
+    /// partition's cell look-ups (one dynamic call a block, the look-up inlined into its
+    /// loop), the harmonic sums, and the serial pairs. The loops of the passes are
+    /// branch-free where the data is random and run in AVX2 lanes where the CPU has them
+    /// ([`with_widest_vectors`]), with the same bits as the baseline build. The sums still
+    /// add the directions in stream order, and the serial pairs run on across blocks as
+    /// they did across the whole chunk.
     fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
         let keep = if self.spec.marginals {

@@ -115,20 +115,24 @@ impl VectorStats {
         units.clear();
         units.resize(dirs.len(), [0.0; 3]);
         let mut usual = true;
-        let mut max_err: f64 = 0.0;
+        // The largest error by its bit pattern: for floats >= 0 the patterns order as the
+        // values do, and an integer maximum vectorizes where a float one (NaN rules) does not.
+        let mut max_err_bits = 0u64;
         for (u, &d) in units.iter_mut().zip(dirs) {
             let omega = to_f64(d);
             let n2 = dot(omega, omega);
             let len = n2.sqrt();
             *u = [omega[0] / len, omega[1] / len, omega[2] / len];
             let err = (len - 1.0).abs();
-            // `&`, not `&&`, and a select for the maximum: no jumps, so the loop vectorizes.
+            // `&`, not `&&`: no jumps, so the loop vectorizes.
             usual &= n2.is_finite() & (n2 > 1e-200) & (err <= norm_tol);
-            max_err = if err > max_err { err } else { max_err };
+            max_err_bits = max_err_bits.max(err.to_bits());
         }
         if !usual {
             return false;
         }
+        // Every error is finite and >= 0 here, so this is the largest of them.
+        let max_err = f64::from_bits(max_err_bits);
         self.n += dirs.len() as u64;
         if max_err > self.max_norm_error {
             self.max_norm_error = max_err;
