@@ -406,7 +406,8 @@ impl UniformityFamily {
     /// Sobolev and serial sums over them, each sum in stream order (vectorized for the
     /// widest unit the CPU has, with the same bits).
     fn harmonic_sums(&self, pit: &[Vec3<f64>], sums: &mut ChunkSums) {
-        const HARMONIC_BLOCK: usize = 256;
+        // 24 KB of polynomials: the passes over them read from L1.
+        const HARMONIC_BLOCK: usize = 128;
         let (sobolev, serial) = (self.spec.sobolev, self.serial_pairs.is_some());
         with_widest_vectors(
             #[inline(always)]

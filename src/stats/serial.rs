@@ -112,13 +112,17 @@ struct MomentRows<const R: usize> {
 }
 
 impl<const R: usize> MomentRows<R> {
-    /// A direction with features `f`: the same operations as [`SerialMoments::push_polynomials`].
+    /// A direction with features `f`: the same operations as [`SerialMoments::push_polynomials`]
+    /// on rows `a..a + R` (of which only `b >= a` is kept: for the rows' products of the
+    /// square, columns from `a` on, so that the range is known when `a` is).
     #[inline(always)]
     fn add(&mut self, a: usize, f: &[f64; DIM]) {
         for r in 0..R {
             self.sum[r] += f[a + r];
-            for (s, &fb) in self.square[r].iter_mut().zip(f) {
-                *s += f[a + r] * fb;
+            for b in a..DIM {
+                if b >= a + r {
+                    self.square[r][b] += f[a + r] * f[b];
+                }
             }
         }
     }
@@ -155,10 +159,9 @@ impl SerialMoments {
         self.n += 1;
         for a in 0..DIM {
             self.sum[a] += f[a];
-            // The whole square, though only `a <= b` is read: rows of fixed length vectorise,
-            // and each entry still adds its terms in stream order.
-            for (s, &fb) in self.square[a].iter_mut().zip(&f) {
-                *s += f[a] * fb;
+            // Only `a <= b` is read (the square is symmetric); the rest stays 0.
+            for b in a..DIM {
+                self.square[a][b] += f[a] * f[b];
             }
         }
         if let Some(prev) = self.previous {
