@@ -16,8 +16,10 @@
 //! - a lobe: `(delta phi / 2 pi)` times its mass in the row's versine band, by cubature of its
 //!   pdf ([`crate::stats::density_cells`]).
 
+use super::sorted_edges::SortedEdges;
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
+use crate::fastmath::select_f64;
 use crate::geometry::Vec3;
 use crate::stats::{CellProbabilities, Partition};
 use crate::targets::Target;
@@ -29,38 +31,37 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// a test's work per direction: the row by comparing `-z` with the sorted `-cos(theta_j)` of
 /// the inner row edges, the column by comparing a pseudo-angle (the "diamond angle", a
 /// monotone function of phi computed with one division) with the pseudo-angles of the inner
-/// column edges. Both are binary searches; the result equals the cell of `(theta, phi)` except
+/// column edges. Both are bucket-table look-ups ([`SortedEdges`]); the result equals the cell of `(theta, phi)` except
 /// within rounding of an edge.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LatLongCells {
     nphi: usize,
     ntheta: usize,
     /// `-cos(theta_j)` for j = 1 .. ntheta - 1, increasing.
-    neg_cos_edges: Vec<f64>,
+    neg_cos_edges: SortedEdges,
     /// `diamond_angle(cos phi_i, sin phi_i)` for i = 1 .. nphi - 1, increasing.
-    diamond_edges: Vec<f64>,
+    diamond_edges: SortedEdges,
 }
 
 /// A monotone stand-in for `phi in [0, 2 pi)`: `y / (|x| + |y|)` unfolded over the four
 /// quadrants into [0, 4). Ordering directions by it orders them by azimuth.
+///
+/// Branch-free (the quadrant of a random direction is unpredictable): the quadrant's base and
+/// the coordinate that grows with phi across it (`y`, `|x|`, `|y|`, `x`) are picked by
+/// masked selects; `0 + y / s` is `y / s` bit for bit for `y >= 0`.
 #[inline(always)]
 pub(crate) fn diamond_angle(x: f64, y: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let s = ax + ay;
-    if s.is_nan() || s == 0.0 {
-        return 0.0;
-    }
-    if y >= 0.0 {
-        if x >= 0.0 {
-            y / s
-        } else {
-            1.0 + ax / s
-        }
-    } else if x < 0.0 {
-        2.0 + ay / s
-    } else {
-        3.0 + x / s
-    }
+    let (upper, right) = (y >= 0.0, x >= 0.0);
+    let grows = select_f64(upper == right, ay, ax);
+    let base = select_f64(
+        upper,
+        select_f64(right, 0.0, 1.0),
+        select_f64(right, 3.0, 2.0),
+    );
+    // Zero and NaN sums (a pole, a non-finite vector) give 0.
+    select_f64(s > 0.0, base + grows / s, 0.0)
 }
 
 /// `cos a - cos b` without cancellation.
@@ -84,11 +85,13 @@ impl LatLongCells {
                 diamond_angle(c, s)
             })
             .collect();
+        // Buckets narrower than the closest edges (at the poles, 1 - cos(pi / ntheta)), so
+        // that a look-up steps over one or two.
         Ok(LatLongCells {
             nphi,
             ntheta,
-            neg_cos_edges,
-            diamond_edges,
+            neg_cos_edges: SortedEdges::new(neg_cos_edges, -1.0, 1.0, (64 * ntheta).min(1 << 16)),
+            diamond_edges: SortedEdges::new(diamond_edges, 0.0, 4.0, (8 * nphi).min(1 << 16)),
         })
     }
 
@@ -124,10 +127,8 @@ impl Partition for LatLongCells {
         }
         let len = len2.sqrt();
         let nz = if len > 0.0 { -z / len } else { 0.0 };
-        let j = self.neg_cos_edges.partition_point(|&e| e <= nz);
-        let i = self
-            .diamond_edges
-            .partition_point(|&e| e <= diamond_angle(x, y));
+        let j = self.neg_cos_edges.count_at_most(nz);
+        let i = self.diamond_edges.count_at_most(diamond_angle(x, y));
         j.min(self.ntheta - 1) * self.nphi + i.min(self.nphi - 1)
     }
 

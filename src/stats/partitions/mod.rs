@@ -23,6 +23,7 @@ mod fitted_rings;
 mod healpix;
 mod lat_long_cells;
 mod rotated;
+mod sorted_edges;
 
 pub use cube_face::CubeFacePartition;
 pub use fitted_rings::versine_about_z;
