@@ -6,9 +6,10 @@
 //! - `generate`: chunks of `CHUNK` directions drawn by `fill_f32` from their chunk
 //!   generators, as the engine draws them, and dropped;
 //! - `generate+bin`: `hatbox::checks::binning::count_cells`, the counting engine every binned
-//!   test uses (the same chunks, each direction counted in `CubeFacePartition::cell`, a generic
-//!   call inlined into the loop, counts merged exactly);
-//! - `bin`: 2^20 directions made once, binned 96 times over (100,663,296 cell look-ups).
+//!   test uses (the same chunks, counted a block at a time by `Partition::count_into`, the
+//!   look-ups in vector lanes, counts merged exactly);
+//! - `bin`: 2^20 directions made once, binned 96 times over (100,663,296 cell look-ups), the
+//!   same way.
 //!
 //! After the criterion groups (under `cargo bench` only) it prints its own summary: the
 //! median of 5 runs of each, samples per second, and the ratio of generate+bin to generate.
@@ -75,9 +76,15 @@ fn bin(p: &CubeFacePartition, dirs: &[Vec3<f32>]) -> u64 {
         .par_iter()
         .map(|part| {
             let mut counts = vec![0u64; p.len()];
+            // As the engine bins: a block converted to f64, then the partition's own
+            // `count_into` (its look-ups in vector lanes).
+            let mut block = [[0.0f64; 3]; 256];
             for _ in 0..BIN_REPEATS {
-                for &d in black_box(*part) {
-                    counts[p.cell(to_f64(d))] += 1;
+                for chunk in black_box(*part).chunks(block.len()) {
+                    for (b, &d) in block.iter_mut().zip(chunk) {
+                        *b = to_f64(d);
+                    }
+                    p.count_into(&block[..chunk.len()], &mut counts);
                 }
             }
             counts
