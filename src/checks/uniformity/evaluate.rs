@@ -190,12 +190,20 @@ fn serial_tests(sp: &SerialPairs, data: &FamilyData, tests: &mut Vec<FamilyTest>
 
 /// KS and Anderson-Darling on the marginals `w` and `phi / 2 pi` of the kept directions.
 fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
-    use rayon::slice::ParallelSliceMut;
     let m = data.marginal_w.len() as u64;
-    for (label, values) in [("w", &data.marginal_w), ("phi", &data.marginal_phi)] {
-        // Sorted once, in parallel, for both tests.
+    // Each marginal sorted once for both tests, the two side by side, one thread each: at
+    // 2^22 values on 2 cores that takes 200-210 ms against 220-255 ms for two parallel
+    // sorts in turn, whose first partition of the whole slice runs on one thread.
+    let sorted_clamped = |values: &[f64]| {
         let mut sorted: Vec<f64> = values.iter().map(|x| x.clamp(0.0, 1.0)).collect();
-        sorted.par_sort_unstable_by(f64::total_cmp);
+        sorted.sort_unstable_by(f64::total_cmp);
+        sorted
+    };
+    let (w, phi) = rayon::join(
+        || sorted_clamped(&data.marginal_w),
+        || sorted_clamped(&data.marginal_phi),
+    );
+    for (label, sorted) in [("w", w), ("phi", phi)] {
         for test in ["ks", "ad"] {
             let name = format!("{test}-{label}");
             let result = if m < MARGINAL_MIN_SAMPLES {
