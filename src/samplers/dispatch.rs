@@ -19,20 +19,22 @@
 //! order in every lane, and the one conversion a width changes ([`int53_to_f64`]) is exact.
 
 /// `n as f64` for `n < 2^53`, exact either way. `NATIVE = false` avoids the integer-to-float
-/// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on: `n` is
-/// split as `hi 2^32 + lo`, each half is placed in the significand of a float with a fixed
-/// exponent (`2^84 + hi 2^32`, `2^52 + lo`, exact), the fixed parts are subtracted (exact),
-/// and the sum `hi 2^32 + lo < 2^53` is exact too.
+/// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on. The
+/// float with exponent field `0x433` and significand bits `n mod 2^52` is `2^52 + (n mod
+/// 2^52)`; bit 52 of `n` falls on the exponent field's lowest bit, which `0x433` has set, so
+/// OR-ing in all of `n` makes that float. It is `n` when bit 52 is set; otherwise subtracting
+/// `2^52` leaves `n`, exactly (both in [2^52, 2^53)). Five integer and float operations a
+/// lane, against eight for a split into 32-bit halves.
 #[inline(always)]
 pub(crate) fn int53_to_f64<const NATIVE: bool>(n: u64) -> f64 {
     if NATIVE {
         n as f64
     } else {
-        const TWO_84: f64 = 19_342_813_113_834_066_795_298_816.0;
-        const TWO_52: f64 = 4_503_599_627_370_496.0;
-        let hi = f64::from_bits(0x4530_0000_0000_0000 | (n >> 32)) - TWO_84;
-        let lo = f64::from_bits(0x4330_0000_0000_0000 | (n & 0xffff_ffff)) - TWO_52;
-        hi + lo
+        const TWO_52_BITS: u64 = 0x4330_0000_0000_0000;
+        let m = f64::from_bits(TWO_52_BITS | n);
+        // All ones when bit 52 is clear (n < 2^53, so n >> 52 is 0 or 1), else zero.
+        let bit_52_clear = (n >> 52).wrapping_sub(1);
+        m - f64::from_bits(TWO_52_BITS & bit_52_clear)
     }
 }
 

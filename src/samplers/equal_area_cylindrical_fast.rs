@@ -220,6 +220,9 @@ mod tests {
             1,
             (1 << 32) - 1,
             1 << 32,
+            (1 << 52) - 1,
+            1 << 52,
+            (1 << 52) + 1,
             (1 << 53) - 1,
             0x1234_5678_9abc,
         ];
@@ -235,7 +238,7 @@ mod tests {
     #[test]
     fn batch_equals_single_samples() {
         // Lengths around both block sizes: full blocks and tails. The dispatched fill runs the
-        // best variant for this CPU; the baseline body (split conversion) is checked as well.
+        // best variant for this CPU; the baseline body (the conversion without packed 64-bit instructions) is checked as well.
         let s = EqualAreaCylindricalFast::new();
         crate::samplers::assert_batch_equals_single(
             &s,
