@@ -191,36 +191,40 @@ fn serial_tests(sp: &SerialPairs, data: &FamilyData, tests: &mut Vec<FamilyTest>
 /// KS and Anderson-Darling on the marginals `w` and `phi / 2 pi` of the kept directions.
 fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
     let m = data.marginal_w.len() as u64;
-    // Each marginal sorted once for both tests, the two side by side, one thread each: at
-    // 2^22 values on 2 cores that takes 200-210 ms against 220-255 ms for two parallel
-    // sorts in turn, whose first partition of the whole slice runs on one thread.
-    let sorted_clamped = |values: &[f64]| {
-        let mut sorted: Vec<f64> = values.iter().map(|x| x.clamp(0.0, 1.0)).collect();
-        sorted.sort_unstable_by(f64::total_cmp);
-        sorted
+    // Each marginal is sorted once for both of its tests, and the two marginals go side by
+    // side, one thread each: at 2^22 values on 2 cores the sorts take 200-210 ms against
+    // 220-255 ms for two parallel sorts in turn (whose first partition of the whole slice
+    // runs on one thread), and the tests' sums, each in its own order, overlap too.
+    let tested = |label: &str, values: &[f64]| -> [FamilyTest; 2] {
+        let sorted = (m >= MARGINAL_MIN_SAMPLES).then(|| {
+            let mut sorted: Vec<f64> = values.iter().map(|x| x.clamp(0.0, 1.0)).collect();
+            sorted.sort_unstable_by(f64::total_cmp);
+            sorted
+        });
+        ["ks", "ad"].map(|test| {
+            let name = format!("{test}-{label}");
+            let result = match &sorted {
+                None => Err(format!(
+                    "{m} directions; the {test} p-value needs at least {MARGINAL_MIN_SAMPLES}"
+                )),
+                Some(sorted) => {
+                    let s = if test == "ks" {
+                        kolmogorov_smirnov::ks_uniform_sorted(sorted)
+                    } else {
+                        anderson_darling::anderson_darling_uniform_sorted(sorted)
+                    };
+                    as_result(Ok(s), &name)
+                }
+            };
+            unbinned(name, result)
+        })
     };
     let (w, phi) = rayon::join(
-        || sorted_clamped(&data.marginal_w),
-        || sorted_clamped(&data.marginal_phi),
+        || tested("w", &data.marginal_w),
+        || tested("phi", &data.marginal_phi),
     );
-    for (label, sorted) in [("w", w), ("phi", phi)] {
-        for test in ["ks", "ad"] {
-            let name = format!("{test}-{label}");
-            let result = if m < MARGINAL_MIN_SAMPLES {
-                Err(format!(
-                    "{m} directions; the {test} p-value needs at least {MARGINAL_MIN_SAMPLES}"
-                ))
-            } else {
-                let s = if test == "ks" {
-                    kolmogorov_smirnov::ks_uniform_sorted(&sorted)
-                } else {
-                    anderson_darling::anderson_darling_uniform_sorted(&sorted)
-                };
-                as_result(Ok(s), &name)
-            };
-            tests.push(unbinned(name, result));
-        }
-    }
+    tests.extend(w);
+    tests.extend(phi);
 }
 
 /// A test's outcome as the family records it: the statistic under the family's name for the
