@@ -33,9 +33,7 @@
 //! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
 //! bit-identical for any number of threads.
 
-use crate::checks::binning::{
-    self, add_counts, ChunkSource, Generated, ReadAhead, SamplerDraw, Tally,
-};
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
 use crate::error::HatboxError;
 use crate::fastmath::with_widest_vectors;
 use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
@@ -62,9 +60,6 @@ pub use verdict::{FamilyVerdict, GateRow};
 pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave of a generated stream; bounds the Sobolev partials.
 const WAVE: usize = 64;
-/// Chunks per wave of a file: two waves are in memory (one counted, the next being read),
-/// 2 x 16 x 1.5 MB.
-const READ_WAVE: usize = 16;
 /// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
 /// and in the uniform space (24 bytes a direction each) stay in the core's L2 cache beside
 /// the partitions' count tables from pass to pass, where a whole chunk's (1.5 MB a copy)
@@ -535,43 +530,6 @@ impl UniformityFamily {
         data
     }
 
-    /// Runs the family over directions read from `reader`, [`CHUNK`] at a time, until it is
-    /// exhausted. Reading is sequential and overlaps the counting: while one wave of
-    /// [`READ_WAVE`] chunks is processed in parallel, the next is read into the buffers of
-    /// the one before, so the reader's time hides behind the tests' and no wave faults in
-    /// fresh pages. Which chunk holds which directions, and so every result, is as if the
-    /// file were read whole first.
-    pub fn run_reader(
-        &self,
-        reader: &mut dyn DirectionReader,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<FamilyData, HatboxError> {
-        let mut data = self.empty_data();
-        let mut spare = Vec::new();
-        let (mut wave, mut last) = read_wave(reader, &mut spare)?;
-        let (mut k0, mut done) = (0u64, 0u64);
-        while !wave.is_empty() {
-            let k1 = k0 + wave.len() as u64;
-            done += wave.iter().map(|c| c.len() as u64).sum::<u64>();
-            let source = ReadAhead { k0, wave };
-            let (next, ()) = rayon::join(
-                || {
-                    if last {
-                        Ok((Vec::new(), true))
-                    } else {
-                        read_wave(reader, &mut spare)
-                    }
-                },
-                || self.run_wave(&mut data, &source, k0..k1),
-            );
-            progress(done);
-            spare = source.wave;
-            (wave, last) = next?;
-            k0 = k1;
-        }
-        Ok(data)
-    }
-
     /// One wave: chunks `range` of `source` are processed in parallel by the counting engine;
     /// exact quantities merge in any order, Sobolev sums in chunk order.
     fn run_wave<S: ChunkSource>(
@@ -595,31 +553,6 @@ impl UniformityFamily {
             data.marginal_phi.extend(c.marginal_phi);
         }
     }
-}
-
-/// Chunks of directions read from a file, in stream order.
-type Wave = Vec<Vec<Vec3<f64>>>;
-
-/// Reads up to [`READ_WAVE`] chunks of `reader` into the buffers of `spare` (new ones when
-/// it runs out); true when the reader is exhausted, which a short chunk shows.
-fn read_wave(
-    reader: &mut dyn DirectionReader,
-    spare: &mut Wave,
-) -> Result<(Wave, bool), HatboxError> {
-    let mut wave = Vec::with_capacity(READ_WAVE);
-    while wave.len() < READ_WAVE {
-        let mut buf = spare.pop().unwrap_or_else(|| Vec::with_capacity(CHUNK));
-        buf.clear();
-        let got = reader.read(&mut buf, CHUNK)?;
-        if got == 0 {
-            return Ok((wave, true));
-        }
-        wave.push(buf);
-        if got < CHUNK {
-            return Ok((wave, true));
-        }
-    }
-    Ok((wave, false))
 }
 
 /// The floating-point sums of one chunk, merged in chunk order, and its marginal values.
