@@ -53,6 +53,7 @@ mod evaluate;
 mod readers;
 mod spec;
 mod verdict;
+pub(crate) use readers::{for_each_wave, DirectionsOnly};
 pub use readers::{with_threads, DirectionReader, IterReader, MAX_THREADS};
 pub use spec::FamilySpec;
 pub use verdict::{FamilyVerdict, GateRow};

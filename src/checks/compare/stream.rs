@@ -11,10 +11,8 @@
 //! directions within a chunk only (a chunk join forms no pair).
 
 use super::ComparisonFamily;
-use crate::checks::binning::{
-    self, add_counts, ChunkSource, Generated, ReadAhead, SamplerDraw, Tally,
-};
-use crate::checks::uniformity::{DirectionReader, CHUNK};
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
+use crate::checks::uniformity::{for_each_wave, DirectionReader, DirectionsOnly, CHUNK};
 use crate::error::HatboxError;
 use crate::geometry::{dot, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
@@ -179,43 +177,22 @@ impl ComparisonFamily {
         }
     }
 
-    /// Summarises every direction `reader` holds, `WAVE` chunks in memory at a time;
-    /// `precision` is the precision they were stored in (it sets the unit-norm tolerance).
-    /// Reading is sequential, counting parallel. A reader's reported pdfs are dropped as they
-    /// come (the reported pdfs are compared in a pass of their own).
+    /// Summarises every direction `reader` holds, `WAVE` chunks a wave (two waves in memory:
+    /// one counted while the next is read, [`for_each_wave`]); `precision` is the precision
+    /// they were stored in (it sets the unit-norm tolerance). A reader's reported pdfs are
+    /// dropped as they come (the reported pdfs are compared in a pass of their own).
     pub fn summarize_reader(
         &self,
         reader: &mut dyn DirectionReader,
         precision: Precision,
     ) -> Result<StreamSummary, HatboxError> {
         let mut s = self.empty_summary(precision);
-        let mut pdfs = Vec::new();
-        let mut k0 = 0u64;
-        loop {
-            let mut wave: Vec<Vec<Vec3<f64>>> = Vec::with_capacity(WAVE as usize);
-            let mut ended = false;
-            while wave.len() < WAVE as usize {
-                let mut buf = Vec::with_capacity(CHUNK);
-                let got = reader.read(&mut buf, CHUNK)?;
-                reader.take_reported_pdfs(&mut pdfs);
-                pdfs.clear();
-                if got > 0 {
-                    wave.push(buf);
-                }
-                // A short read is the end: chunk k must start at direction k CHUNK.
-                if got < CHUNK {
-                    ended = true;
-                    break;
-                }
-            }
-            let k1 = k0 + wave.len() as u64;
-            self.run_wave(&mut s, &ReadAhead { k0, wave }, k0..k1);
-            k0 = k1;
-            if ended {
-                s.columns = reader.columns();
-                return Ok(s);
-            }
-        }
+        for_each_wave(&mut DirectionsOnly::new(reader), WAVE as usize, |source| {
+            let k1 = source.k0 + source.wave.len() as u64;
+            self.run_wave(&mut s, source, source.k0..k1);
+        })?;
+        s.columns = reader.columns();
+        Ok(s)
     }
 
     /// Summarises `n` directions of `sampler` in `precision`, chunk `k` drawn from

@@ -22,21 +22,23 @@ pub trait DirectionReader: Send {
     fn take_reported_pdfs(&mut self, _out: &mut Vec<f64>) {}
 }
 
-/// Chunks per wave of a file: two waves are in memory (one counted, the next being read),
-/// 2 x 16 x 1.5 MB.
+/// Chunks per wave of a file for the uniformity family: two waves are in memory (one
+/// counted, the next being read), 2 x 16 x 1.5 MB.
 const READ_WAVE: usize = 16;
 
 /// Chunks of directions read from a file, in stream order.
 type Wave = Vec<Vec<Vec3<f64>>>;
 
-/// Reads up to [`READ_WAVE`] chunks of `reader` into the buffers of `spare` (new ones when
-/// it runs out); true when the reader is exhausted, which a short chunk shows.
+/// Reads up to `chunks` chunks of `reader` into the buffers of `spare` (new ones when it
+/// runs out); true when the reader is exhausted, which a short chunk shows (chunk `k` must
+/// start at direction `k CHUNK`).
 fn read_wave(
     reader: &mut dyn DirectionReader,
+    chunks: usize,
     spare: &mut Wave,
 ) -> Result<(Wave, bool), HatboxError> {
-    let mut wave = Vec::with_capacity(READ_WAVE);
-    while wave.len() < READ_WAVE {
+    let mut wave = Vec::with_capacity(chunks);
+    while wave.len() < chunks {
         let mut buf = spare.pop().unwrap_or_else(|| Vec::with_capacity(CHUNK));
         buf.clear();
         let got = reader.read(&mut buf, CHUNK)?;
@@ -51,42 +53,88 @@ fn read_wave(
     Ok((wave, false))
 }
 
+/// Hands every wave of `chunks` chunks of `reader` to `count`, in order, until the reader is
+/// exhausted. Reading is sequential and overlaps the counting: while `count` processes one
+/// wave (in parallel, as the engine does), the next is read into the buffers of the one
+/// before, so the reader's time hides behind the tests' and no wave faults in fresh pages.
+/// Which chunk holds which directions, and so every result, is as if the file were read
+/// whole first. A read error ends the run with that error.
+pub(crate) fn for_each_wave(
+    reader: &mut dyn DirectionReader,
+    chunks: usize,
+    mut count: impl FnMut(&ReadAhead) + Send,
+) -> Result<(), HatboxError> {
+    let mut spare = Vec::new();
+    let (mut wave, mut last) = read_wave(reader, chunks, &mut spare)?;
+    let mut k0 = 0u64;
+    while !wave.is_empty() {
+        let k1 = k0 + wave.len() as u64;
+        let source = ReadAhead { k0, wave };
+        let (next, ()) = rayon::join(
+            || {
+                if last {
+                    Ok((Vec::new(), true))
+                } else {
+                    read_wave(reader, chunks, &mut spare)
+                }
+            },
+            || count(&source),
+        );
+        spare = source.wave;
+        (wave, last) = next?;
+        k0 = k1;
+    }
+    Ok(())
+}
+
 impl UniformityFamily {
     /// Runs the family over directions read from `reader`, [`CHUNK`] at a time, until it is
-    /// exhausted. Reading is sequential and overlaps the counting: while one wave of
-    /// [`READ_WAVE`] chunks is processed in parallel, the next is read into the buffers of
-    /// the one before, so the reader's time hides behind the tests' and no wave faults in
-    /// fresh pages. Which chunk holds which directions, and so every result, is as if the
-    /// file were read whole first.
+    /// exhausted, [`READ_WAVE`] chunks a wave ([`for_each_wave`]). `progress` is told how
+    /// many directions are done.
     pub fn run_reader(
         &self,
         reader: &mut dyn DirectionReader,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<FamilyData, HatboxError> {
         let mut data = self.empty_data();
-        let mut spare = Vec::new();
-        let (mut wave, mut last) = read_wave(reader, &mut spare)?;
-        let (mut k0, mut done) = (0u64, 0u64);
-        while !wave.is_empty() {
-            let k1 = k0 + wave.len() as u64;
-            done += wave.iter().map(|c| c.len() as u64).sum::<u64>();
-            let source = ReadAhead { k0, wave };
-            let (next, ()) = rayon::join(
-                || {
-                    if last {
-                        Ok((Vec::new(), true))
-                    } else {
-                        read_wave(reader, &mut spare)
-                    }
-                },
-                || self.run_wave(&mut data, &source, k0..k1),
-            );
+        let mut done = 0u64;
+        for_each_wave(reader, READ_WAVE, |source| {
+            let k1 = source.k0 + source.wave.len() as u64;
+            self.run_wave(&mut data, source, source.k0..k1);
+            done += source.wave.iter().map(|c| c.len() as u64).sum::<u64>();
             progress(done);
-            spare = source.wave;
-            (wave, last) = next?;
-            k0 = k1;
-        }
+        })?;
         Ok(data)
+    }
+}
+
+/// A reader whose reported pdfs are dropped as they come, for a pass that tests only the
+/// directions.
+pub(crate) struct DirectionsOnly<'a> {
+    inner: &'a mut dyn DirectionReader,
+    pdfs: Vec<f64>,
+}
+
+impl<'a> DirectionsOnly<'a> {
+    /// `inner`, its pdfs dropped.
+    pub(crate) fn new(inner: &'a mut dyn DirectionReader) -> DirectionsOnly<'a> {
+        DirectionsOnly {
+            inner,
+            pdfs: Vec::new(),
+        }
+    }
+}
+
+impl DirectionReader for DirectionsOnly<'_> {
+    fn read(&mut self, out: &mut Vec<Vec3<f64>>, max: usize) -> Result<usize, HatboxError> {
+        let got = self.inner.read(out, max)?;
+        self.inner.take_reported_pdfs(&mut self.pdfs);
+        self.pdfs.clear();
+        Ok(got)
+    }
+
+    fn columns(&self) -> usize {
+        self.inner.columns()
     }
 }
 
