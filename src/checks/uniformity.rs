@@ -165,6 +165,8 @@ pub struct UniformityFamily {
     spec: FamilySpec,
     frame: Option<[Vec3<f64>; 3]>,
     target_z: Target,
+    /// `target_z.support_versine()`, once (a cap's is a sine).
+    support_versine_z: f64,
     binnings: Vec<Binning>,
     serial_pairs: Option<SerialPairs>,
     needs_pit: bool,
@@ -292,6 +294,7 @@ impl UniformityFamily {
             pdf_integral: PdfIntegral::of(&target_z)?,
             spec,
             frame,
+            support_versine_z: target_z.support_versine(),
             target_z,
             binnings,
             serial_pairs,
@@ -495,7 +498,9 @@ impl UniformityFamily {
         };
         let l = self.target_z.nudge_into_support(l);
         if self.needs_pit || kept {
-            let (w, phi) = self.target_z.own_coordinates(l);
+            let (w, phi) = self
+                .target_z
+                .own_coordinates_in_cap(l, self.support_versine_z);
             if self.needs_pit {
                 pit.push(uniform_from_own_coordinates(w, phi));
             }
