@@ -66,6 +66,13 @@ pub struct ReadAhead {
     pub wave: Vec<Vec<Vec3<f64>>>,
 }
 
+impl ReadAhead {
+    /// The indices of the wave's chunks.
+    pub fn chunks(&self) -> Range<u64> {
+        self.k0..self.k0 + self.wave.len() as u64
+    }
+}
+
 impl ChunkSource for ReadAhead {
     type Scratch = ();
     fn feed<T: Tally>(&self, k: u64, _: &mut (), tally: &mut T) {

@@ -33,22 +33,24 @@
 //! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
 //! bit-identical for any number of threads.
 
-use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
+use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw};
 use crate::error::HatboxError;
 use crate::fastmath::with_widest_vectors;
-use crate::geometry::{frame_from_axis, to_f64, to_frame, Vec3};
-use crate::real::{Precision, Real};
+use crate::geometry::{frame_from_axis, Vec3};
+use crate::real::Precision;
 use crate::samplers::Sampler;
 use crate::stats::partitions::CubeFacePartition;
 use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
-use crate::stats::spherical_harmonics::{polynomials, COUNT as HARMONICS};
-use crate::stats::vectors::{norm_tolerance, VectorStats};
+use crate::stats::spherical_harmonics::COUNT as HARMONICS;
+use crate::stats::vectors::VectorStats;
 use crate::stats::{PValue, Partition, TestStat, LOOKUP_BLOCK};
-use crate::targets::{uniform_from_own_coordinates, Target, Z_AXIS};
+use crate::targets::{Target, Z_AXIS};
 use binnings::TargetKind;
+use chunk::Partial;
 
 mod binnings;
+mod chunk;
 mod evaluate;
 mod readers;
 mod spec;
@@ -61,11 +63,6 @@ pub use verdict::{FamilyVerdict, GateRow};
 pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave of a generated stream; bounds the Sobolev partials.
 const WAVE: usize = 64;
-/// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
-/// and in the uniform space (24 bytes a direction each) stay in the core's L2 cache beside
-/// the partitions' count tables from pass to pass, where a whole chunk's (1.5 MB a copy)
-/// would not.
-const BLOCK: usize = 2048;
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
 pub const SOBOLEV_MIN_SAMPLES: u64 = 100;
 /// Below this many directions the KS and AD p-values are not trusted.
@@ -337,181 +334,6 @@ impl UniformityFamily {
         vec![0u64; self.serial_pairs.as_ref().map_or(0, SerialPairs::cells)]
     }
 
-    /// Processes chunk `k` of directions: counts and vector stats go into `acc`; returns
-    /// the chunk's floating-point sums and, for chunks within the marginal cap, its marginal
-    /// values.
-    ///
-    /// The chunk goes through [`BLOCK`] directions at a time, and each block in passes, one
-    /// test at a time: first the vector checks (and the frame and transform), then each
-    /// partition's cell look-ups (one dynamic call a block, the look-up inlined into its
-    /// loop), the harmonic sums, and the serial pairs. The loops of the passes are
-    /// branch-free where the data is random and run in AVX2 lanes where the CPU has them
-    /// ([`with_widest_vectors`]), with the same bits as the baseline build. The sums still
-    /// add the directions in stream order, and the serial pairs run on across blocks as
-    /// they did across the whole chunk.
-    fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
-        let first = k * CHUNK as u64;
-        let keep = if self.spec.marginals {
-            (self.spec.marginal_cap as u64)
-                .saturating_sub(first)
-                .min(dirs.len() as u64) as usize
-        } else {
-            0
-        };
-        let Partial {
-            vectors,
-            counts,
-            serial_counts,
-            local,
-            pit,
-            ..
-        } = acc;
-        let mut sums = ChunkSums {
-            k,
-            sobolev: SobolevAccumulator::default(),
-            serial: SerialMoments::default(),
-            marginal_w: Vec::with_capacity(keep),
-            marginal_phi: Vec::with_capacity(keep),
-        };
-        // The first member of a serial pair whose second is in the next block.
-        let mut pending: Option<usize> = None;
-        for (b, block) in dirs.chunks(BLOCK).enumerate() {
-            let start = b * BLOCK;
-            let keep = keep.saturating_sub(start).min(block.len());
-            self.testable_directions(
-                first + start as u64,
-                block,
-                keep,
-                vectors,
-                (local, pit),
-                (&mut sums.marginal_w, &mut sums.marginal_phi),
-            );
-            let pit: &[Vec3<f64>] = if self.needs_pit { pit } else { local };
-            for (b, counts) in self.binnings.iter().zip(counts.iter_mut()) {
-                let x = match b.space {
-                    Space::Local => &local[..],
-                    Space::Pit => pit,
-                };
-                b.partition.count_into(x, counts);
-            }
-            if self.spec.sobolev || self.serial_pairs.is_some() {
-                self.harmonic_sums(pit, &mut sums);
-            }
-            if let Some(sp) = &self.serial_pairs {
-                pending = sp.count_pairs(pit, pending, serial_counts);
-            }
-        }
-        sums
-    }
-
-    /// The harmonic pass: the polynomials of a few hundred directions at a time, then the
-    /// Sobolev and serial sums over them, each sum in stream order (vectorized for the
-    /// widest unit the CPU has, with the same bits).
-    fn harmonic_sums(&self, pit: &[Vec3<f64>], sums: &mut ChunkSums) {
-        // 24 KB of polynomials: the passes over them read from L1.
-        const HARMONIC_BLOCK: usize = 128;
-        let (sobolev, serial) = (self.spec.sobolev, self.serial_pairs.is_some());
-        with_widest_vectors(
-            #[inline(always)]
-            || {
-                let mut polys = [[0.0; HARMONICS]; HARMONIC_BLOCK];
-                for block in pit.chunks(HARMONIC_BLOCK) {
-                    for (p, &x) in polys.iter_mut().zip(block) {
-                        *p = polynomials(x);
-                    }
-                    let polys = &polys[..block.len()];
-                    if sobolev {
-                        sums.sobolev.push_block(polys);
-                    }
-                    if serial {
-                        sums.serial.push_block(polys);
-                    }
-                }
-            },
-        )
-    }
-
-    /// The vector-check pass of a block whose first direction has stream index `first`:
-    /// records every direction in `vectors`, and puts each testable one, in the target's frame
-    /// and nudged into its support, in `local` (and its probability integral transform in
-    /// `pit` when the family needs it). Appends the marginal values `(w, phi / 2 pi)` of the
-    /// testable directions among the block's first `keep` to `marginals`.
-    fn testable_directions<F: Real>(
-        &self,
-        first: u64,
-        dirs: &[Vec3<F>],
-        keep: usize,
-        vectors: &mut VectorStats,
-        (local, pit): (&mut Vec<Vec3<f64>>, &mut Vec<Vec3<f64>>),
-        (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
-    ) {
-        let tol = norm_tolerance(self.spec.precision);
-        let target = &self.spec.target;
-        pit.clear();
-        let in_place = !matches!(target, Target::UniformSphere)
-            || !matches!(self.target_z, Target::UniformSphere)
-            || self.frame.is_some()
-            || self.needs_pit
-            || keep > 0;
-        // The usual block, every direction finite and unit: the unit vectors in vector lanes,
-        // then what the target needs of each, in place.
-        let usual = with_widest_vectors(
-            #[inline(always)]
-            || vectors.record_unit_block(dirs, tol, local),
-        );
-        if usual {
-            if in_place {
-                let support_tol = target.support_versine() * tol + tol;
-                for (i, l) in local.iter_mut().enumerate() {
-                    if !target.in_support(*l, support_tol) {
-                        vectors.record_out_of_support(first + i as u64);
-                    }
-                    *l = self.in_target_frame(*l, i < keep, pit, (mw, mphi));
-                }
-            }
-            return;
-        }
-        local.clear();
-        pit.clear();
-        for (i, &d) in dirs.iter().enumerate() {
-            let Some(unit) = vectors.record(first + i as u64, to_f64(d), tol, target) else {
-                continue;
-            };
-            local.push(self.in_target_frame(unit, i < keep, pit, (mw, mphi)));
-        }
-    }
-
-    /// A testable unit direction in the target's frame, nudged into its support; its
-    /// transform goes into `pit` when the family needs it, and its marginal values into
-    /// `marginals` when it is `kept`.
-    #[inline(always)]
-    fn in_target_frame(
-        &self,
-        unit: Vec3<f64>,
-        kept: bool,
-        pit: &mut Vec<Vec3<f64>>,
-        (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
-    ) -> Vec3<f64> {
-        let l = match &self.frame {
-            Some(f) => to_frame(f, unit),
-            None => unit,
-        };
-        let l = self.target_z.nudge_into_support(l);
-        if self.needs_pit || kept {
-            let (w, phi) = self
-                .target_z
-                .own_coordinates_in_cap(l, self.support_versine_z);
-            if self.needs_pit {
-                pit.push(uniform_from_own_coordinates(w, phi));
-            }
-            if kept {
-                mw.push(w);
-                mphi.push(phi / std::f64::consts::TAU);
-            }
-        }
-        l
-    }
-
     /// Runs the family over `n` directions drawn from `sampler` in `precision`, chunk `k`
     /// from `chunk_rng(seed, stream, k)`. `progress` is told how many directions are done.
     pub fn run_sampler(
@@ -558,63 +380,5 @@ impl UniformityFamily {
             data.marginal_w.extend(c.marginal_w);
             data.marginal_phi.extend(c.marginal_phi);
         }
-    }
-}
-
-/// The floating-point sums of one chunk, merged in chunk order, and its marginal values.
-struct ChunkSums {
-    k: u64,
-    sobolev: SobolevAccumulator,
-    serial: SerialMoments,
-    marginal_w: Vec<f64>,
-    marginal_phi: Vec<f64>,
-}
-
-/// Per-worker accumulator of one wave.
-struct Partial<'f> {
-    family: &'f UniformityFamily,
-    vectors: VectorStats,
-    counts: Vec<Vec<u64>>,
-    serial_counts: Vec<u64>,
-    chunks: Vec<ChunkSums>,
-    /// Scratch of [`UniformityFamily::process_chunk`], reused from chunk to chunk: the
-    /// chunk's testable directions in the target's frame, and their transform.
-    local: Vec<Vec3<f64>>,
-    pit: Vec<Vec3<f64>>,
-}
-
-impl<'f> Partial<'f> {
-    fn new(f: &'f UniformityFamily) -> Partial<'f> {
-        Partial {
-            family: f,
-            vectors: VectorStats::default(),
-            counts: f
-                .binnings
-                .iter()
-                .map(|b| vec![0u64; b.partition.len()])
-                .collect(),
-            serial_counts: f.serial_cell_counts(),
-            chunks: Vec::new(),
-            local: Vec::new(),
-            pit: Vec::new(),
-        }
-    }
-}
-
-impl Tally for Partial<'_> {
-    fn add_chunk<F: Real>(&mut self, k: u64, dirs: &[Vec3<F>]) {
-        let family = self.family;
-        let sums = family.process_chunk(k, dirs, self);
-        self.chunks.push(sums);
-    }
-
-    fn merge(mut self, o: Self) -> Self {
-        self.vectors.merge(&o.vectors);
-        for (c, m) in self.counts.iter_mut().zip(&o.counts) {
-            add_counts(c, m);
-        }
-        add_counts(&mut self.serial_counts, &o.serial_counts);
-        self.chunks.extend(o.chunks);
-        self
     }
 }

@@ -238,7 +238,8 @@ mod tests {
     #[test]
     fn batch_equals_single_samples() {
         // Lengths around both block sizes: full blocks and tails. The dispatched fill runs the
-        // best variant for this CPU; the baseline body (the conversion without packed 64-bit instructions) is checked as well.
+        // best variant for this CPU; the baseline body (the conversion without packed 64-bit
+        // instructions) is checked as well.
         let s = EqualAreaCylindricalFast::new();
         crate::samplers::assert_batch_equals_single(
             &s,

@@ -212,7 +212,7 @@ pub trait Partition: Send + Sync {
     ///
     /// The look-ups of a block go into a buffer first and the counts after, so that a
     /// branch-free `cell` vectorizes, compiled for the widest vector unit the CPU has
-    /// ([`crate::fastmath::with_widest_vectors`]).
+    /// (`crate::fastmath::with_widest_vectors`).
     #[inline]
     fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
         crate::fastmath::with_widest_vectors(

@@ -298,18 +298,18 @@ impl Target {
     /// `w` exceeds 1 (or is undefined for the cosine target's lower half, where it returns
     /// `1 + h - 1 > 1`).
     pub fn own_coordinates(&self, omega: Vec3<f64>) -> (f64, f64) {
-        let cap_versine = match *self {
-            Target::Cap { theta_max, .. } => one_minus_cos(theta_max),
-            _ => f64::NAN,
-        };
-        self.own_coordinates_in_cap(omega, cap_versine)
+        self.own_coordinates_within(omega, self.support_versine())
     }
 
-    /// [`Target::own_coordinates`] with a cap's `1 - cos theta_max` given (`cap_versine`,
-    /// what [`Target::support_versine`] gives; ignored for other targets): a loop over
-    /// directions works out that sine once rather than once a direction.
+    /// [`Target::own_coordinates`] with the target's [`Target::support_versine`] given: a
+    /// loop over directions works it out once (for a cap it is a sine) rather than once a
+    /// direction.
     #[inline]
-    pub(crate) fn own_coordinates_in_cap(&self, omega: Vec3<f64>, cap_versine: f64) -> (f64, f64) {
+    pub(crate) fn own_coordinates_within(
+        &self,
+        omega: Vec3<f64>,
+        support_versine: f64,
+    ) -> (f64, f64) {
         let axis = self.axis();
         let h = versine_to_axis(omega, axis);
         let w = match *self {
@@ -323,7 +323,7 @@ impl Target {
                     h
                 }
             }
-            Target::Cap { .. } => h / cap_versine,
+            Target::Cap { .. } => h / support_versine,
             Target::Lobe { lobe, .. } => {
                 let lobe = lobe.canonical().1;
                 if h <= lobe.support_versine() {

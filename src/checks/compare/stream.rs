@@ -178,7 +178,7 @@ impl ComparisonFamily {
     }
 
     /// Summarises every direction `reader` holds, `WAVE` chunks a wave (two waves in memory:
-    /// one counted while the next is read, [`for_each_wave`]); `precision` is the precision
+    /// one counted while the next is read); `precision` is the precision
     /// they were stored in (it sets the unit-norm tolerance). A reader's reported pdfs are
     /// dropped as they come (the reported pdfs are compared in a pass of their own).
     pub fn summarize_reader(
@@ -188,8 +188,7 @@ impl ComparisonFamily {
     ) -> Result<StreamSummary, HatboxError> {
         let mut s = self.empty_summary(precision);
         for_each_wave(&mut DirectionsOnly::new(reader), WAVE as usize, |source| {
-            let k1 = source.k0 + source.wave.len() as u64;
-            self.run_wave(&mut s, source, source.k0..k1);
+            self.run_wave(&mut s, source, source.chunks());
         })?;
         s.columns = reader.columns();
         Ok(s)

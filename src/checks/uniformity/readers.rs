@@ -89,8 +89,9 @@ pub(crate) fn for_each_wave(
 
 impl UniformityFamily {
     /// Runs the family over directions read from `reader`, [`CHUNK`] at a time, until it is
-    /// exhausted, [`READ_WAVE`] chunks a wave ([`for_each_wave`]). `progress` is told how
-    /// many directions are done.
+    /// exhausted, 16 chunks a wave; the next wave is read while one is counted, and the
+    /// results are those of reading the whole file first. `progress` is told how many
+    /// directions are done.
     pub fn run_reader(
         &self,
         reader: &mut dyn DirectionReader,
@@ -99,8 +100,7 @@ impl UniformityFamily {
         let mut data = self.empty_data();
         let mut done = 0u64;
         for_each_wave(reader, READ_WAVE, |source| {
-            let k1 = source.k0 + source.wave.len() as u64;
-            self.run_wave(&mut data, source, source.k0..k1);
+            self.run_wave(&mut data, source, source.chunks());
             done += source.wave.iter().map(|c| c.len() as u64).sum::<u64>();
             progress(done);
         })?;

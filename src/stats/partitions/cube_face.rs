@@ -261,7 +261,7 @@ impl Partition for CubeFacePartition {
 
     /// Branch-free, so that a loop over directions vectorizes: the major axis by two
     /// compares, the face's two in-face coordinates and their signs by masked selects
-    /// ([`crate::fastmath::select_f64`]) in place of the [`FACES`] table, one division, two
+    /// (`crate::fastmath::select_f64`) in place of the `FACES` table, one division, two
     /// truncations and clamps. (A jump on the octant of a random direction is mispredicted
     /// half the time, and a table look-up by face does not vectorize.) Each coordinate is
     /// `omega[FACES[face].sc_axis] * (FACES[face].sc_sign * k)` bit for bit: a sign flip is
