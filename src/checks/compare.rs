@@ -42,6 +42,7 @@ use crate::geometry::{frame_from_axis, normalize, Vec3};
 use crate::real::Precision;
 use crate::stats::partitions::parse_partition;
 use crate::stats::serial::SerialMoments;
+use crate::stats::total_order_sort::sorted_by_total_order;
 use crate::stats::two_sample::{
     ad_two_sample, chi_square_homogeneity, hotelling_harmonics, ks_two_sample, Equivalence,
 };
@@ -178,11 +179,13 @@ impl ComparisonFamily {
             tests.push(pooled_rings_test(a, b, rings, sectors)?);
         }
         tests.extend(hotelling_harmonics(&a.harmonics, &b.harmonics));
-        let (mut aw, mut bw) = (a.marginal_w.clone(), b.marginal_w.clone());
-        let (mut ap, mut bp) = (a.marginal_phi.clone(), b.marginal_phi.clone());
-        for v in [&mut aw, &mut bw, &mut ap, &mut bp] {
-            v.sort_unstable_by(f64::total_cmp);
-        }
+        // Four sorts of up to 2^22 values, the comparison's largest cost after reading: two
+        // at a time, one a core.
+        let sorted = |v: &[f64]| sorted_by_total_order(v.iter().copied());
+        let ((aw, bw), (ap, bp)) = rayon::join(
+            || rayon::join(|| sorted(&a.marginal_w), || sorted(&b.marginal_w)),
+            || rayon::join(|| sorted(&a.marginal_phi), || sorted(&b.marginal_phi)),
+        );
         tests.push(ks_two_sample("ks-w", &aw, &bw));
         tests.push(ad_two_sample("ad-w", &aw, &bw));
         tests.push(ks_two_sample("ks-phi", &ap, &bp));

@@ -7,6 +7,7 @@ pub(crate) mod density_cells;
 pub mod partitions;
 pub mod quadrature;
 pub mod serial;
+pub(crate) mod total_order_sort;
 
 use crate::geometry::Vec3;
 use crate::targets::Target;

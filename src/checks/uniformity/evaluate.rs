@@ -11,6 +11,7 @@ use crate::stats::chi_square::{
 };
 use crate::stats::max_cell::max_cell_deviation;
 use crate::stats::serial::independence_chi_square;
+use crate::stats::total_order_sort::sorted_by_total_order;
 use crate::stats::{
     anderson_darling, kolmogorov_smirnov, PValue, Partition, TestOutcome, TestStat,
 };
@@ -196,11 +197,8 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
     // 220-255 ms for two parallel sorts in turn (whose first partition of the whole slice
     // runs on one thread), and the tests' sums, each in its own order, overlap too.
     let tested = |label: &str, values: &[f64]| -> [FamilyTest; 2] {
-        let sorted = (m >= MARGINAL_MIN_SAMPLES).then(|| {
-            let mut sorted: Vec<f64> = values.iter().map(|x| x.clamp(0.0, 1.0)).collect();
-            sorted.sort_unstable_by(f64::total_cmp);
-            sorted
-        });
+        let sorted = (m >= MARGINAL_MIN_SAMPLES)
+            .then(|| sorted_by_total_order(values.iter().map(|x| x.clamp(0.0, 1.0))));
         ["ks", "ad"].map(|test| {
             let name = format!("{test}-{label}");
             let result = match &sorted {

@@ -19,9 +19,9 @@
 use super::sorted_edges::SortedEdges;
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
-use crate::fastmath::select_f64;
+use crate::fastmath::{select_f64, with_widest_vectors};
 use crate::geometry::Vec3;
-use crate::stats::{CellProbabilities, Partition};
+use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
 use crate::targets::Target;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -64,6 +64,19 @@ pub(crate) fn diamond_angle(x: f64, y: f64) -> f64 {
     select_f64(s > 0.0, base + grows / s, 0.0)
 }
 
+/// The look-up keys of [`LatLongCells::cell`], `(-z / |omega|, diamond_angle(x, y))`, for
+/// vectors whose squared length is within `[1e-200, 1e200]`, with the same operations and so
+/// the same bits; NaN first for the others, which `cell` rescales first. Branch-free, so that
+/// a block of them vectorizes.
+#[inline(always)]
+fn look_up_keys([x, y, z]: Vec3<f64>) -> (f64, f64) {
+    let len2 = x * x + y * y + z * z;
+    let len = len2.sqrt();
+    let nz = select_f64(len > 0.0, -z / len, 0.0);
+    let in_range = (1e-200..=1e200).contains(&len2);
+    (select_f64(in_range, nz, f64::NAN), diamond_angle(x, y))
+}
+
 /// `cos a - cos b` without cancellation.
 fn cos_difference(a: f64, b: f64) -> f64 {
     2.0 * (0.5 * (a + b)).sin() * (0.5 * (b - a)).sin()
@@ -95,6 +108,15 @@ impl LatLongCells {
         })
     }
 
+    /// The cell whose row holds `-z` (of the unit vector) and whose column holds the
+    /// diamond angle.
+    #[inline(always)]
+    fn cell_of_keys(&self, nz: f64, diamond: f64) -> usize {
+        let j = self.neg_cos_edges.count_at_most(nz);
+        let i = self.diamond_edges.count_at_most(diamond);
+        j.min(self.ntheta - 1) * self.nphi + i.min(self.nphi - 1)
+    }
+
     /// `(theta_j, theta_{j+1})` of row j.
     pub(crate) fn theta_edges(&self, j: usize) -> (f64, f64) {
         let n = self.ntheta as f64;
@@ -112,6 +134,32 @@ impl Partition for LatLongCells {
     }
 
     #[inline]
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                // Two passes a block: the arithmetic (a square root and two divisions a
+                // direction) vectorizes, and the table look-ups after it, each a chain of
+                // dependent loads, overlap across directions instead of queueing behind it.
+                let mut keys = [(0.0, 0.0); LOOKUP_BLOCK];
+                for block in dirs.chunks(LOOKUP_BLOCK) {
+                    for (k, &omega) in keys.iter_mut().zip(block) {
+                        *k = look_up_keys(omega);
+                    }
+                    for (&(nz, diamond), &omega) in keys.iter().zip(block) {
+                        let c = if nz.is_nan() {
+                            self.cell(omega)
+                        } else {
+                            self.cell_of_keys(nz, diamond)
+                        };
+                        counts[c] += 1;
+                    }
+                }
+            },
+        )
+    }
+
+    #[inline]
     fn cell(&self, omega: Vec3<f64>) -> usize {
         let [mut x, mut y, mut z] = omega;
         // A non-unit vector has the cell of its direction: z is divided by the length (x and y
@@ -126,10 +174,8 @@ impl Partition for LatLongCells {
             }
         }
         let len = len2.sqrt();
-        let nz = if len > 0.0 { -z / len } else { 0.0 };
-        let j = self.neg_cos_edges.count_at_most(nz);
-        let i = self.diamond_edges.count_at_most(diamond_angle(x, y));
-        j.min(self.ntheta - 1) * self.nphi + i.min(self.nphi - 1)
+        let nz = select_f64(len > 0.0, -z / len, 0.0);
+        self.cell_of_keys(nz, diamond_angle(x, y))
     }
 
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {

@@ -11,6 +11,8 @@
 /// Increasing edges and a bucket table over `[lo, lo + buckets / scale)`.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct SortedEdges {
+    /// The edges, then one NaN: no value is `>=` it, so a step never passes the end and
+    /// needs no bounds branch.
     edges: Vec<f64>,
     lo: f64,
     scale: f64,
@@ -32,6 +34,8 @@ impl SortedEdges {
                 edges.partition_point(|&e| e < below) as u32
             })
             .collect();
+        let mut edges = edges;
+        edges.push(f64::NAN);
         SortedEdges {
             edges,
             lo,
@@ -46,7 +50,11 @@ impl SortedEdges {
         // Saturating: NaN and values below `lo` give bucket 0, values above the last one.
         let b = (((v - self.lo) * self.scale) as usize).min(self.start.len() - 1);
         let mut k = self.start[b] as usize;
-        while k < self.edges.len() && self.edges[k] <= v {
+        // For random values a loop's exit is unpredictable, so the first two steps, all that
+        // a fine table needs, are taken without branches; the loop is for coarse tables.
+        k += (self.edges[k] <= v) as usize;
+        k += (self.edges[k] <= v) as usize;
+        while self.edges[k] <= v {
             k += 1;
         }
         k

@@ -386,6 +386,9 @@ fn count_into_counts_exactly_the_cells_of_cell() {
         "healpix:5",
         "healpix:64",
         "lat-long:128x64",
+        "lat-long:3x2",
+        // Tables capped at 2^16 buckets: several edges a bucket, so look-ups take the loop.
+        "lat-long:4096x2048",
         "cube:16@rot:3",
         "healpix:8@rot:1",
     ] {
