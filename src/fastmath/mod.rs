@@ -7,12 +7,14 @@
 //! 2.25e-16 absolute in f64 (proof in the `sincos_2pi` module docs; coefficients and bounds
 //! computed by `tools/sincos_remez.py`).
 
+mod atan2;
 mod coefficients;
 mod quarter_turns;
 mod select;
 mod sincos_2pi;
 mod vector_dispatch;
 
+pub(crate) use atan2::atan2;
 pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 pub(crate) use select::{select_f64, select_usize, truncate_clamped};
 pub(crate) use vector_dispatch::with_widest_vectors;

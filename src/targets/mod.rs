@@ -69,6 +69,17 @@ pub fn one_minus_cos(t: f64) -> f64 {
     2.0 * s * s
 }
 
+/// The azimuth of `omega` about +z in [0, 2 pi), branch-free so that a block of them
+/// vectorizes. Not libm's `atan2`, whose call and branches cost a tenth of a uniformity check:
+/// [`crate::fastmath::atan2`], within 2 ulp of it.
+#[inline(always)]
+pub(crate) fn azimuth_about_z(omega: Vec3<f64>) -> f64 {
+    let phi = crate::fastmath::atan2(omega[1], omega[0]);
+    let phi = crate::fastmath::select_f64(phi < 0.0, phi + TAU, phi);
+    // A tiny negative angle rounds up to 2 pi: that direction's azimuth is 0.
+    crate::fastmath::select_f64(phi >= TAU, 0.0, phi)
+}
+
 /// The direction of the uniform sphere with `z = 1 - 2 w` and azimuth `phi`; `w` is clamped
 /// into [0, 1] (values outside come only from directions outside the support, which the
 /// vector checks count).
@@ -296,7 +307,8 @@ impl Target {
     ///
     /// `1 - cos theta` is `|omega - axis|^2 / 2`, stable near the axis. Outside the support,
     /// `w` exceeds 1 (or is undefined for the cosine target's lower half, where it returns
-    /// `1 + h - 1 > 1`).
+    /// `1 + h - 1 > 1`). `phi` comes from a branch-free `atan2` within 2 ulp of libm's, with
+    /// the same bits on every CPU.
     pub fn own_coordinates(&self, omega: Vec3<f64>) -> (f64, f64) {
         self.own_coordinates_within(omega, self.support_versine())
     }
@@ -310,9 +322,17 @@ impl Target {
         omega: Vec3<f64>,
         support_versine: f64,
     ) -> (f64, f64) {
-        let axis = self.axis();
-        let h = versine_to_axis(omega, axis);
-        let w = match *self {
+        (
+            self.own_polar_within(omega, support_versine),
+            self.own_azimuth(omega),
+        )
+    }
+
+    /// The `w` of [`Target::own_coordinates_within`].
+    #[inline]
+    pub(crate) fn own_polar_within(&self, omega: Vec3<f64>, support_versine: f64) -> f64 {
+        let h = versine_to_axis(omega, self.axis());
+        match *self {
             Target::UniformSphere => 0.5 * h,
             Target::UniformHemisphere { .. } => h,
             Target::CosineHemisphere { .. } => {
@@ -335,20 +355,18 @@ impl Target {
             // No transform: the uniform sphere's coordinates, which the family never uses
             // as a PIT for such a target ([`Target::has_pit`]).
             Target::Density { .. } => 0.5 * h,
-        };
-        let local = if axis == Z_AXIS {
-            omega
+        }
+    }
+
+    /// The `phi` of [`Target::own_coordinates`]: the azimuth in the axis frame.
+    #[inline]
+    pub(crate) fn own_azimuth(&self, omega: Vec3<f64>) -> f64 {
+        let axis = self.axis();
+        if axis == Z_AXIS {
+            azimuth_about_z(omega)
         } else {
-            to_frame(&frame_from_axis(axis), omega)
-        };
-        let mut phi = local[1].atan2(local[0]);
-        if phi < 0.0 {
-            phi += TAU;
+            azimuth_about_z(to_frame(&frame_from_axis(axis), omega))
         }
-        if phi >= TAU {
-            phi = 0.0;
-        }
-        (w, phi)
     }
 
     /// The probability integral transform to the uniform sphere: the direction with

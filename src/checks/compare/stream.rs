@@ -140,7 +140,7 @@ impl ComparisonFamily {
                 let local = to_frame(&self.frame, unit);
                 sums.marginal_w
                     .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
-                let phi = local[1].atan2(local[0]) / TAU;
+                let phi = crate::fastmath::atan2(local[1], local[0]) / TAU;
                 let phi = if phi < 0.0 { phi + 1.0 } else { phi };
                 sums.marginal_phi.push(if phi >= 1.0 { 0.0 } else { phi });
             }

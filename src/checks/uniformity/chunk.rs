@@ -11,7 +11,8 @@ use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::targets::{uniform_from_own_coordinates, Target};
+use crate::targets::{azimuth_about_z, uniform_from_own_coordinates, Target};
+use std::f64::consts::TAU;
 
 /// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
 /// and in the uniform space (24 bytes a direction each) stay in the core's L2 cache beside
@@ -145,11 +146,27 @@ impl UniformityFamily {
         if usual {
             if in_place {
                 let support_tol = target.support_versine() * tol + tol;
+                // Without a PIT the kept azimuths are a pass of their own after the loop,
+                // where they vectorize.
+                let azimuths_after = !self.needs_pit;
                 for (i, l) in local.iter_mut().enumerate() {
                     if !target.in_support(*l, support_tol) {
                         vectors.record_out_of_support(first + i as u64);
                     }
-                    *l = self.in_target_frame(*l, i < keep, pit, (mw, mphi));
+                    *l = self.in_target_frame(*l, i < keep, azimuths_after, pit, (mw, &mut *mphi));
+                }
+                if azimuths_after {
+                    debug_assert_eq!(self.target_z.axis(), crate::targets::Z_AXIS);
+                    let start = mphi.len();
+                    mphi.resize(start + keep, 0.0);
+                    with_widest_vectors(
+                        #[inline(always)]
+                        || {
+                            for (phi, &l) in mphi[start..].iter_mut().zip(&local[..keep]) {
+                                *phi = azimuth_about_z(l) / TAU;
+                            }
+                        },
+                    );
                 }
             }
             return;
@@ -160,18 +177,20 @@ impl UniformityFamily {
             let Some(unit) = vectors.record(first + i as u64, to_f64(d), tol, target) else {
                 continue;
             };
-            local.push(self.in_target_frame(unit, i < keep, pit, (mw, mphi)));
+            local.push(self.in_target_frame(unit, i < keep, false, pit, (mw, &mut *mphi)));
         }
     }
 
     /// A testable unit direction in the target's frame, nudged into its support; its
     /// transform goes into `pit` when the family needs it, and its marginal values into
-    /// `marginals` when it is `kept`.
+    /// `marginals` when it is `kept` (its azimuth not when the caller appends it
+    /// `azimuth_after`).
     #[inline(always)]
     fn in_target_frame(
         &self,
         unit: Vec3<f64>,
         kept: bool,
+        azimuth_after: bool,
         pit: &mut Vec<Vec3<f64>>,
         (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
     ) -> Vec3<f64> {
@@ -181,15 +200,19 @@ impl UniformityFamily {
         };
         let l = self.target_z.nudge_into_support(l);
         if self.needs_pit || kept {
-            let (w, phi) = self
-                .target_z
-                .own_coordinates_within(l, self.support_versine_z);
-            if self.needs_pit {
-                pit.push(uniform_from_own_coordinates(w, phi));
-            }
+            let w = self.target_z.own_polar_within(l, self.support_versine_z);
             if kept {
                 mw.push(w);
-                mphi.push(phi / std::f64::consts::TAU);
+            }
+            let kept_azimuth = kept && !azimuth_after;
+            if self.needs_pit || kept_azimuth {
+                let phi = self.target_z.own_azimuth(l);
+                if self.needs_pit {
+                    pit.push(uniform_from_own_coordinates(w, phi));
+                }
+                if kept_azimuth {
+                    mphi.push(phi / TAU);
+                }
             }
         }
         l
