@@ -9,12 +9,14 @@
 
 mod atan2;
 mod coefficients;
+mod log;
 mod quarter_turns;
 mod select;
 mod sincos_2pi;
 mod vector_dispatch;
 
 pub(crate) use atan2::atan2;
+pub(crate) use log::{ln, ln_1p};
 pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 pub(crate) use select::{select_f64, select_usize, truncate_clamped};
 pub(crate) use vector_dispatch::with_widest_vectors;

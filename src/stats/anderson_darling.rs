@@ -47,6 +47,7 @@
 //! `2^-53` inside the interval, adding at most `37 / n` per such value to `A^2`.
 
 use super::{PValue, TestOutcome, TestStat};
+use crate::fastmath::{ln, ln_1p, select_f64, with_widest_vectors};
 use serde_json::{json, Map};
 use std::f64::consts::{LN_10, PI};
 
@@ -119,20 +120,36 @@ pub(crate) fn ad_statistic_sorted(sorted: &[f64]) -> f64 {
         return f64::NAN;
     }
     let nf = n as f64;
-    let (mut sum, mut comp) = (0.0f64, 0.0f64);
-    for (j, &v) in sorted.iter().enumerate() {
-        let u = if v.is_nan() { 1.0 } else { v }.clamp(BOUNDARY, 1.0 - BOUNDARY);
-        let j1 = (j + 1) as f64;
-        let term = (2.0 * j1 - 1.0) * u.ln() + (2.0 * (nf - j1) + 1.0) * (-u).ln_1p();
-        let t = sum + term;
-        comp += if sum.abs() >= term.abs() {
-            (sum - t) + term
-        } else {
-            (term - t) + sum
-        };
-        sum = t;
-    }
-    -nf - (sum + comp) / nf
+    // The logarithms are most of the work: a block's terms go through vector lanes first
+    // (branch-free logarithms with the same bits on every CPU), then into the compensated
+    // sum one by one, in order.
+    const TERMS_BLOCK: usize = 512;
+    with_widest_vectors(
+        #[inline(always)]
+        || {
+            let mut terms = [0.0f64; TERMS_BLOCK];
+            let (mut sum, mut comp) = (0.0f64, 0.0f64);
+            for (b, block) in sorted.chunks(TERMS_BLOCK).enumerate() {
+                // `j + 1` for the block's first value; adding the small index to it is exact.
+                let first = (b * TERMS_BLOCK + 1) as f64;
+                for (i, (t, &v)) in terms.iter_mut().zip(block).enumerate() {
+                    let u = select_f64(v.is_nan(), 1.0, v).clamp(BOUNDARY, 1.0 - BOUNDARY);
+                    let j1 = first + (i as i32) as f64;
+                    *t = (2.0 * j1 - 1.0) * ln(u) + (2.0 * (nf - j1) + 1.0) * ln_1p(-u);
+                }
+                for &term in &terms[..block.len()] {
+                    let t = sum + term;
+                    comp += if sum.abs() >= term.abs() {
+                        (sum - t) + term
+                    } else {
+                        (term - t) + sum
+                    };
+                    sum = t;
+                }
+            }
+            -nf - (sum + comp) / nf
+        },
+    )
 }
 
 /// `P(A_n^2 > z)` for `n` values (see the module documentation).
