@@ -24,7 +24,7 @@
 
 /// `ln 2` as fdlibm splits it: `LN2_HI` has 32 significant bits, so `k LN2_HI` is exact for
 /// any exponent `k` of a double.
-const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 
 /// fdlibm's `Lg1..Lg7`: `R(z) = Lg1 z + Lg2 z^2 + ... + Lg7 z^7`, `z = s^2 <= 0.0295`.
