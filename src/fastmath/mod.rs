@@ -1,4 +1,5 @@
-//! Fast elementary functions for the samplers, each with a proven error bound.
+//! Fast elementary functions: for the samplers with a proven error bound, for the statistics
+//! with a measured one.
 //!
 //! [`sincos_2pi_f32`] and [`sincos_2pi_f64`] give `(sin 2 pi u, cos 2 pi u)` for u in [0, 1),
 //! the azimuth step of the equal-area cylindrical map, without a library `sin_cos`: the
@@ -6,6 +7,11 @@
 //! being branch-free they vectorize in batch loops. Bounds: at most 2 ulp in f32, at most
 //! 2.25e-16 absolute in f64 (proof in the `sincos_2pi` module docs; coefficients and bounds
 //! computed by `tools/sincos_remez.py`).
+//!
+//! For the statistics, `atan2` (the azimuth of the marginal tests) and `ln`, `ln_1p`
+//! (Anderson-Darling's logarithms) follow fdlibm's methods and constants, branch-free so that
+//! blocks of them vectorize; their error against libm is measured by their tests (at most
+//! 1 ulp seen, 2 ulp asserted) rather than proven.
 
 mod atan2;
 mod coefficients;

@@ -113,7 +113,8 @@ pub fn anderson_darling_uniform_sorted(values: &[f64]) -> TestOutcome {
 ///
 /// Written as `-n - (1/n) sum_j [(2j - 1) ln u_(j) + (2n - 2j + 1) ln(1 - u_(j))]`, summed with
 /// Neumaier's compensation: the sum is about `-n^2` and `A^2` is O(1), so plain summation
-/// would lose `log10(n)` digits.
+/// would lose `log10(n)` digits. The logarithms are branch-free ones within 1 ulp of libm's
+/// (measured; `crate::fastmath`), far below the rounding of that sum.
 pub(crate) fn ad_statistic_sorted(sorted: &[f64]) -> f64 {
     let n = sorted.len();
     if n == 0 {
