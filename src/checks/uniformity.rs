@@ -315,6 +315,13 @@ impl UniformityFamily {
     }
 
     fn empty_data(&self) -> FamilyData {
+        // The kept marginal values arrive a wave at a time: room for them up front spares
+        // the copies of a doubling vector, each on one core between two waves. Untouched
+        // capacity costs no memory.
+        let marginal_room = match self.spec.marginals {
+            true => self.spec.marginal_cap.min(DEFAULT_MARGINAL_CAP),
+            false => 0,
+        };
         FamilyData {
             vectors: VectorStats::default(),
             counts: self
@@ -325,8 +332,8 @@ impl UniformityFamily {
             sobolev: SobolevAccumulator::default(),
             serial: SerialMoments::default(),
             serial_counts: self.serial_cell_counts(),
-            marginal_w: Vec::new(),
-            marginal_phi: Vec::new(),
+            marginal_w: Vec::with_capacity(marginal_room),
+            marginal_phi: Vec::with_capacity(marginal_room),
         }
     }
 

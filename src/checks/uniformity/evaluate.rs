@@ -199,7 +199,7 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
     let tested = |label: &str, values: &[f64]| -> [FamilyTest; 2] {
         let sorted = (m >= MARGINAL_MIN_SAMPLES)
             .then(|| sorted_by_total_order(values.iter().map(|x| x.clamp(0.0, 1.0))));
-        ["ks", "ad"].map(|test| {
+        let test = |test: &str| {
             let name = format!("{test}-{label}");
             let result = match &sorted {
                 None => Err(format!(
@@ -215,7 +215,10 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
                 }
             };
             unbinned(name, result)
-        })
+        };
+        // Two tasks, so that the core whose sort ends first takes one of the other's.
+        let (ks, ad) = rayon::join(|| test("ks"), || test("ad"));
+        [ks, ad]
     };
     let (w, phi) = rayon::join(
         || tested("w", &data.marginal_w),

@@ -53,8 +53,8 @@ fn read_wave(
     Ok((wave, false))
 }
 
-/// Hands every wave of `chunks` chunks of `reader` to `count`, in order, until the reader is
-/// exhausted. Reading is sequential and overlaps the counting: while `count` processes one
+/// Hands every wave of `reader` to `count`, in order, until the reader is exhausted: waves of
+/// 2, 4, 8, ... chunks, then `chunks` chunks each. Reading is sequential and overlaps the counting: while `count` processes one
 /// wave (in parallel, as the engine does), the next is read into the buffers of the one
 /// before, so the reader's time hides behind the tests' and no wave faults in fresh pages.
 /// Which chunk holds which directions, and so every result, is as if the file were read
@@ -65,17 +65,22 @@ pub(crate) fn for_each_wave(
     mut count: impl FnMut(&ReadAhead) + Send,
 ) -> Result<(), HatboxError> {
     let mut spare = Vec::new();
-    let (mut wave, mut last) = read_wave(reader, chunks, &mut spare)?;
+    // Nothing is counted until the first wave is in, so the waves start at two chunks and
+    // double up to `chunks`: each wave is read while the one before, half its size, is
+    // counted, which takes longer than reading.
+    let mut size = chunks.min(2);
+    let (mut wave, mut last) = read_wave(reader, size, &mut spare)?;
     let mut k0 = 0u64;
     while !wave.is_empty() {
         let k1 = k0 + wave.len() as u64;
         let source = ReadAhead { k0, wave };
+        size = (2 * size).min(chunks);
         let (next, ()) = rayon::join(
             || {
                 if last {
                     Ok((Vec::new(), true))
                 } else {
-                    read_wave(reader, chunks, &mut spare)
+                    read_wave(reader, size, &mut spare)
                 }
             },
             || count(&source),
@@ -89,7 +94,7 @@ pub(crate) fn for_each_wave(
 
 impl UniformityFamily {
     /// Runs the family over directions read from `reader`, [`CHUNK`] at a time, until it is
-    /// exhausted, 16 chunks a wave; the next wave is read while one is counted, and the
+    /// exhausted, up to 16 chunks a wave; the next wave is read while one is counted, and the
     /// results are those of reading the whole file first. `progress` is told how many
     /// directions are done.
     pub fn run_reader(
