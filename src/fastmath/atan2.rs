@@ -1,4 +1,4 @@
-//! `atan2(y, x)` to within a few ulp, branch-free and with the same bits on every CPU: the
+//! `atan2(y, x)` to within 2 ulp, branch-free and with the same bits on every CPU: the
 //! azimuth of every direction the marginal tests read (`Target::own_coordinates`), where
 //! libm's `atan2`, with its data-dependent branches and a call a direction, cost a tenth of
 //! `hatbox check`.
@@ -14,8 +14,9 @@
 //! coefficients), and the table values `atan(1/2)`, `atan(1)` are each split into a double
 //! and a correction (`atanhi`, `atanlo`). Both reduced arguments are computed from `a` and `b`
 //! rather than from the rounded `a / b`: `2a - b` and `a - b` are exact there (Sterbenz), so
-//! only one division rounds. The octant and quadrant follow by reflections, `pi/2 - angle` and
-//! `pi - angle`, each with the constant split into a double and a correction, and the signs.
+//! only one division rounds. Reflections then give the angle in the upper half plane as
+//! `c + s angle`, with `c` one of 0, pi/2 and pi (split into a double and a correction) and
+//! `s = ±1`, and the sign of `y` gives the lower half.
 //!
 //! Every operation is a plain IEEE-754 `+ - * /` (no fused multiply-add, which Rust never
 //! introduces on its own), so the result is the same bits for the baseline, AVX2 and AVX-512
@@ -25,8 +26,8 @@
 //!
 //! Signed zeros and the axes follow IEEE 754 (and libm): `atan2(±0, +x) = ±0`,
 //! `atan2(±0, -x) = ±pi`, `atan2(±y, ±0) = ±pi/2` for y > 0, `atan2(±0, +0) = ±0` and
-//! `atan2(±0, -0) = ±pi`. Inputs are finite (the callers' directions are); infinities and NaN
-//! give an unspecified value (NaN for NaN).
+//! `atan2(±0, -0) = ±pi`. Inputs are finite and below 2^1022 in size (the callers' unit
+//! directions are); elsewhere the value is unspecified (NaN for NaN).
 
 use super::select_f64;
 
@@ -85,8 +86,8 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let (a, b) = (ax.min(ay), ax.max(ay));
     // The reduced argument and its base angle (hi, lo), by selects: the range of a random
-    // direction's ratio is unpredictable.
-    // Both coordinates zero is the angle 0 of the first octant (before the reflections).
+    // direction's ratio is unpredictable. Both coordinates zero is the angle 0 of the first
+    // octant (before the reflections).
     let nonzero = b > 0.0;
     let upper = nonzero & (a >= 0.6875 * b);
     let middle = nonzero & !upper & (a >= 0.4375 * b);
