@@ -310,25 +310,15 @@ impl Target {
     /// `1 + h - 1 > 1`). `phi` comes from a branch-free `atan2` within 2 ulp of libm's, with
     /// the same bits on every CPU.
     pub fn own_coordinates(&self, omega: Vec3<f64>) -> (f64, f64) {
-        self.own_coordinates_within(omega, self.support_versine())
-    }
-
-    /// [`Target::own_coordinates`] with the target's [`Target::support_versine`] given: a
-    /// loop over directions works it out once (for a cap it is a sine) rather than once a
-    /// direction.
-    #[inline]
-    pub(crate) fn own_coordinates_within(
-        &self,
-        omega: Vec3<f64>,
-        support_versine: f64,
-    ) -> (f64, f64) {
         (
-            self.own_polar_within(omega, support_versine),
+            self.own_polar_within(omega, self.support_versine()),
             self.own_azimuth(omega),
         )
     }
 
-    /// The `w` of [`Target::own_coordinates_within`].
+    /// The `w` of [`Target::own_coordinates`], with the target's [`Target::support_versine`]
+    /// given: a loop over directions works it out once (for a cap it is a sine) rather than
+    /// once a direction.
     #[inline]
     pub(crate) fn own_polar_within(&self, omega: Vec3<f64>, support_versine: f64) -> f64 {
         let h = versine_to_axis(omega, self.axis());

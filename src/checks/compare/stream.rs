@@ -20,7 +20,7 @@ use crate::samplers::Sampler;
 use crate::stats::serial::SerialMoments;
 use crate::stats::two_sample::HarmonicMoments;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::targets::Target;
+use crate::targets::{azimuth_about_z, Target};
 use std::f64::consts::TAU;
 
 /// Chunks processed per parallel wave: bounds the memory of read-ahead file chunks (16 x 1.5 MB)
@@ -140,9 +140,7 @@ impl ComparisonFamily {
                 let local = to_frame(&self.frame, unit);
                 sums.marginal_w
                     .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
-                let phi = crate::fastmath::atan2(local[1], local[0]) / TAU;
-                let phi = if phi < 0.0 { phi + 1.0 } else { phi };
-                sums.marginal_phi.push(if phi >= 1.0 { 0.0 } else { phi });
+                sums.marginal_phi.push(azimuth_about_z(local) / TAU);
             }
         }
         sums

@@ -193,9 +193,10 @@ fn serial_tests(sp: &SerialPairs, data: &FamilyData, tests: &mut Vec<FamilyTest>
 fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
     let m = data.marginal_w.len() as u64;
     // Each marginal is sorted once for both of its tests, and the two marginals go side by
-    // side, one thread each: at 2^22 values on 2 cores the sorts take 200-210 ms against
-    // 220-255 ms for two parallel sorts in turn (whose first partition of the whole slice
-    // runs on one thread), and the tests' sums, each in its own order, overlap too.
+    // side, one thread each: at 2^22 values on 2 cores the sorts took 200-210 ms against
+    // 220-255 ms for two parallel sorts in turn (measured with the comparison sort; the first
+    // partition of the whole slice runs on one thread), and the tests' sums, each in its own
+    // order, overlap too.
     let tested = |label: &str, values: &[f64]| -> [FamilyTest; 2] {
         let sorted = (m >= MARGINAL_MIN_SAMPLES)
             .then(|| sorted_by_total_order(values.iter().map(|x| x.clamp(0.0, 1.0))));

@@ -54,9 +54,10 @@ fn read_wave(
 }
 
 /// Hands every wave of `reader` to `count`, in order, until the reader is exhausted: waves of
-/// 2, 4, 8, ... chunks, then `chunks` chunks each. Reading is sequential and overlaps the counting: while `count` processes one
-/// wave (in parallel, as the engine does), the next is read into the buffers of the one
-/// before, so the reader's time hides behind the tests' and no wave faults in fresh pages.
+/// 2, 4, 8, ... chunks, then `chunks` chunks each. Reading is sequential and overlaps the
+/// counting: while `count` processes one wave (in parallel, as the engine does), the next is
+/// read into the buffers of the one before, so the reader's time hides behind the tests' and
+/// a full-size wave faults in no fresh pages.
 /// Which chunk holds which directions, and so every result, is as if the file were read
 /// whole first. A read error ends the run with that error.
 pub(crate) fn for_each_wave(

@@ -31,8 +31,8 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// a test's work per direction: the row by comparing `-z` with the sorted `-cos(theta_j)` of
 /// the inner row edges, the column by comparing a pseudo-angle (the "diamond angle", a
 /// monotone function of phi computed with one division) with the pseudo-angles of the inner
-/// column edges. Both are bucket-table look-ups (`SortedEdges`); the result equals the cell of `(theta, phi)` except
-/// within rounding of an edge.
+/// column edges. Both are bucket-table look-ups (`SortedEdges`); the result equals the cell
+/// of `(theta, phi)` except within rounding of an edge.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LatLongCells {
     nphi: usize,
