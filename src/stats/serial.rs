@@ -95,49 +95,27 @@ pub struct SerialMoments {
     cross: [[f64; DIM]; DIM],
 }
 
+/// Four neighbouring sums (or features), which the block passes add as one vector.
+type Lanes = [f64; 4];
+
+/// `x[at..at + 4]`.
+#[inline(always)]
+fn lanes(x: &[f64; DIM], at: usize) -> Lanes {
+    std::array::from_fn(|k| x[at + k])
+}
+
+/// `sum += s x`, lane by lane.
+#[inline(always)]
+fn add_product(sum: &mut Lanes, s: f64, x: &Lanes) {
+    for (t, &xk) in sum.iter_mut().zip(x) {
+        *t += s * xk;
+    }
+}
+
 /// The serial features of a direction: its first [`DIM`] harmonic polynomials.
 #[inline(always)]
 fn features(p: &[f64; sh::COUNT]) -> &[f64; DIM] {
     p[..DIM].try_into().expect("DIM <= COUNT")
-}
-
-/// Rows `a..a + R` of [`SerialMoments`]' sums, held apart (in registers) while a block goes
-/// through ([`SerialMoments::push_block`]).
-struct MomentRows<const R: usize> {
-    sum: [f64; R],
-    square: [[f64; DIM]; R],
-    sum_first: [f64; R],
-    sum_second: [f64; R],
-    cross: [[f64; DIM]; R],
-}
-
-impl<const R: usize> MomentRows<R> {
-    /// A direction with features `f`: the same operations as [`SerialMoments::push_polynomials`]
-    /// on rows `a..a + R` (of which only `b >= a` is kept: for the rows' products of the
-    /// square, columns from `a` on, so that the range is known when `a` is).
-    #[inline(always)]
-    fn add(&mut self, a: usize, f: &[f64; DIM]) {
-        for r in 0..R {
-            self.sum[r] += f[a + r];
-            for b in a..DIM {
-                if b >= a + r {
-                    self.square[r][b] += f[a + r] * f[b];
-                }
-            }
-        }
-    }
-
-    /// A successive pair `(prev, f)`.
-    #[inline(always)]
-    fn add_pair(&mut self, a: usize, prev: &[f64; DIM], f: &[f64; DIM]) {
-        for r in 0..R {
-            self.sum_first[r] += prev[a + r];
-            self.sum_second[r] += f[a + r];
-            for (c, &fb) in self.cross[r].iter_mut().zip(f) {
-                *c += prev[a + r] * fb;
-            }
-        }
-    }
 }
 
 impl SerialMoments {
@@ -178,56 +156,102 @@ impl SerialMoments {
     }
 
     /// [`SerialMoments::push_polynomials`] for each of a block of consecutive directions, in
-    /// order, with the same sums bit for bit. The sums are kept in registers for two rows of
-    /// the products at a time, through the whole block, where one direction at a time loads
-    /// and stores all 160 of them: each sum still adds its terms in stream order, only the
-    /// order in which different sums are worked on changes.
+    /// order, with the same sums bit for bit. Each sum still adds its terms in stream order;
+    /// only the order in which different sums are worked on changes. The block goes through
+    /// five passes: the feature sums, then the products two rows at a time. A pass holds its
+    /// sums in vector registers through the whole block, where one direction at a time loads
+    /// and stores all 124 of them: every sum is a chain of dependent additions, and a chain
+    /// through memory waits for store-to-load forwarding at each step, a chain in a register
+    /// only for the addition. Two rows a pass is about as many chains as there are registers
+    /// for, and enough that the two adders of a core, not an addition's latency, set the pace.
     #[inline(always)]
     pub(crate) fn push_block(&mut self, block: &[[f64; sh::COUNT]]) {
         let Some(last) = block.last() else {
             return;
         };
-        let first_pair = self.previous;
-        // Two rows of the products at a time, each pass specialised for its rows.
+        let previous = self.previous;
+        let first_pair = previous.as_ref();
+        self.push_sums(first_pair, block);
+        // The square's columns `b >= a` of rows 0..4 lie in 0..8, of rows 4..8 in 4..8.
         self.push_rows::<0, 2>(first_pair, block);
         self.push_rows::<2, 2>(first_pair, block);
-        self.push_rows::<4, 2>(first_pair, block);
-        self.push_rows::<6, 2>(first_pair, block);
+        self.push_rows::<4, 1>(first_pair, block);
+        self.push_rows::<6, 1>(first_pair, block);
         self.n += block.len() as u64;
         self.pairs += block.len() as u64 - 1 + first_pair.is_some() as u64;
         self.previous = Some(*features(last));
     }
 
-    /// Rows `A..A + R` of the sums over `block`, the pair opened by `previous` first.
+    /// The feature sums over `block`: `sum` over its directions, `sum_first` and `sum_second`
+    /// over its pairs, the pair opened by `previous` first.
     #[inline(always)]
-    fn push_rows<const A: usize, const R: usize>(
+    fn push_sums(&mut self, previous: Option<&[f64; DIM]>, block: &[[f64; sh::COUNT]]) {
+        let (mut sum, mut first, mut second) = (self.sum, self.sum_first, self.sum_second);
+        let f0 = features(&block[0]);
+        for a in 0..DIM {
+            sum[a] += f0[a];
+        }
+        if let Some(prev) = previous {
+            for a in 0..DIM {
+                first[a] += prev[a];
+                second[a] += f0[a];
+            }
+        }
+        for pair in block.windows(2) {
+            let (prev, f) = (features(&pair[0]), features(&pair[1]));
+            for a in 0..DIM {
+                sum[a] += f[a];
+                first[a] += prev[a];
+                second[a] += f[a];
+            }
+        }
+        (self.sum, self.sum_first, self.sum_second) = (sum, first, second);
+    }
+
+    /// Rows `A` and `A + 1` of the products over `block`, the pair opened by `previous` first:
+    /// `cross` in all 8 columns, `square` in the `V` four-lane vectors from column `4 (2 - V)`,
+    /// which hold the rows' columns `b >= a`. The square's rows are summed in whole vectors and
+    /// only the columns `b >= a` are kept: below the diagonal the square stays 0.
+    #[inline(always)]
+    fn push_rows<const A: usize, const V: usize>(
         &mut self,
-        previous: Option<[f64; DIM]>,
+        previous: Option<&[f64; DIM]>,
         block: &[[f64; sh::COUNT]],
     ) {
-        let mut rows = MomentRows::<R> {
-            sum: std::array::from_fn(|r| self.sum[A + r]),
-            square: std::array::from_fn(|r| self.square[A + r]),
-            sum_first: std::array::from_fn(|r| self.sum_first[A + r]),
-            sum_second: std::array::from_fn(|r| self.sum_second[A + r]),
-            cross: std::array::from_fn(|r| self.cross[A + r]),
+        const R: usize = 2;
+        let c = DIM - 4 * V;
+        debug_assert!(c <= A && A + R <= DIM);
+        let mut square: [[Lanes; V]; R] =
+            std::array::from_fn(|r| std::array::from_fn(|v| lanes(&self.square[A + r], c + 4 * v)));
+        let mut cross: [[Lanes; 2]; R] =
+            std::array::from_fn(|r| [lanes(&self.cross[A + r], 0), lanes(&self.cross[A + r], 4)]);
+        let mut add = |prev: Option<&[f64; DIM]>, f: &[f64; DIM]| {
+            let fv = [lanes(f, 0), lanes(f, 4)];
+            for r in 0..R {
+                for (s, x) in square[r].iter_mut().zip(&fv[2 - V..]) {
+                    add_product(s, f[A + r], x);
+                }
+                if let Some(prev) = prev {
+                    for (s, x) in cross[r].iter_mut().zip(&fv) {
+                        add_product(s, prev[A + r], x);
+                    }
+                }
+            }
         };
-        let f0 = features(&block[0]);
-        rows.add(A, f0);
-        if let Some(prev) = &previous {
-            rows.add_pair(A, prev, f0);
-        }
-        for i in 1..block.len() {
-            let (prev, f) = (features(&block[i - 1]), features(&block[i]));
-            rows.add(A, f);
-            rows.add_pair(A, prev, f);
+        add(previous, features(&block[0]));
+        for pair in block.windows(2) {
+            add(Some(features(&pair[0])), features(&pair[1]));
         }
         for r in 0..R {
-            self.sum[A + r] = rows.sum[r];
-            self.square[A + r] = rows.square[r];
-            self.sum_first[A + r] = rows.sum_first[r];
-            self.sum_second[A + r] = rows.sum_second[r];
-            self.cross[A + r] = rows.cross[r];
+            let (sq, cr) = (&mut self.square[A + r], &mut self.cross[A + r]);
+            for (j, s) in square[r].iter().flatten().enumerate() {
+                if c + j >= A + r {
+                    sq[c + j] = *s;
+                }
+            }
+            for (j, x) in cross[r].iter().flatten().enumerate() {
+                cr[j] = *x;
+            }
         }
     }
 
