@@ -98,8 +98,8 @@ impl LatLongCells {
                 diamond_angle(c, s)
             })
             .collect();
-        // Buckets narrower than the closest edges (at the poles, 1 - cos(pi / ntheta)), so
-        // that a look-up steps over one or two.
+        // At most buckets narrower than the closest edges (at the poles, 1 - cos(pi /
+        // ntheta)): enough that no bucket holds more than two edges.
         Ok(LatLongCells {
             nphi,
             ntheta,
@@ -114,6 +114,12 @@ impl LatLongCells {
     fn cell_of_keys(&self, nz: f64, diamond: f64) -> usize {
         let j = self.neg_cos_edges.count_at_most(nz);
         let i = self.diamond_edges.count_at_most(diamond);
+        self.cell_of_counts(j, i)
+    }
+
+    /// The cell above `j` row edges and right of `i` column edges.
+    #[inline(always)]
+    fn cell_of_counts(&self, j: usize, i: usize) -> usize {
         j.min(self.ntheta - 1) * self.nphi + i.min(self.nphi - 1)
     }
 
@@ -139,18 +145,29 @@ impl Partition for LatLongCells {
             #[inline(always)]
             || {
                 // Two passes a block: the arithmetic (a square root and two divisions a
-                // direction) vectorizes, and the table look-ups after it, each a chain of
-                // dependent loads, overlap across directions instead of queueing behind it.
+                // direction, and the keys' buckets) vectorizes, and the table reads after it
+                // overlap across directions instead of queueing behind it.
                 let mut keys = [(0.0, 0.0); LOOKUP_BLOCK];
+                let mut buckets = [(0u32, 0u32); LOOKUP_BLOCK];
                 for block in dirs.chunks(LOOKUP_BLOCK) {
                     for (k, &omega) in keys.iter_mut().zip(block) {
                         *k = look_up_keys(omega);
                     }
-                    for (&(nz, diamond), &omega) in keys.iter().zip(block) {
+                    for (b, &(nz, diamond)) in buckets.iter_mut().zip(&keys) {
+                        *b = (
+                            self.neg_cos_edges.bucket(nz) as u32,
+                            self.diamond_edges.bucket(diamond) as u32,
+                        );
+                    }
+                    for ((&(nz, diamond), &(row, column)), &omega) in
+                        keys.iter().zip(&buckets).zip(block)
+                    {
                         let c = if nz.is_nan() {
                             self.cell(omega)
                         } else {
-                            self.cell_of_keys(nz, diamond)
+                            let j = self.neg_cos_edges.count_in_bucket(row as usize, nz);
+                            let i = (self.diamond_edges).count_in_bucket(column as usize, diamond);
+                            self.cell_of_counts(j, i)
                         };
                         counts[c] += 1;
                     }

@@ -1,12 +1,28 @@
 //! Cell edges along one coordinate, with a bucket index so that finding a value's interval
-//! takes a table read and a step or two, not a binary search.
+//! takes two table reads and two comparisons, not a binary search.
 //!
 //! A binary search over 64 or 128 edges makes six or seven data-dependent jumps, about half of
 //! them mispredicted for random directions, which costs more than the rest of a cell look-up.
-//! [`SortedEdges::count_at_most`] instead reads, for the value's bucket of a uniform grid, a
-//! lower bound on the answer, and steps forward over the few edges left. The answer is exactly
-//! `edges.partition_point(|&e| e <= v)`: the table only says where to start, and every step
-//! compares with the edges themselves.
+//! [`SortedEdges::count_at_most`] instead computes the value's bucket of a uniform grid, reads
+//! the number of edges in the buckets before it and the first two edges from there on, and
+//! compares the value with those two. The answer is exactly
+//! `edges.partition_point(|&e| e <= v)`:
+//!
+//! - the bucket `bucket(v)` is a monotone function of `v` (a rounded subtraction and
+//!   multiplication, then a clamp and a truncation), so an edge in an earlier bucket than
+//!   `v`'s is below `v`, and one in a later bucket is above it;
+//! - the table is built by the same `bucket` as the look-up, so `below[b]`, the number of
+//!   edges whose bucket is before `b`, counts the edges `<= v` up to `v`'s bucket, and only
+//!   the edges in `v`'s own bucket remain to be compared with `v`;
+//! - where no bucket holds more than two edges (the grids the partitions build), the two
+//!   edges stored with the bucket are all there is to compare; a coarser grid steps on through
+//!   the edges after them.
+//!
+//! The reads depend on the bucket only, not on one another, so a look-up is one load's latency
+//! after the bucket, where stepping through the edges from a table's start was a chain of
+//! loads; and the bucket can be computed ahead, in vector lanes ([`SortedEdges::bucket`]).
+
+use crate::fastmath::truncate_clamped;
 
 /// Increasing edges and a bucket table over `[lo, lo + buckets / scale)`.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,46 +32,86 @@ pub(crate) struct SortedEdges {
     edges: Vec<f64>,
     lo: f64,
     scale: f64,
-    /// `start[b]`: the number of edges below bucket `b - 1`'s lower end, a lower bound on the
-    /// answer for any value whose computed bucket is `b` (one bucket of slack for the
-    /// rounding of `(v - lo) scale`).
-    start: Vec<u32>,
+    /// `below[b]`: the number of edges whose bucket is before `b`.
+    below: Vec<u32>,
+    /// `next[b]`: the two edges from index `below[b]` on (NaN past the last).
+    next: Vec<[f64; 2]>,
+    /// Whether some bucket holds more than two edges, so that a look-up may need to step on.
+    crowded: bool,
 }
 
 impl SortedEdges {
     /// `edges` increasing (not checked here; every caller builds them so), spanning
-    /// `[lo, hi]`, with `buckets` buckets (at least 1).
-    pub(crate) fn new(edges: Vec<f64>, lo: f64, hi: f64, buckets: usize) -> SortedEdges {
-        let buckets = buckets.max(1);
-        let scale = buckets as f64 / (hi - lo);
-        let start = (0..buckets)
-            .map(|b| {
-                let below = lo + (b as f64 - 1.0) / scale;
-                edges.partition_point(|&e| e < below) as u32
-            })
-            .collect();
-        let mut edges = edges;
-        edges.push(f64::NAN);
-        SortedEdges {
-            edges,
-            lo,
-            scale,
-            start,
+    /// `[lo, hi]`, with the fewest buckets (a power of two, at most `max_buckets`) that hold
+    /// no more than two edges each: a small table stays in the L1 cache beside the rest of a
+    /// look-up's data. If even `max_buckets` is too coarse for that, the table has
+    /// `max_buckets` and a look-up may step on.
+    pub(crate) fn new(edges: Vec<f64>, lo: f64, hi: f64, max_buckets: usize) -> SortedEdges {
+        let max_buckets = max_buckets.max(1);
+        let mut buckets = (edges.len() + 1).next_power_of_two().min(max_buckets);
+        loop {
+            let table = SortedEdges::with_buckets(&edges, lo, hi, buckets);
+            if !table.crowded || buckets == max_buckets {
+                return table;
+            }
+            buckets = (2 * buckets).min(max_buckets);
         }
+    }
+
+    /// The table of `edges` with `buckets` buckets (at least 1).
+    fn with_buckets(edges: &[f64], lo: f64, hi: f64, buckets: usize) -> SortedEdges {
+        let mut table = SortedEdges {
+            edges: edges.to_vec(),
+            lo,
+            scale: buckets as f64 / (hi - lo),
+            below: vec![0; buckets],
+            next: Vec::new(),
+            crowded: false,
+        };
+        let mut in_bucket = vec![0u32; buckets];
+        for &e in edges {
+            in_bucket[table.bucket(e)] += 1;
+        }
+        table.crowded = in_bucket.iter().any(|&m| m > 2);
+        let mut below = 0;
+        for (b, m) in table.below.iter_mut().zip(&in_bucket) {
+            *b = below;
+            below += m;
+        }
+        table.edges.extend([f64::NAN; 2]);
+        table.next = table
+            .below
+            .iter()
+            .map(|&k| [table.edges[k as usize], table.edges[k as usize + 1]])
+            .collect();
+        // One sentinel stays: a step stops at it.
+        table.edges.pop();
+        table
+    }
+
+    /// The bucket of `v`: `floor((v - lo) scale)` clamped to the table (NaN and values below
+    /// `lo` give 0). Branch-free, so that a block of them vectorizes; monotone in `v`.
+    #[inline(always)]
+    pub(crate) fn bucket(&self, v: f64) -> usize {
+        truncate_clamped((v - self.lo) * self.scale, self.below.len() - 1)
     }
 
     /// The number of edges `<= v`: `edges.partition_point(|&e| e <= v)` (0 for NaN).
     #[inline(always)]
     pub(crate) fn count_at_most(&self, v: f64) -> usize {
-        // Saturating: NaN and values below `lo` give bucket 0, values above the last one.
-        let b = (((v - self.lo) * self.scale) as usize).min(self.start.len() - 1);
-        let mut k = self.start[b] as usize;
-        // For random values a loop's exit is unpredictable, so the first two steps, all that
-        // a fine table needs, are taken without branches; the loop is for coarse tables.
-        k += (self.edges[k] <= v) as usize;
-        k += (self.edges[k] <= v) as usize;
-        while self.edges[k] <= v {
-            k += 1;
+        self.count_in_bucket(self.bucket(v), v)
+    }
+
+    /// [`SortedEdges::count_at_most`] for a `v` whose [`SortedEdges::bucket`] is `b`.
+    #[inline(always)]
+    pub(crate) fn count_in_bucket(&self, b: usize, v: f64) -> usize {
+        let [e0, e1] = self.next[b];
+        let mut k = self.below[b] as usize + (e0 <= v) as usize + (e1 <= v) as usize;
+        // Only a coarse table (loop-invariant, so predicted) can hold a third edge `<= v`.
+        if self.crowded && e1 <= v {
+            while self.edges[k] <= v {
+                k += 1;
+            }
         }
         k
     }
@@ -72,6 +128,10 @@ mod tests {
             .map(|j| -(std::f64::consts::PI * j as f64 / (n + 1) as f64).cos())
             .collect();
         let table = SortedEdges::new(neg_cos.clone(), -1.0, 1.0, 64 * (n + 1));
+        assert!(
+            table.below.len() < 64 * (n + 1),
+            "the fewest buckets that do"
+        );
         let mut values: Vec<f64> = (0..=200_000).map(|i| -1.0 + 2.0 * i as f64 / 2e5).collect();
         for &e in &neg_cos {
             values.extend([e, e.next_up(), e.next_down()]);
@@ -93,8 +153,11 @@ mod tests {
                 "v = {v}"
             );
         }
-        // A coarse table (many edges a bucket) is slower but as exact.
+        // The fine table needs no steps past its two stored edges; a coarse table (many
+        // edges a bucket) does, and is as exact.
+        assert!(!table.crowded);
         let coarse = SortedEdges::new(neg_cos.clone(), -1.0, 1.0, 3);
+        assert!(coarse.crowded);
         for &v in &values {
             assert_eq!(
                 coarse.count_at_most(v),
