@@ -24,6 +24,7 @@
 //! the metrics.
 
 use super::{PValue, TestOutcome, TestStat};
+use crate::fastmath::{select_f64, with_widest_vectors};
 use serde_json::{json, Map};
 use statrs::function::gamma::ln_gamma;
 use std::f64::consts::{LN_10, PI};
@@ -84,13 +85,42 @@ pub fn ks_uniform_sorted(values: &[f64]) -> TestOutcome {
 }
 
 /// `(D, D+, D-)` of values sorted ascending, each clamped to [0, 1] (NaN counts as 1).
+///
+/// The terms go four at a time into four running maxima, which are merged at the end: a
+/// maximum is exact whatever the order, so this is the value of one pass in order, and the
+/// two divisions a value run in vector lanes (where the CPU has them) instead of one by one.
 pub(crate) fn ks_statistic_sorted(sorted: &[f64]) -> (f64, f64, f64) {
+    const LANES: usize = 4;
     let n = sorted.len() as f64;
-    let (mut dp, mut dm) = (0.0f64, 0.0f64);
-    for (i, &v) in sorted.iter().enumerate() {
+    // The terms `i/n - u_(i)` and `u_(i) - (i-1)/n` of the 0-based index `i0` (exact as a
+    // float below 2^53), with `u` clamped; neither is NaN.
+    let terms = |i0: f64, v: f64| {
         let u = if v.is_nan() { 1.0 } else { v.clamp(0.0, 1.0) };
-        dp = dp.max((i + 1) as f64 / n - u);
-        dm = dm.max(u - i as f64 / n);
+        ((i0 + 1.0) / n - u, u - i0 / n)
+    };
+    let (mut dp, mut dm) = with_widest_vectors(
+        #[inline(always)]
+        || {
+            let (mut dp, mut dm) = ([0.0f64; LANES], [0.0f64; LANES]);
+            let mut index: [f64; LANES] = std::array::from_fn(|k| k as f64);
+            let chunks = sorted.chunks_exact(LANES);
+            for chunk in chunks {
+                for k in 0..LANES {
+                    let (p, m) = terms(index[k], chunk[k]);
+                    dp[k] = select_f64(p > dp[k], p, dp[k]);
+                    dm[k] = select_f64(m > dm[k], m, dm[k]);
+                    index[k] += LANES as f64;
+                }
+            }
+            let fold = |x: [f64; LANES]| x.into_iter().fold(0.0f64, |a, b| select_f64(b > a, b, a));
+            (fold(dp), fold(dm))
+        },
+    );
+    let tail = sorted.len() - sorted.len() % LANES;
+    for (i, &v) in sorted.iter().enumerate().skip(tail) {
+        let (p, m) = terms(i as f64, v);
+        dp = dp.max(p);
+        dm = dm.max(m);
     }
     (dp.max(dm), dp, dm)
 }
@@ -555,6 +585,34 @@ mod tests {
         assert!((below - above).abs() < 1e-14, "{below} {above}");
         // P(K > 1.3581) = 0.05 (the classic 5% point, 1.3581).
         assert!((kolmogorov_sf(1.358099) - 0.05).abs() < 1e-6);
+    }
+
+    /// The four-lane maxima give the one-pass values bit for bit, for every length's tail and
+    /// with values outside [0, 1] and NaN.
+    #[test]
+    fn the_lane_maxima_are_the_one_pass_maxima() {
+        let one_pass = |sorted: &[f64]| {
+            let n = sorted.len() as f64;
+            let (mut dp, mut dm) = (0.0f64, 0.0f64);
+            for (i, &v) in sorted.iter().enumerate() {
+                let u = if v.is_nan() { 1.0 } else { v.clamp(0.0, 1.0) };
+                dp = dp.max((i + 1) as f64 / n - u);
+                dm = dm.max(u - i as f64 / n);
+            }
+            (dp.max(dm), dp, dm)
+        };
+        let mut rng = crate::rng::chunk_rng(11, 0, 0);
+        let mut values: Vec<f64> = (0..10_007).map(|_| rand::Rng::gen::<f64>(&mut rng)).collect();
+        values.extend([-0.5, 1.5, f64::NAN]);
+        values.sort_by(f64::total_cmp);
+        for len in (0..40).chain([1000, 10_007, values.len()]) {
+            let (a, b) = (ks_statistic_sorted(&values[..len]), one_pass(&values[..len]));
+            assert_eq!(
+                (a.0.to_bits(), a.1.to_bits(), a.2.to_bits()),
+                (b.0.to_bits(), b.1.to_bits(), b.2.to_bits()),
+                "n = {len}"
+            );
+        }
     }
 
     #[test]
