@@ -602,11 +602,16 @@ mod tests {
             (dp.max(dm), dp, dm)
         };
         let mut rng = crate::rng::chunk_rng(11, 0, 0);
-        let mut values: Vec<f64> = (0..10_007).map(|_| rand::Rng::gen::<f64>(&mut rng)).collect();
+        let mut values: Vec<f64> = (0..10_007)
+            .map(|_| rand::Rng::random::<f64>(&mut rng))
+            .collect();
         values.extend([-0.5, 1.5, f64::NAN]);
         values.sort_by(f64::total_cmp);
         for len in (0..40).chain([1000, 10_007, values.len()]) {
-            let (a, b) = (ks_statistic_sorted(&values[..len]), one_pass(&values[..len]));
+            let (a, b) = (
+                ks_statistic_sorted(&values[..len]),
+                one_pass(&values[..len]),
+            );
             assert_eq!(
                 (a.0.to_bits(), a.1.to_bits(), a.2.to_bits()),
                 (b.0.to_bits(), b.1.to_bits(), b.2.to_bits()),
