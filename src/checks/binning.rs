@@ -35,6 +35,7 @@ use crate::samplers::Sampler;
 use crate::stats::{Partition, LOOKUP_BLOCK};
 use rayon::prelude::*;
 use std::ops::Range;
+use std::sync::Mutex;
 
 /// Directions per chunk of a [`Sampler`] stream. Fixed: changing it changes which generator
 /// makes which direction.
@@ -56,6 +57,40 @@ pub trait ChunkSource: Sync {
     type Scratch: Default + Send;
     /// Makes chunk `k` and hands it to `tally` with [`Tally::add_chunk`].
     fn feed<T: Tally>(&self, k: u64, scratch: &mut Self::Scratch, tally: &mut T);
+    /// A worker's scratch for its part of a wave: fresh, unless the source keeps spares.
+    fn scratch(&self) -> Self::Scratch {
+        Self::Scratch::default()
+    }
+    /// Takes back a worker's scratch when its part of a wave is done.
+    fn recycle(&self, _scratch: Self::Scratch) {}
+}
+
+/// Buffers kept from one wave of a run for the next. The workers of a wave each take fresh
+/// scratch and tables, hundreds of kilobytes to megabytes, and drop them at the wave's end;
+/// the allocator gives memory freed in such sizes back to the kernel, so the next wave's
+/// first touch of it is a page fault a page (a few microseconds each on this project's
+/// machine, some 10% of a run's time). Taken from here and given back instead, the same
+/// memory serves every wave. A poisoned lock only stops the reuse.
+pub struct Spares<T>(Mutex<Vec<T>>);
+
+impl<T> Default for Spares<T> {
+    fn default() -> Self {
+        Spares(Mutex::new(Vec::new()))
+    }
+}
+
+impl<T> Spares<T> {
+    /// A spare, if one was given back.
+    pub fn take(&self) -> Option<T> {
+        self.0.lock().ok()?.pop()
+    }
+
+    /// Keeps `t` for a later [`Spares::take`].
+    pub fn give(&self, t: T) {
+        if let Ok(mut spares) = self.0.lock() {
+            spares.push(t);
+        }
+    }
 }
 
 /// A wave of chunks read ahead from a file: chunk `k0 + i` is `wave[i]`.
@@ -84,6 +119,12 @@ impl ChunkSource for ReadAhead {
 pub trait Draw: Sync {
     /// Buffers a worker reuses from chunk to chunk.
     type Scratch: Default + Send;
+    /// As [`ChunkSource::scratch`].
+    fn scratch(&self) -> Self::Scratch {
+        Self::Scratch::default()
+    }
+    /// As [`ChunkSource::recycle`].
+    fn recycle(&self, _scratch: Self::Scratch) {}
     /// Draws the `len` directions of chunk `k` from `rng` and hands them to `tally`.
     fn draw<T: Tally>(
         &self,
@@ -142,6 +183,12 @@ impl<D: Draw> ChunkSource for Generated<D> {
         let mut rng = chunk_rng(self.seed, self.stream, self.first_chunk + k);
         self.draw.draw(k, &mut rng, self.len_of(k), scratch, tally);
     }
+    fn scratch(&self) -> D::Scratch {
+        self.draw.scratch()
+    }
+    fn recycle(&self, scratch: D::Scratch) {
+        self.draw.recycle(scratch)
+    }
 }
 
 /// Runs chunks `range` of `source` in parallel, each worker into a tally made by `fresh`, and
@@ -154,23 +201,38 @@ where
     range
         .into_par_iter()
         .fold(
-            || (fresh(), S::Scratch::default()),
+            || (fresh(), source.scratch()),
             |(mut tally, mut scratch), k| {
                 source.feed(k, &mut scratch, &mut tally);
                 (tally, scratch)
             },
         )
-        .map(|(tally, _)| tally)
+        .map(|(tally, scratch)| {
+            source.recycle(scratch);
+            tally
+        })
         .reduce(&fresh, T::merge)
 }
 
 /// A [`Sampler`]'s batch form in `precision`: `fill_f64` or `fill_f32` on the whole chunk,
-/// handed over in the precision it was drawn in.
+/// handed over in the precision it was drawn in. Its chunk buffers serve every wave.
 pub struct SamplerDraw<'a> {
     /// The sampler whose batch form draws.
     pub sampler: &'a dyn Sampler,
     /// The float type it draws in.
     pub precision: Precision,
+    spares: Spares<SamplerBuffers>,
+}
+
+impl<'a> SamplerDraw<'a> {
+    /// The batch form of `sampler` in `precision`.
+    pub fn new(sampler: &'a dyn Sampler, precision: Precision) -> SamplerDraw<'a> {
+        SamplerDraw {
+            sampler,
+            precision,
+            spares: Spares::default(),
+        }
+    }
 }
 
 /// The chunk buffers of [`SamplerDraw`].
@@ -182,6 +244,12 @@ pub struct SamplerBuffers {
 
 impl Draw for SamplerDraw<'_> {
     type Scratch = SamplerBuffers;
+    fn scratch(&self) -> SamplerBuffers {
+        self.spares.take().unwrap_or_default()
+    }
+    fn recycle(&self, scratch: SamplerBuffers) {
+        self.spares.give(scratch)
+    }
     fn draw<T: Tally>(
         &self,
         k: u64,
@@ -276,7 +344,7 @@ pub fn count_cells<P: Partition>(
     seed: u64,
     stream: u64,
 ) -> Vec<u64> {
-    let draw = SamplerDraw { sampler, precision };
+    let draw = SamplerDraw::new(sampler, precision);
     count_source(partition, &Generated::new(n, CHUNK, seed, stream, draw))
 }
 
@@ -314,6 +382,27 @@ mod tests {
         assert_eq!(data.counts[0], one);
     }
 
+    /// Tables reused from wave to wave start each wave at zero: over three waves the family's
+    /// counts are the engine's, and its serial pair counts hold each chunk's pairs once.
+    #[test]
+    fn reused_tables_count_every_wave_once() {
+        let s = build("equal-area-cylindrical-fast", &SamplerParams::default()).unwrap();
+        let p = CubeFacePartition::new(4).unwrap();
+        let n = 2 * crate::checks::uniformity::WAVE as u64 * CHUNK as u64 + 1001;
+        let want = count_cells(s.as_ref(), Precision::F32, &p, n, 3, 5);
+        let mut spec = FamilySpec::default_for(Target::UniformSphere, n, Precision::F32);
+        spec.partitions = vec!["cube:4".into()];
+        spec.sobolev = false;
+        spec.serial = Some(1);
+        spec.marginals = false;
+        let family = UniformityFamily::new(spec).unwrap();
+        let data = family.run_sampler(s.as_ref(), Precision::F32, n, 3, 5, &|_| {});
+        assert_eq!(data.counts[0], want);
+        // Non-overlapping pairs within each chunk: 2^15 a full chunk, 500 in the last.
+        let pairs = (n / CHUNK as u64) * (CHUNK as u64 / 2) + (n % CHUNK as u64) / 2;
+        assert_eq!(data.serial_counts.iter().sum::<u64>(), pairs);
+    }
+
     #[test]
     fn chunks_are_cut_and_seeded_as_stated() {
         // Chunk k of a generated stream is drawn from chunk_rng(seed, stream, first_chunk + k)
@@ -321,16 +410,7 @@ mod tests {
         let s = build("gaussian", &SamplerParams::default()).unwrap();
         let p = CubeFacePartition::new(2).unwrap();
         let (n, len) = (2 * 1000 + 7, 1000usize);
-        let mut src = Generated::new(
-            n,
-            len,
-            5,
-            9,
-            SamplerDraw {
-                sampler: s.as_ref(),
-                precision: Precision::F64,
-            },
-        );
+        let mut src = Generated::new(n, len, 5, 9, SamplerDraw::new(s.as_ref(), Precision::F64));
         src.first_chunk = 40;
         assert_eq!((src.chunks(), src.len_of(2)), (3, 7));
         let mut want = vec![0u64; p.len()];

@@ -47,7 +47,7 @@ use crate::stats::vectors::VectorStats;
 use crate::stats::{PValue, Partition, TestStat, LOOKUP_BLOCK};
 use crate::targets::{Target, Z_AXIS};
 use binnings::TargetKind;
-use chunk::Partial;
+use chunk::{Partial, WaveSpares};
 
 mod binnings;
 mod chunk;
@@ -62,7 +62,7 @@ pub use verdict::{FamilyVerdict, GateRow};
 
 pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave of a generated stream; bounds the Sobolev partials.
-const WAVE: usize = 64;
+pub(crate) const WAVE: usize = 64;
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
 pub const SOBOLEV_MIN_SAMPLES: u64 = 100;
 /// Below this many directions the KS and AD p-values are not trusted.
@@ -352,13 +352,14 @@ impl UniformityFamily {
         stream: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> FamilyData {
-        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
+        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw::new(sampler, precision));
         let nchunks = source.chunks();
         let mut data = self.empty_data();
+        let spares = WaveSpares::default();
         let mut k0 = 0u64;
         while k0 < nchunks {
             let k1 = (k0 + WAVE as u64).min(nchunks);
-            self.run_wave(&mut data, &source, k0..k1);
+            self.run_wave(&mut data, &source, k0..k1, &spares);
             k0 = k1;
             progress((k1 * CHUNK as u64).min(n));
         }
@@ -372,20 +373,23 @@ impl UniformityFamily {
         data: &mut FamilyData,
         source: &S,
         range: std::ops::Range<u64>,
+        spares: &WaveSpares,
     ) {
-        let merged = binning::run(source, range, || Partial::new(self));
+        let mut merged = binning::run(source, range, || Partial::new(self, spares));
         data.vectors.merge(&merged.vectors);
         for (c, m) in data.counts.iter_mut().zip(&merged.counts) {
             add_counts(c, m);
         }
         add_counts(&mut data.serial_counts, &merged.serial_counts);
-        let mut chunks = merged.chunks;
+        let mut chunks = std::mem::take(&mut merged.chunks);
         chunks.sort_by_key(|c| c.k);
         for c in chunks {
             data.sobolev.merge(&c.sobolev);
             data.serial.merge(&c.serial);
-            data.marginal_w.extend(c.marginal_w);
-            data.marginal_phi.extend(c.marginal_phi);
+            data.marginal_w.extend_from_slice(&c.marginal_w);
+            data.marginal_phi.extend_from_slice(&c.marginal_phi);
+            spares.give_marginals(c.marginal_w);
+            spares.give_marginals(c.marginal_phi);
         }
     }
 }

@@ -154,7 +154,7 @@ pub fn importance_estimate(
             "{name} has no density, so f / pdf is not defined"
         )));
     }
-    let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
+    let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw::new(sampler, precision));
     let tally = binning::run(&source, 0..source.chunks(), || Estimates {
         sampler,
         f,

@@ -203,7 +203,7 @@ impl ComparisonFamily {
         seed: u64,
         stream: u64,
     ) -> StreamSummary {
-        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw { sampler, precision });
+        let source = Generated::new(n, CHUNK, seed, stream, SamplerDraw::new(sampler, precision));
         let mut s = self.empty_summary(precision);
         let chunks = source.chunks();
         let mut k0 = 0;

@@ -3,7 +3,7 @@
 //! pairs), in stream order within the chunk.
 
 use super::{Space, UniformityFamily, CHUNK, HARMONICS};
-use crate::checks::binning::{add_counts, Tally};
+use crate::checks::binning::{add_counts, Spares, Tally};
 use crate::fastmath::with_widest_vectors;
 use crate::geometry::{to_f64, to_frame, Vec3};
 use crate::real::Real;
@@ -48,14 +48,15 @@ impl UniformityFamily {
             serial_counts,
             local,
             pit,
+            spares,
             ..
         } = acc;
         let mut sums = ChunkSums {
             k,
             sobolev: SobolevAccumulator::default(),
             serial: SerialMoments::default(),
-            marginal_w: Vec::with_capacity(keep),
-            marginal_phi: Vec::with_capacity(keep),
+            marginal_w: spares.marginal_room(keep),
+            marginal_phi: spares.marginal_room(keep),
         };
         // The first member of a serial pair whose second is in the next block.
         let mut pending: Option<usize> = None;
@@ -228,9 +229,47 @@ pub(super) struct ChunkSums {
     pub(super) marginal_phi: Vec<f64>,
 }
 
-/// Per-worker accumulator of one wave.
+/// What one wave of a run leaves for the next ([`Spares`]): the tables of its workers'
+/// [`Partial`]s (about 2 MB each with the serial pair table) and its chunks' marginal values.
+#[derive(Default)]
+pub(super) struct WaveSpares {
+    tables: Spares<PartialTables>,
+    marginals: Spares<Vec<f64>>,
+}
+
+impl WaveSpares {
+    /// An empty vector with room for `keep` marginal values (none for 0).
+    fn marginal_room(&self, keep: usize) -> Vec<f64> {
+        if keep == 0 {
+            return Vec::new();
+        }
+        let mut v = self.marginals.take().unwrap_or_default();
+        v.clear();
+        v.reserve(keep);
+        v
+    }
+
+    /// Keeps a chunk's marginal values' vector, once they are copied out, for a later chunk.
+    pub(super) fn give_marginals(&self, v: Vec<f64>) {
+        if v.capacity() > 0 {
+            self.marginals.give(v);
+        }
+    }
+}
+
+/// The tables of a [`Partial`], which a worker of a later wave reuses.
+struct PartialTables {
+    counts: Vec<Vec<u64>>,
+    serial_counts: Vec<u64>,
+    local: Vec<Vec3<f64>>,
+    pit: Vec<Vec3<f64>>,
+}
+
+/// Per-worker accumulator of one wave. Its tables go back to the run's [`WaveSpares`] when it
+/// is dropped.
 pub(super) struct Partial<'f> {
     family: &'f UniformityFamily,
+    spares: &'f WaveSpares,
     pub(super) vectors: VectorStats,
     pub(super) counts: Vec<Vec<u64>>,
     pub(super) serial_counts: Vec<u64>,
@@ -242,20 +281,46 @@ pub(super) struct Partial<'f> {
 }
 
 impl<'f> Partial<'f> {
-    pub(super) fn new(f: &'f UniformityFamily) -> Partial<'f> {
+    /// Zero counts, in tables from `spares` where it has some.
+    pub(super) fn new(f: &'f UniformityFamily, spares: &'f WaveSpares) -> Partial<'f> {
+        let tables = match spares.tables.take() {
+            Some(mut t) => {
+                t.counts.iter_mut().for_each(|c| c.fill(0));
+                t.serial_counts.fill(0);
+                t
+            }
+            None => PartialTables {
+                counts: f
+                    .binnings
+                    .iter()
+                    .map(|b| vec![0u64; b.partition.len()])
+                    .collect(),
+                serial_counts: f.serial_cell_counts(),
+                local: Vec::new(),
+                pit: Vec::new(),
+            },
+        };
         Partial {
             family: f,
+            spares,
             vectors: VectorStats::default(),
-            counts: f
-                .binnings
-                .iter()
-                .map(|b| vec![0u64; b.partition.len()])
-                .collect(),
-            serial_counts: f.serial_cell_counts(),
+            counts: tables.counts,
+            serial_counts: tables.serial_counts,
             chunks: Vec::new(),
-            local: Vec::new(),
-            pit: Vec::new(),
+            local: tables.local,
+            pit: tables.pit,
         }
+    }
+}
+
+impl Drop for Partial<'_> {
+    fn drop(&mut self) {
+        self.spares.tables.give(PartialTables {
+            counts: std::mem::take(&mut self.counts),
+            serial_counts: std::mem::take(&mut self.serial_counts),
+            local: std::mem::take(&mut self.local),
+            pit: std::mem::take(&mut self.pit),
+        });
     }
 }
 
@@ -266,13 +331,13 @@ impl Tally for Partial<'_> {
         self.chunks.push(sums);
     }
 
-    fn merge(mut self, o: Self) -> Self {
+    fn merge(mut self, mut o: Self) -> Self {
         self.vectors.merge(&o.vectors);
         for (c, m) in self.counts.iter_mut().zip(&o.counts) {
             add_counts(c, m);
         }
         add_counts(&mut self.serial_counts, &o.serial_counts);
-        self.chunks.extend(o.chunks);
+        self.chunks.append(&mut o.chunks);
         self
     }
 }

@@ -104,9 +104,10 @@ impl UniformityFamily {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<FamilyData, HatboxError> {
         let mut data = self.empty_data();
+        let spares = super::chunk::WaveSpares::default();
         let mut done = 0u64;
         for_each_wave(reader, READ_WAVE, |source| {
-            self.run_wave(&mut data, source, source.chunks());
+            self.run_wave(&mut data, source, source.chunks(), &spares);
             done += source.wave.iter().map(|c| c.len() as u64).sum::<u64>();
             progress(done);
         })?;
