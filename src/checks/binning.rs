@@ -69,8 +69,9 @@ pub trait ChunkSource: Sync {
 /// scratch and tables, hundreds of kilobytes to megabytes, and drop them at the wave's end;
 /// the allocator gives memory freed in such sizes back to the kernel, so the next wave's
 /// first touch of it is a page fault a page (a few microseconds each on this project's
-/// machine, some 10% of a run's time). Taken from here and given back instead, the same
-/// memory serves every wave. A poisoned lock only stops the reuse.
+/// machine: `hatbox check` of 4e6 directions took 65 thousand faults and 0.20 s of system
+/// time, 52 thousand and 0.16 s with the reuse). Taken from here and given back instead, the
+/// same memory serves every wave. A poisoned lock only stops the reuse.
 pub struct Spares<T>(Mutex<Vec<T>>);
 
 impl<T> Default for Spares<T> {

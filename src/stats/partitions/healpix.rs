@@ -41,6 +41,11 @@ use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
 
 mod fast_cell;
 
+/// The squared lengths at which a look-up takes the coordinates as they are. Outside it
+/// (where `x^2 + y^2 + z^2` may have overflowed or underflowed) the exact path first scales
+/// the vector by its largest component; the fast path leaves those to it.
+const UNSCALED_NORM2: std::ops::RangeInclusive<f64> = 1e-200..=1e200;
+
 /// The integers that fix a polar-cap cell ([`Healpix::polar_lines`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct PolarLines {
@@ -158,14 +163,20 @@ impl Healpix {
     /// [`Partition::cell`] with the azimuth from libm's `atan2`: for the directions the fast
     /// look-up does not certify, and for tests (the fast path must agree with it everywhere).
     pub(super) fn cell_by_exact_azimuth(&self, omega: Vec3<f64>) -> usize {
-        // Scale by the largest component so that r neither overflows nor underflows.
-        let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
-        if !(m > 0.0 && m.is_finite()) {
-            return 0;
+        let [mut x, mut y, mut z] = omega;
+        let mut rxy2 = x * x + y * y;
+        let mut norm2 = rxy2 + z * z;
+        if !UNSCALED_NORM2.contains(&norm2) {
+            // Scale by the largest component so that r neither overflows nor underflows.
+            let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
+            if !(m > 0.0 && m.is_finite()) {
+                return 0;
+            }
+            [x, y, z] = omega.map(|c| c / m);
+            rxy2 = x * x + y * y;
+            norm2 = rxy2 + z * z;
         }
-        let [x, y, z] = omega.map(|c| c / m);
-        let rxy2 = x * x + y * y;
-        let r = (rxy2 + z * z).sqrt();
+        let r = norm2.sqrt();
         self.cell_by_atan2(x, y, z / r, rxy2 / (r * (r + z.abs())))
     }
 

@@ -22,7 +22,7 @@
 //! - polar caps: the step `floor(tt ring)` lies in `[0, 4 ring]` (the product may round up
 //!   to `4 ring`), and `mod 4 ring` is one conditional subtraction.
 
-use super::Healpix;
+use super::{Healpix, UNSCALED_NORM2};
 use crate::fastmath::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 use crate::geometry::Vec3;
 
@@ -44,15 +44,17 @@ fn select_i32(c: bool, a: i32, b: i32) -> i32 {
 
 impl Healpix {
     /// `(cell, certified)`: the cell of `omega` from the fast azimuth, and whether it is
-    /// certain to be the cell of the exact azimuth (module doc). Uncertified for zero,
-    /// non-finite and polar directions (`x = y = 0`), which [`Healpix::cell`] handles exactly.
+    /// certain to be the cell of the exact azimuth (module doc). Uncertified for polar
+    /// directions (`x = y = 0`) and for vectors whose squared length is outside
+    /// [`UNSCALED_NORM2`] (zero and non-finite ones among them), which [`Healpix::cell`]
+    /// handles exactly.
     #[inline(always)]
     pub(super) fn fast_cell(&self, omega: Vec3<f64>) -> (u32, bool) {
-        // The same scaling and heights as the exact path.
-        let m = omega[0].abs().max(omega[1].abs()).max(omega[2].abs());
-        let [x, y, z] = omega.map(|c| c / m);
+        // The same heights as the exact path, which takes them unscaled in this range.
+        let [x, y, z] = omega;
         let rxy2 = x * x + y * y;
-        let r = (rxy2 + z * z).sqrt();
+        let norm2 = rxy2 + z * z;
+        let r = norm2.sqrt();
         let zn = z / r;
         let polar_v = rxy2 / (r * (r + z.abs()));
         let tt = quarter_turns(x, y);
@@ -61,8 +63,7 @@ impl Healpix {
             tt + QUARTER_TURNS_MAX_ABS_ERROR,
         );
         // `&`, not `&&`: no jumps, so that the loop over a block vectorizes.
-        let in_one_quadrant = (m > 0.0)
-            & m.is_finite()
+        let in_one_quadrant = UNSCALED_NORM2.contains(&norm2)
             & (rxy2 > 0.0)
             & (lo >= 0.0)
             & (hi < 4.0)

@@ -162,8 +162,12 @@ fn the_fast_azimuth_gives_the_exact_cell_everywhere_and_on_the_boundaries() {
         let h = Healpix::new(n).unwrap();
         let nf = n as f64;
         let mut rng = chunk_rng(0x4ea1 + n as u64, 0, 0);
-        for _ in 0..200_000 {
+        for i in 0..200_000 {
             let d = random_unit(&mut rng);
+            assert_eq!(h.cell(d), h.cell_by_exact_azimuth(d), "nside {n}, {d:?}");
+            // Lengths far from 1: unscaled up to a squared length of 1e200, scaled beyond.
+            let s = [0.3, 7.0, 1e-90, 1e90, 1e-120, 1e120][i % 6];
+            let d = d.map(|c| c * s);
             assert_eq!(h.cell(d), h.cell_by_exact_azimuth(d), "nside {n}, {d:?}");
         }
         for _ in 0..20_000 {
