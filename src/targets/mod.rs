@@ -80,15 +80,24 @@ pub(crate) fn azimuth_about_z(omega: Vec3<f64>) -> f64 {
     crate::fastmath::select_f64(phi >= TAU, 0.0, phi)
 }
 
-/// The direction of the uniform sphere with `z = 1 - 2 w` and azimuth `phi`; `w` is clamped
-/// into [0, 1] (values outside come only from directions outside the support, which the
-/// vector checks count).
+/// The direction of the uniform sphere with `z = 1 - 2 w` and the azimuth `phi` of `l`, a
+/// direction in the target's own frame (axis +z): `(cos phi, sin phi)` is `(x, y) / sqrt(x^2 +
+/// y^2)` of `l`, with no trigonometry. On the axis, where `x` and `y` are zeros, they are the
+/// sine and cosine of [`azimuth_about_z`], whose signed zeros pick which of the cells meeting
+/// at the pole the transformed direction falls in. `w` is clamped into [0, 1] (values outside
+/// come only from directions outside the support, which the vector checks count).
 #[inline]
-pub(crate) fn uniform_from_own_coordinates(w: f64, phi: f64) -> Vec3<f64> {
+pub(crate) fn uniform_with_azimuth_of(w: f64, l: Vec3<f64>) -> Vec3<f64> {
     let w = w.clamp(0.0, 1.0);
     let z = 1.0 - 2.0 * w;
     let r = 2.0 * (w * (1.0 - w)).sqrt();
-    let (s, c) = phi.sin_cos();
+    let rho = (l[0] * l[0] + l[1] * l[1]).sqrt();
+    let (c, s) = if rho > 0.0 {
+        (l[0] / rho, l[1] / rho)
+    } else {
+        let (s, c) = azimuth_about_z(l).sin_cos();
+        (c, s)
+    };
     [r * c, r * s, z]
 }
 
@@ -363,8 +372,12 @@ impl Target {
     /// `z = 1 - 2 w` and azimuth `phi` (see [`Target::own_coordinates`]). Under the target it
     /// is uniform on the sphere, so binning-free uniformity tests apply to every target.
     pub fn to_uniform(&self, omega: Vec3<f64>) -> Vec3<f64> {
-        let (w, phi) = self.own_coordinates(omega);
-        uniform_from_own_coordinates(w, phi)
+        let axis = self.axis();
+        let l = match axis == Z_AXIS {
+            true => omega,
+            false => to_frame(&frame_from_axis(axis), omega),
+        };
+        uniform_with_azimuth_of(self.own_polar_within(omega, self.support_versine()), l)
     }
 
     /// For a unit direction in the target's own frame (axis +z): itself when it lies strictly
@@ -448,5 +461,35 @@ mod tests {
         let th: f64 = 1e-6;
         let (w, _) = t.own_coordinates([th.sin(), 0.0, th.cos()]);
         assert!((w - 1.0).abs() < 1e-9, "w = {w}");
+    }
+
+    /// The transform takes the azimuth's cosine and sine as `(x, y) / rho`: within a few ulp
+    /// of the sine and cosine of the azimuth, and on the axis, where the signed zeros of `x`
+    /// and `y` pick the cell at the pole, the same bits.
+    #[test]
+    fn the_transform_keeps_the_azimuth_without_trigonometry() {
+        let by_angle = |w: f64, l: Vec3<f64>| {
+            let r = 2.0 * (w * (1.0 - w)).sqrt();
+            let (s, c) = azimuth_about_z(l).sin_cos();
+            [r * c, r * s, 1.0 - 2.0 * w]
+        };
+        let mut rng = crate::rng::chunk_rng(21, 0, 0);
+        for i in 0..100_000 {
+            let v: Vec3<f64> = std::array::from_fn(|_| rand::Rng::random::<f64>(&mut rng) - 0.5);
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let l = v.map(|c| c / n);
+            let w = (i as f64 + 0.5) / 1e5;
+            let (a, b) = (uniform_with_azimuth_of(w, l), by_angle(w, l));
+            for k in 0..3 {
+                assert!((a[k] - b[k]).abs() <= 1e-15, "{l:?}: {a:?} against {b:?}");
+            }
+        }
+        for (x, y) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0)] {
+            for w in [0.0, 0.25, 1.0] {
+                let l = [x, y, 1.0];
+                let (a, b) = (uniform_with_azimuth_of(w, l), by_angle(w, l));
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{l:?}, w = {w}");
+            }
+        }
     }
 }

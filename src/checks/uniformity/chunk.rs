@@ -11,7 +11,7 @@ use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::targets::{azimuth_about_z, uniform_from_own_coordinates, Target};
+use crate::targets::{azimuth_about_z, uniform_with_azimuth_of, Target};
 use std::f64::consts::TAU;
 
 /// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
@@ -147,28 +147,24 @@ impl UniformityFamily {
         if usual {
             if in_place {
                 let support_tol = target.support_versine() * tol + tol;
-                // Without a PIT the kept azimuths are a pass of their own after the loop,
-                // where they vectorize.
-                let azimuths_after = !self.needs_pit;
                 for (i, l) in local.iter_mut().enumerate() {
                     if !target.in_support(*l, support_tol) {
                         vectors.record_out_of_support(first + i as u64);
                     }
-                    *l = self.in_target_frame(*l, i < keep, azimuths_after, pit, (mw, &mut *mphi));
+                    *l = self.in_target_frame(*l, i < keep, true, pit, (mw, &mut *mphi));
                 }
-                if azimuths_after {
-                    debug_assert_eq!(self.target_z.axis(), crate::targets::Z_AXIS);
-                    let start = mphi.len();
-                    mphi.resize(start + keep, 0.0);
-                    with_widest_vectors(
-                        #[inline(always)]
-                        || {
-                            for (phi, &l) in mphi[start..].iter_mut().zip(&local[..keep]) {
-                                *phi = azimuth_about_z(l) / TAU;
-                            }
-                        },
-                    );
-                }
+                // The kept azimuths are a pass of their own, where they vectorize.
+                debug_assert_eq!(self.target_z.axis(), crate::targets::Z_AXIS);
+                let start = mphi.len();
+                mphi.resize(start + keep, 0.0);
+                with_widest_vectors(
+                    #[inline(always)]
+                    || {
+                        for (phi, &l) in mphi[start..].iter_mut().zip(&local[..keep]) {
+                            *phi = azimuth_about_z(l) / TAU;
+                        }
+                    },
+                );
             }
             return;
         }
@@ -205,15 +201,11 @@ impl UniformityFamily {
             if kept {
                 mw.push(w);
             }
-            let kept_azimuth = kept && !azimuth_after;
-            if self.needs_pit || kept_azimuth {
-                let phi = self.target_z.own_azimuth(l);
-                if self.needs_pit {
-                    pit.push(uniform_from_own_coordinates(w, phi));
-                }
-                if kept_azimuth {
-                    mphi.push(phi / TAU);
-                }
+            if self.needs_pit {
+                pit.push(uniform_with_azimuth_of(w, l));
+            }
+            if kept && !azimuth_after {
+                mphi.push(self.target_z.own_azimuth(l) / TAU);
             }
         }
         l
