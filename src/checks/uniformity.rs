@@ -375,6 +375,8 @@ impl UniformityFamily {
         range: std::ops::Range<u64>,
         spares: &WaveSpares,
     ) {
+        // Whether chunks after this wave still keep marginal values (process_chunk's `keep`).
+        let more_marginals = range.end * (CHUNK as u64) < self.spec.marginal_cap as u64;
         let mut merged = binning::run(source, range, || Partial::new(self, spares));
         data.vectors.merge(&merged.vectors);
         for (c, m) in data.counts.iter_mut().zip(&merged.counts) {
@@ -388,8 +390,8 @@ impl UniformityFamily {
             data.serial.merge(&c.serial);
             data.marginal_w.extend_from_slice(&c.marginal_w);
             data.marginal_phi.extend_from_slice(&c.marginal_phi);
-            spares.give_marginals(c.marginal_w);
-            spares.give_marginals(c.marginal_phi);
+            spares.give_marginals(c.marginal_w, more_marginals);
+            spares.give_marginals(c.marginal_phi, more_marginals);
         }
     }
 }

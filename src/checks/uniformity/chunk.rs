@@ -241,9 +241,13 @@ impl WaveSpares {
         v
     }
 
-    /// Keeps a chunk's marginal values' vector, once they are copied out, for a later chunk.
-    pub(super) fn give_marginals(&self, v: Vec<f64>) {
-        if v.capacity() > 0 {
+    /// Keeps a chunk's marginal values' vector, once they are copied out, for a later chunk
+    /// while later chunks keep marginal values (`more`); past the marginal cap none do, and
+    /// the vectors, with any spares left, are freed.
+    pub(super) fn give_marginals(&self, v: Vec<f64>, more: bool) {
+        if !more {
+            while self.marginals.take().is_some() {}
+        } else if v.capacity() > 0 {
             self.marginals.give(v);
         }
     }
