@@ -360,11 +360,17 @@ impl Target {
     /// The `phi` of [`Target::own_coordinates`]: the azimuth in the axis frame.
     #[inline]
     pub(crate) fn own_azimuth(&self, omega: Vec3<f64>) -> f64 {
+        azimuth_about_z(self.in_own_frame(omega))
+    }
+
+    /// `omega` in the axis frame (itself for the +z axis).
+    #[inline]
+    fn in_own_frame(&self, omega: Vec3<f64>) -> Vec3<f64> {
         let axis = self.axis();
         if axis == Z_AXIS {
-            azimuth_about_z(omega)
+            omega
         } else {
-            azimuth_about_z(to_frame(&frame_from_axis(axis), omega))
+            to_frame(&frame_from_axis(axis), omega)
         }
     }
 
@@ -372,12 +378,8 @@ impl Target {
     /// `z = 1 - 2 w` and azimuth `phi` (see [`Target::own_coordinates`]). Under the target it
     /// is uniform on the sphere, so binning-free uniformity tests apply to every target.
     pub fn to_uniform(&self, omega: Vec3<f64>) -> Vec3<f64> {
-        let axis = self.axis();
-        let l = match axis == Z_AXIS {
-            true => omega,
-            false => to_frame(&frame_from_axis(axis), omega),
-        };
-        uniform_with_azimuth_of(self.own_polar_within(omega, self.support_versine()), l)
+        let w = self.own_polar_within(omega, self.support_versine());
+        uniform_with_azimuth_of(w, self.in_own_frame(omega))
     }
 
     /// For a unit direction in the target's own frame (axis +z): itself when it lies strictly
@@ -476,8 +478,7 @@ mod tests {
         let mut rng = crate::rng::chunk_rng(21, 0, 0);
         for i in 0..100_000 {
             let v: Vec3<f64> = std::array::from_fn(|_| rand::Rng::random::<f64>(&mut rng) - 0.5);
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            let l = v.map(|c| c / n);
+            let l = crate::geometry::normalize(v);
             let w = (i as f64 + 0.5) / 1e5;
             let (a, b) = (uniform_with_azimuth_of(w, l), by_angle(w, l));
             for k in 0..3 {

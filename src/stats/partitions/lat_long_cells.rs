@@ -166,7 +166,7 @@ impl Partition for LatLongCells {
                             self.cell(omega)
                         } else {
                             let j = self.neg_cos_edges.count_in_bucket(row as usize, nz);
-                            let i = (self.diamond_edges).count_in_bucket(column as usize, diamond);
+                            let i = self.diamond_edges.count_in_bucket(column as usize, diamond);
                             self.cell_of_counts(j, i)
                         };
                         counts[c] += 1;
