@@ -554,6 +554,10 @@ pub fn variance_by_quadrature(
             }
             row
         })
+        .collect::<Vec<f64>>()
+        // Summed in row order: a parallel sum's order, and so its last bits, would depend on
+        // how the rows were split between threads.
+        .iter()
         .sum();
     let variance = second_moment - exact * exact;
     Some(QuadratureVariance {

@@ -15,7 +15,8 @@
 //!   [`figures`]: the large-map build and the efficiency study behind the report's figures;
 //! - [`zone`] and `octahedral_cells`: exact overlaps of zone sectors (phi x z ranges) with
 //!   texels, for known integrals and exact chi-square cell probabilities; [`quadrature`]: the
-//!   midpoint rules where no closed form exists; [`catalog`]: names for lists and suites.
+//!   midpoint rules where no closed form exists (`texel_discs`: each texel's bounding disc,
+//!   which the sun disk is tested against); [`catalog`]: names for lists and suites.
 //!
 //! Texel (i, j) of a W x H map covers `u in [i/W, (i+1)/W)`, `v in [j/H, (j+1)/H)` of its
 //! parametrization (`crate::maps`): lat-long has v = 0 at the north pole z = 1, the
@@ -36,6 +37,7 @@ pub mod quadrature;
 pub mod resample;
 pub mod samplers;
 pub mod scenes;
+pub(crate) mod texel_discs;
 pub mod zone;
 
 pub use alias::AliasTable;

@@ -85,6 +85,16 @@ impl Parametrization {
         }
     }
 
+    /// The height z of (u, v), `forward(u, v)[2]` to the bit: the octahedral map's own
+    /// `height` skips the azimuth's sine and cosine.
+    #[inline(always)]
+    pub fn height(self, u: f64, v: f64) -> f64 {
+        match self {
+            Parametrization::EqualAreaOctahedral => EqualAreaOctahedral::height(u, v),
+            _ => self.forward(u, v)[2],
+        }
+    }
+
     /// The point (u, v) of a unit direction: the map's own `inverse`.
     #[inline(always)]
     pub fn inverse<F: Real>(self, omega: Vec3<F>) -> [F; 2] {

@@ -7,8 +7,9 @@
 //! O(h^2) of a texel for smooth integrands and by the subtexels a discontinuity cuts for
 //! indicator functions (the sun disk): about `perimeter / subtexel side` subtexels.
 
-use super::parametrization::Parametrization;
-use crate::geometry::{angle_between, versine_to_axis, Vec3};
+use super::parametrization::{Parametrization, ZoneSector};
+use super::texel_discs::texel_discs;
+use crate::geometry::{angle_between, norm, sub, versine_to_axis, Vec3};
 use crate::targets::one_minus_cos;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -30,6 +31,57 @@ pub(crate) fn midpoint_quadrature(
     acc * omega_t / (k * k) as f64
 }
 
+/// [`midpoint_quadrature`] of an integrand of the height z alone, `f(omega) = g(omega_z)`: the
+/// same subtexels and the same sum to the bit, without the subtexels' azimuths.
+pub(crate) fn midpoint_quadrature_of_height(
+    param: Parametrization,
+    (w, h): (usize, usize),
+    (i, j): (usize, usize),
+    k: usize,
+    g: &dyn Fn(f64) -> f64,
+) -> f64 {
+    let omega_t = param.texel_solid_angle(w, h, i, j);
+    let mut acc = 0.0;
+    match param.zone_sector(w, h, i, j) {
+        Some(s) => {
+            for b in 0..k {
+                let gz = g(subtexel_height(&s, b, k));
+                for _ in 0..k {
+                    acc += gz;
+                }
+            }
+        }
+        None => for_each_subtexel_uv(w, h, i, j, k, &mut |u, v| acc += g(param.height(u, v))),
+    }
+    acc * omega_t / (k * k) as f64
+}
+
+/// The height of the subtexels of row b (of k) of a zone sector.
+#[inline(always)]
+fn subtexel_height(s: &ZoneSector, b: usize, k: usize) -> f64 {
+    s.z[0] + (s.z[1] - s.z[0]) * (b as f64 + 0.5) / k as f64
+}
+
+/// Calls `f` at the (u, v) centres of the k x k subtexels of texel (i, j), v outer.
+#[inline(always)]
+fn for_each_subtexel_uv(
+    w: usize,
+    h: usize,
+    i: usize,
+    j: usize,
+    k: usize,
+    f: &mut impl FnMut(f64, f64),
+) {
+    let kf = k as f64;
+    for b in 0..k {
+        let v = (j as f64 + (b as f64 + 0.5) / kf) / h as f64;
+        for a in 0..k {
+            let u = (i as f64 + (a as f64 + 0.5) / kf) / w as f64;
+            f(u, v);
+        }
+    }
+}
+
 /// Calls `f` at the centres of the k x k equal-solid-angle subtexels of texel (i, j).
 pub(crate) fn for_each_subtexel(
     param: Parametrization,
@@ -43,25 +95,29 @@ pub(crate) fn for_each_subtexel(
     let kf = k as f64;
     match param.zone_sector(w, h, i, j) {
         Some(s) => {
+            // The azimuth of a subtexel depends on its column alone: its sine and cosine are
+            // taken once a column, not once a subtexel (k times fewer calls of libm's sincos).
+            let mut few = [(0.0, 0.0); 8];
+            let mut many = Vec::new();
+            let trig: &mut [(f64, f64)] = if k <= few.len() {
+                &mut few[..k]
+            } else {
+                many.resize(k, (0.0, 0.0));
+                &mut many
+            };
+            for (a, t) in trig.iter_mut().enumerate() {
+                let phi = s.phi[0] + (s.phi[1] - s.phi[0]) * (a as f64 + 0.5) / kf;
+                *t = phi.sin_cos();
+            }
             for b in 0..k {
-                let z = s.z[0] + (s.z[1] - s.z[0]) * (b as f64 + 0.5) / kf;
+                let z = subtexel_height(&s, b, k);
                 let r = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
-                for a in 0..k {
-                    let phi = s.phi[0] + (s.phi[1] - s.phi[0]) * (a as f64 + 0.5) / kf;
-                    let (sp, cp) = phi.sin_cos();
+                for &(sp, cp) in trig.iter() {
                     f([r * cp, r * sp, z]);
                 }
             }
         }
-        None => {
-            for b in 0..k {
-                let v = (j as f64 + (b as f64 + 0.5) / kf) / h as f64;
-                for a in 0..k {
-                    let u = (i as f64 + (a as f64 + 0.5) / kf) / w as f64;
-                    f(param.forward(u, v));
-                }
-            }
-        }
+        None => for_each_subtexel_uv(w, h, i, j, k, &mut |u, v| f(param.forward(u, v))),
     }
 }
 
@@ -75,37 +131,31 @@ pub(crate) fn disk_texels(
     axis: Vec3<f64>,
     alpha: f64,
 ) -> Vec<(usize, usize, usize)> {
-    let texel_centre = |i: usize, j: usize| {
-        param.forward((i as f64 + 0.5) / w as f64, (j as f64 + 0.5) / h as f64)
+    let discs = texel_discs(param, w, h);
+    // A texel is kept when its centre is within alpha + r of the axis, and the angle
+    // 2 asin(chord / 2) grows with the chord: a chord past the one of alpha + max_radius, with
+    // a margin far above rounding, rules a texel out without the arcsine.
+    let reach = alpha + discs.max_radius;
+    let far_chord = if reach < 3.0 {
+        2.0 * (0.5 * reach).sin() * (1.0 + 1e-9) + 1e-12
+    } else {
+        f64::INFINITY
     };
-    let texel_radius = |i: usize, j: usize| {
-        let c = texel_centre(i, j);
-        let mut r: f64 = 0.0;
-        for (a, b) in [
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.0, 1.0),
-            (1.0, 1.0),
-            (0.5, 0.0),
-            (0.0, 0.5),
-            (1.0, 0.5),
-            (0.5, 1.0),
-        ] {
-            let u = ((i as f64 + a) / w as f64).min(1.0);
-            let v = ((j as f64 + b) / h as f64).min(1.0);
-            r = r.max(angle_between(c, param.forward(u, v)));
-        }
-        1.1 * r
-    };
+    let discs = &discs;
     (0..h)
         .into_par_iter()
         .flat_map_iter(|j| {
             (0..w).filter_map(move |i| {
-                let d = angle_between(texel_centre(i, j), axis);
+                let t = j * w + i;
+                let c = discs.centres[t];
+                if norm(sub(c, axis)) > far_chord {
+                    return None;
+                }
+                let d = angle_between(c, axis);
                 if d > alpha + PI / 2.0 {
                     return None;
                 }
-                let r = texel_radius(i, j);
+                let r = discs.radii[t];
                 let k = ((2.0 * r / (alpha / 32.0)).ceil() as usize).clamp(16, 256);
                 (d <= alpha + r).then_some((i, j, k))
             })
@@ -139,5 +189,27 @@ pub(crate) fn add_sun(
         .collect();
     for (idx, a) in adds {
         values[idx] += a;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quadrature_of_the_height_is_the_full_quadrature_to_the_bit() {
+        let g = |z: f64| 0.3 + 1.7 * z - 0.4 * z * z;
+        for param in Parametrization::ALL {
+            let (w, h) = (12 * param.aspect(), 12);
+            for j in 0..h {
+                for i in 0..w {
+                    for k in [1, 3, 8, 11] {
+                        let full = midpoint_quadrature(param, w, h, i, j, k, &|o| g(o[2]));
+                        let of_z = midpoint_quadrature_of_height(param, (w, h), (i, j), k, &g);
+                        assert_eq!(full.to_bits(), of_z.to_bits(), "{param:?} ({i}, {j}) k={k}");
+                    }
+                }
+            }
+        }
     }
 }

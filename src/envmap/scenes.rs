@@ -27,7 +27,7 @@
 use super::map::{EnvMap, Texels};
 use super::octahedral_cells::zone_sector_texel_overlaps;
 use super::parametrization::{lat_long_row_z, Parametrization, ZoneSector};
-use super::quadrature::{add_sun, midpoint_quadrature};
+use super::quadrature::{add_sun, midpoint_quadrature, midpoint_quadrature_of_height};
 use super::zone::{clipped_cosine, is_separable_normal, sector_overlap};
 use crate::error::HatboxError;
 use crate::geometry::{dot, normalize, versine_to_axis, Vec3};
@@ -549,7 +549,13 @@ impl Scene {
                     Some(s) if exact || matches!(self, Scene::SunAndSky { .. }) => {
                         sky_only.sector_integral(&s).unwrap_or(0.0)
                     }
-                    _ => midpoint_quadrature(param, w, h, i, j, 8, &|o| sky_only.radiance(o)),
+                    // The gradient sky is a function of the height alone.
+                    _ => match sky_only {
+                        Scene::GradientSky { a, b } => {
+                            midpoint_quadrature_of_height(param, (w, h), (i, j), 8, &|z| a + b * z)
+                        }
+                        _ => midpoint_quadrature(param, w, h, i, j, 8, &|o| sky_only.radiance(o)),
+                    },
                 };
                 *out = integral / omega_t;
             }

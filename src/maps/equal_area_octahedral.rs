@@ -19,6 +19,40 @@ use crate::real::Real;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct EqualAreaOctahedral;
 
+/// The square point (a, b) = (2u - 1, 2v - 1) and its L1 distance from the equator's diamond,
+/// `signed_distance = 1 - (|a| + |b|)` (negative on the folded corners) and `d = |signed_distance|`,
+/// so that `r = 1 - d`.
+struct Folded<F> {
+    a: F,
+    b: F,
+    signed_distance: F,
+    d: F,
+}
+
+impl<F: Real> Folded<F> {
+    #[inline(always)]
+    fn of(u: F, v: F) -> Folded<F> {
+        let one = F::one();
+        let two = F::lit(2.0);
+        let a = two * u - one;
+        let b = two * v - one;
+        let signed_distance = one - (a.abs() + b.abs());
+        Folded {
+            a,
+            b,
+            signed_distance,
+            d: signed_distance.abs(),
+        }
+    }
+
+    /// `z = sign(signed_distance) (1 - r^2)`, with `1 - r^2` written as `d (2 - d)`, which does
+    /// not cancel near the equator (r -> 1).
+    #[inline(always)]
+    fn height(&self) -> F {
+        (self.d * (F::lit(2.0) - self.d)).copysign(self.signed_distance)
+    }
+}
+
 impl EqualAreaOctahedral {
     /// The direction of (u, v): `1 - |z| = r^2`, `phi = (pi / 4) ((|b| - |a|) / r + 1)` in the
     /// quadrant of (a, b) = (2u - 1, 2v - 1), z negative on the folded corners (pbrt-v4
@@ -27,22 +61,24 @@ impl EqualAreaOctahedral {
     pub fn forward<F: Real>(u: F, v: F) -> Vec3<F> {
         let one = F::one();
         let two = F::lit(2.0);
-        let a = two * u - one;
-        let b = two * v - one;
-        let (ap, bp) = (a.abs(), b.abs());
-        let signed_distance = one - (ap + bp);
-        let d = signed_distance.abs();
-        let r = one - d;
+        let f = Folded::of(u, v);
+        let (ap, bp) = (f.a.abs(), f.b.abs());
+        let r = one - f.d;
         let phi = if r == F::zero() {
             F::FRAC_PI_4()
         } else {
             ((bp - ap) / r + one) * F::FRAC_PI_4()
         };
-        // 1 - r^2 written as d (2 - d), which does not cancel near the equator (r -> 1).
-        let z = (d * (two - d)).copysign(signed_distance);
         let (s, c) = phi.sin_cos();
         let rho = r * (two - r * r).max(F::zero()).sqrt();
-        [c.copysign(a) * rho, s.copysign(b) * rho, z]
+        [c.copysign(f.a) * rho, s.copysign(f.b) * rho, f.height()]
+    }
+
+    /// The height z of (u, v), `forward(u, v)[2]` to the bit without the azimuth's sine
+    /// and cosine: what an integrand of the height alone needs.
+    #[inline(always)]
+    pub fn height<F: Real>(u: F, v: F) -> F {
+        Folded::of(u, v).height()
     }
 
     /// The inverse: `r = sqrt(1 - |z|)`, evaluated as `sqrt((x^2 + y^2) / (1 + |z|))` so that

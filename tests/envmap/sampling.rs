@@ -292,3 +292,34 @@ fn variance_by_quadrature_matches_sample_variance() {
         );
     }
 }
+
+#[test]
+fn variance_by_quadrature_is_the_same_on_any_thread_count() {
+    // The rows' sums are added in row order, so the figure keeps its bits however rayon
+    // splits the rows (a parallel sum gave run-to-run differences in the last bits).
+    use hatbox::envmap::efficiency::variance_by_quadrature;
+    let scene = Scene::sun_and_sky();
+    let map = scene
+        .to_map(Parametrization::EqualAreaCylindrical, 256, 128)
+        .unwrap();
+    let s = build_sampler(
+        EnvSamplerKind::EqualAreaCylindrical,
+        &map,
+        SamplingMethod::Alias,
+    )
+    .unwrap();
+    let integral = Integral::TotalPower;
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| variance_by_quadrature(s.as_ref(), &scene, integral).unwrap())
+            .variance_per_sample
+            .to_bits()
+    };
+    let one = on(1);
+    for threads in [2, 3, 7] {
+        assert_eq!(on(threads), one, "{threads} threads");
+    }
+}
