@@ -8,7 +8,7 @@
 //! indicator functions (the sun disk): about `perimeter / subtexel side` subtexels.
 
 use super::parametrization::{Parametrization, ZoneSector};
-use super::texel_discs::texel_discs;
+use super::texel_discs::{texel_centre, texel_discs, texel_radius, TexelDiscs};
 use crate::geometry::{angle_between, norm, sub, versine_to_axis, Vec3};
 use crate::targets::one_minus_cos;
 use rayon::prelude::*;
@@ -131,17 +131,55 @@ pub(crate) fn disk_texels(
     axis: Vec3<f64>,
     alpha: f64,
 ) -> Vec<(usize, usize, usize)> {
-    let discs = texel_discs(param, w, h);
-    // A texel is kept when its centre is within alpha + r of the axis, and the angle
-    // 2 asin(chord / 2) grows with the chord: a chord past the one of alpha + max_radius, with
-    // a margin far above rounding, rules a texel out without the arcsine.
+    disk_texels_with(
+        texel_discs(param, w, h).as_deref(),
+        param,
+        (w, h),
+        axis,
+        alpha,
+    )
+}
+
+/// [`disk_texels`] with the grid's discs tabled, or (`None`) taken texel by texel: the same
+/// texels either way.
+fn disk_texels_with(
+    discs: Option<&TexelDiscs>,
+    param: Parametrization,
+    (w, h): (usize, usize),
+    axis: Vec3<f64>,
+    alpha: f64,
+) -> Vec<(usize, usize, usize)> {
+    let keep = |i: usize, j: usize, c: Vec3<f64>, radius: &dyn Fn() -> f64| {
+        let d = angle_between(c, axis);
+        if d > alpha + PI / 2.0 {
+            return None;
+        }
+        let r = radius();
+        let k = ((2.0 * r / (alpha / 32.0)).ceil() as usize).clamp(16, 256);
+        (d <= alpha + r).then_some((i, j, k))
+    };
+    let Some(discs) = discs else {
+        // A grid too large to table: each disc as it is needed, the radius only for texels
+        // facing the axis.
+        return (0..h)
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                (0..w).filter_map(move |i| {
+                    let c = texel_centre(param, w, h, i, j);
+                    keep(i, j, c, &|| texel_radius(param, w, h, (i, j), c))
+                })
+            })
+            .collect();
+    };
+    // The angle 2 asin(chord / 2) grows with the chord: a chord past the one of
+    // alpha + max_radius, with a margin far above rounding, rules a texel out before any
+    // arcsine.
     let reach = alpha + discs.max_radius;
     let far_chord = if reach < 3.0 {
         2.0 * (0.5 * reach).sin() * (1.0 + 1e-9) + 1e-12
     } else {
         f64::INFINITY
     };
-    let discs = &discs;
     (0..h)
         .into_par_iter()
         .flat_map_iter(|j| {
@@ -151,13 +189,7 @@ pub(crate) fn disk_texels(
                 if norm(sub(c, axis)) > far_chord {
                     return None;
                 }
-                let d = angle_between(c, axis);
-                if d > alpha + PI / 2.0 {
-                    return None;
-                }
-                let r = discs.radii[t];
-                let k = ((2.0 * r / (alpha / 32.0)).ceil() as usize).clamp(16, 256);
-                (d <= alpha + r).then_some((i, j, k))
+                keep(i, j, c, &|| discs.radii[t])
             })
         })
         .collect()
@@ -195,6 +227,27 @@ pub(crate) fn add_sun(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tabled_and_untabled_discs_pick_the_same_disk_texels() {
+        use crate::geometry::normalize;
+        for param in Parametrization::ALL {
+            let (w, h) = (96 * param.aspect(), 96);
+            let discs = texel_discs(param, w, h).unwrap();
+            for (axis, alpha) in [
+                ([0.3, -0.2, 0.9], 0.0046),
+                ([0.0, 0.0, 1.0], 0.02),
+                ([-0.7, 0.1, -0.1], 0.3),
+                ([1.0, 0.0, 0.0], 2.0),
+            ] {
+                let axis = normalize(axis);
+                let tabled = disk_texels_with(Some(&discs), param, (w, h), axis, alpha);
+                let each = disk_texels_with(None, param, (w, h), axis, alpha);
+                assert!(!tabled.is_empty(), "{param:?} {axis:?} {alpha}");
+                assert_eq!(tabled, each, "{param:?} {axis:?} {alpha}");
+            }
+        }
+    }
 
     #[test]
     fn quadrature_of_the_height_is_the_full_quadrature_to_the_bit() {

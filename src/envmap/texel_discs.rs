@@ -8,16 +8,17 @@
 //! They depend on the grid alone, while a sun-position study asks for them dozens of times of
 //! the same grid (each position builds a map and takes two variances), each time for the half
 //! of the sphere facing the sun: nine forward maps and eight arcsines a texel. So the discs of
-//! the last [`KEPT`] grids asked for are kept (32 bytes a texel: 16 MB for 1024 x 512), and
-//! a look-up culls by the largest radius of the grid before it takes any arcsine.
+//! the grids asked for lately are kept, 32 bytes a texel (16 MB for 1024 x 512), up to
+//! [`KEPT_BYTES`] in all; a grid too large to keep is not tabled at all, and its caller
+//! takes each texel's disc as it needs it ([`texel_centre`], [`texel_radius`]).
 
 use super::parametrization::Parametrization;
 use crate::geometry::{angle_between, Vec3};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 
-/// Grids whose discs are kept.
-const KEPT: usize = 4;
+/// The most bytes of discs kept, over all grids: the three parametrizations at 1024 x 512.
+const KEPT_BYTES: usize = 48 << 20;
 
 /// The discs of one W x H grid, row-major.
 pub(crate) struct TexelDiscs {
@@ -33,8 +34,18 @@ type Key = (Parametrization, usize, usize);
 
 static KEPT_DISCS: Mutex<Vec<(Key, Arc<TexelDiscs>)>> = Mutex::new(Vec::new());
 
-/// The discs of the W x H grid of `param`, from the kept ones when it was asked for lately.
-pub(crate) fn texel_discs(param: Parametrization, w: usize, h: usize) -> Arc<TexelDiscs> {
+/// Bytes the discs of a W x H grid take.
+fn bytes_of(w: usize, h: usize) -> usize {
+    w.saturating_mul(h)
+        .saturating_mul(std::mem::size_of::<Vec3<f64>>() + std::mem::size_of::<f64>())
+}
+
+/// The discs of the W x H grid of `param`, from the kept ones when it was asked for lately;
+/// `None` for a grid larger than a third of [`KEPT_BYTES`].
+pub(crate) fn texel_discs(param: Parametrization, w: usize, h: usize) -> Option<Arc<TexelDiscs>> {
+    if bytes_of(w, h) > KEPT_BYTES / 3 {
+        return None;
+    }
     let key = (param, w, h);
     let kept = |list: &Vec<(Key, Arc<TexelDiscs>)>| {
         list.iter()
@@ -45,49 +56,72 @@ pub(crate) fn texel_discs(param: Parametrization, w: usize, h: usize) -> Arc<Tex
     // finished tables it guards is still whole.
     let lock = || KEPT_DISCS.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(d) = kept(&lock()) {
-        return d;
+        return Some(d);
     }
     // Built outside the lock: two threads asking at once both build, and one table is kept.
     let discs = Arc::new(build(param, w, h));
     let mut list = lock();
     if let Some(d) = kept(&list) {
-        return d;
+        return Some(d);
     }
-    if list.len() == KEPT {
-        list.remove(0);
+    // The oldest grids make room.
+    let mut held: usize = list.iter().map(|((_, w, h), _)| bytes_of(*w, *h)).sum();
+    while held + bytes_of(w, h) > KEPT_BYTES && !list.is_empty() {
+        let ((_, ow, oh), _) = list.remove(0);
+        held -= bytes_of(ow, oh);
     }
     list.push((key, Arc::clone(&discs)));
-    discs
+    Some(discs)
+}
+
+/// `c`, the centre direction of texel (i, j).
+#[inline]
+pub(crate) fn texel_centre(
+    param: Parametrization,
+    w: usize,
+    h: usize,
+    i: usize,
+    j: usize,
+) -> Vec3<f64> {
+    param.forward((i as f64 + 0.5) / w as f64, (j as f64 + 0.5) / h as f64)
+}
+
+/// `r`, the bounding radius of texel (i, j) of centre `c`: 1.1 times the largest angle from `c`
+/// to its four corners and four edge midpoints.
+pub(crate) fn texel_radius(
+    param: Parametrization,
+    w: usize,
+    h: usize,
+    (i, j): (usize, usize),
+    c: Vec3<f64>,
+) -> f64 {
+    let mut r: f64 = 0.0;
+    for (a, b) in [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (0.0, 1.0),
+        (1.0, 1.0),
+        (0.5, 0.0),
+        (0.0, 0.5),
+        (1.0, 0.5),
+        (0.5, 1.0),
+    ] {
+        let u = ((i as f64 + a) / w as f64).min(1.0);
+        let v = ((j as f64 + b) / h as f64).min(1.0);
+        r = r.max(angle_between(c, param.forward(u, v)));
+    }
+    1.1 * r
 }
 
 fn build(param: Parametrization, w: usize, h: usize) -> TexelDiscs {
-    let (wf, hf) = (w as f64, h as f64);
-    let centre = |i: usize, j: usize| param.forward((i as f64 + 0.5) / wf, (j as f64 + 0.5) / hf);
     let rows: Vec<(Vec<Vec3<f64>>, Vec<f64>)> = (0..h)
         .into_par_iter()
         .map(|j| {
-            let centres: Vec<Vec3<f64>> = (0..w).map(|i| centre(i, j)).collect();
+            let centres: Vec<Vec3<f64>> = (0..w).map(|i| texel_centre(param, w, h, i, j)).collect();
             let radii = centres
                 .iter()
                 .enumerate()
-                .map(|(i, &c)| {
-                    let mut r: f64 = 0.0;
-                    for (a, b) in [
-                        (0.0, 0.0),
-                        (1.0, 0.0),
-                        (0.0, 1.0),
-                        (1.0, 1.0),
-                        (0.5, 0.0),
-                        (0.0, 0.5),
-                        (1.0, 0.5),
-                        (0.5, 1.0),
-                    ] {
-                        let u = ((i as f64 + a) / wf).min(1.0);
-                        let v = ((j as f64 + b) / hf).min(1.0);
-                        r = r.max(angle_between(c, param.forward(u, v)));
-                    }
-                    1.1 * r
-                })
+                .map(|(i, &c)| texel_radius(param, w, h, (i, j), c))
                 .collect();
             (centres, radii)
         })
@@ -110,13 +144,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_grid_too_large_to_keep_is_not_tabled() {
+        assert!(texel_discs(Parametrization::LatLong, 4096, 2048).is_none());
+        assert!(texel_discs(Parametrization::LatLong, 1024, 512).is_some());
+    }
+
+    #[test]
     fn discs_cover_their_texels() {
         for param in Parametrization::ALL {
             let (w, h) = (16 * param.aspect(), 16);
-            let d = texel_discs(param, w, h);
+            let d = texel_discs(param, w, h).expect("a small grid is tabled");
             assert_eq!(d.centres.len(), w * h);
             // Whether kept or built again (other tests may have pushed it out), the same.
-            assert_eq!(d.radii, texel_discs(param, w, h).radii);
+            assert_eq!(d.radii, texel_discs(param, w, h).unwrap().radii);
             // Points well inside each texel lie within its radius of its centre.
             for j in 0..h {
                 for i in 0..w {
