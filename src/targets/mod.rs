@@ -101,6 +101,36 @@ pub(crate) fn uniform_with_azimuth_of(w: f64, l: Vec3<f64>) -> Vec3<f64> {
     [r * c, r * s, z]
 }
 
+/// [`uniform_with_azimuth_of`] of a block in vector lanes: on entry `pit[i][0]` holds the
+/// `w` of `local[i]`, on return `pit[i]` is `uniform_with_azimuth_of(w, local[i])`, the same
+/// bits. The lanes on the axis (`rho = 0`), which need the trigonometric azimuth, keep their
+/// `w` in `pit[i][1]` through the vector pass and are redone one by one after it.
+#[inline(always)]
+pub(crate) fn uniform_with_azimuth_of_block(pit: &mut [Vec3<f64>], local: &[Vec3<f64>]) {
+    let mut on_axis = false;
+    for (p, l) in pit.iter_mut().zip(local) {
+        let w = p[0].clamp(0.0, 1.0);
+        let z = 1.0 - 2.0 * w;
+        let r = 2.0 * (w * (1.0 - w)).sqrt();
+        let rho = (l[0] * l[0] + l[1] * l[1]).sqrt();
+        let off_axis = rho > 0.0;
+        on_axis |= !off_axis;
+        *p = [
+            r * (l[0] / rho),
+            crate::fastmath::select_f64(off_axis, r * (l[1] / rho), w),
+            z,
+        ];
+    }
+    if on_axis {
+        for (p, l) in pit.iter_mut().zip(local) {
+            let off_axis = (l[0] * l[0] + l[1] * l[1]).sqrt() > 0.0;
+            if !off_axis {
+                *p = uniform_with_azimuth_of(p[1], *l);
+            }
+        }
+    }
+}
+
 impl Target {
     /// The same target about +z (what it is in its own frame).
     pub fn about_z(&self) -> Target {
@@ -491,6 +521,40 @@ mod tests {
                 let (a, b) = (uniform_with_azimuth_of(w, l), by_angle(w, l));
                 assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{l:?}, w = {w}");
             }
+        }
+    }
+
+    /// The block form is the one-at-a-time transform to the bit, on-axis lanes included, and
+    /// `w` outside [0, 1] is clamped alike.
+    #[test]
+    fn the_block_transform_is_the_single_one() {
+        let mut rng = crate::rng::chunk_rng(22, 0, 0);
+        let mut local: Vec<Vec3<f64>> = (0..1000)
+            .map(|_| {
+                let v: Vec3<f64> =
+                    std::array::from_fn(|_| rand::Rng::random::<f64>(&mut rng) - 0.5);
+                crate::geometry::normalize(v)
+            })
+            .collect();
+        for (k, pole) in [
+            [0.0, 0.0, 1.0],
+            [-0.0, 0.0, 1.0],
+            [0.0, -0.0, -1.0],
+            [-0.0, -0.0, 1.0],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            local[100 * k + 7] = pole;
+        }
+        let ws: Vec<f64> = (0..local.len())
+            .map(|i| (i as f64 - 3.0) / (local.len() as f64 - 6.0))
+            .collect();
+        let mut pit: Vec<Vec3<f64>> = ws.iter().map(|&w| [w, 0.0, 0.0]).collect();
+        uniform_with_azimuth_of_block(&mut pit, &local);
+        for ((p, &w), &l) in pit.iter().zip(&ws).zip(&local) {
+            let one = uniform_with_azimuth_of(w, l);
+            assert_eq!(p.map(f64::to_bits), one.map(f64::to_bits), "{l:?}, w = {w}");
         }
     }
 }

@@ -11,7 +11,9 @@ use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::polynomials;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
-use crate::targets::{azimuth_about_z, uniform_with_azimuth_of, Target};
+use crate::targets::{
+    azimuth_about_z, uniform_with_azimuth_of, uniform_with_azimuth_of_block, Target,
+};
 use std::f64::consts::TAU;
 
 /// Directions a pass takes at a time within a chunk: the block's copies in the target's frame
@@ -153,6 +155,13 @@ impl UniformityFamily {
                     }
                     *l = self.in_target_frame(*l, i < keep, true, pit, (mw, &mut *mphi));
                 }
+                // So are the transforms, whose entries hold their w until here.
+                if self.needs_pit {
+                    with_widest_vectors(
+                        #[inline(always)]
+                        || uniform_with_azimuth_of_block(pit, local),
+                    );
+                }
                 // The kept azimuths are a pass of their own, where they vectorize.
                 debug_assert_eq!(self.target_z.axis(), crate::targets::Z_AXIS);
                 let start = mphi.len();
@@ -180,14 +189,15 @@ impl UniformityFamily {
 
     /// A testable unit direction in the target's frame, nudged into its support; its
     /// transform goes into `pit` when the family needs it, and its marginal values into
-    /// `marginals` when it is `kept` (its azimuth not when the caller appends it
-    /// `azimuth_after`).
+    /// `marginals` when it is `kept`. With `vector_after` the caller finishes both in vector
+    /// passes: the azimuth is not appended, and the transform's entry is `[w, 0, 0]` for
+    /// [`uniform_with_azimuth_of_block`].
     #[inline(always)]
     fn in_target_frame(
         &self,
         unit: Vec3<f64>,
         kept: bool,
-        azimuth_after: bool,
+        vector_after: bool,
         pit: &mut Vec<Vec3<f64>>,
         (mw, mphi): (&mut Vec<f64>, &mut Vec<f64>),
     ) -> Vec3<f64> {
@@ -202,9 +212,13 @@ impl UniformityFamily {
                 mw.push(w);
             }
             if self.needs_pit {
-                pit.push(uniform_with_azimuth_of(w, l));
+                pit.push(if vector_after {
+                    [w, 0.0, 0.0]
+                } else {
+                    uniform_with_azimuth_of(w, l)
+                });
             }
-            if kept && !azimuth_after {
+            if kept && !vector_after {
                 mphi.push(self.target_z.own_azimuth(l) / TAU);
             }
         }
