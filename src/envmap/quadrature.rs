@@ -97,13 +97,13 @@ pub(crate) fn for_each_subtexel(
         Some(s) => {
             // The azimuth of a subtexel depends on its column alone: its sine and cosine are
             // taken once a column, not once a subtexel (k times fewer calls of libm's sincos).
-            let mut few = [(0.0, 0.0); 8];
-            let mut many = Vec::new();
-            let trig: &mut [(f64, f64)] = if k <= few.len() {
-                &mut few[..k]
+            let mut trig_on_stack = [(0.0, 0.0); 8];
+            let mut trig_on_heap = Vec::new();
+            let trig: &mut [(f64, f64)] = if k <= trig_on_stack.len() {
+                &mut trig_on_stack[..k]
             } else {
-                many.resize(k, (0.0, 0.0));
-                &mut many
+                trig_on_heap.resize(k, (0.0, 0.0));
+                &mut trig_on_heap
             };
             for (a, t) in trig.iter_mut().enumerate() {
                 let phi = s.phi[0] + (s.phi[1] - s.phi[0]) * (a as f64 + 0.5) / kf;
@@ -172,8 +172,10 @@ fn disk_texels_with(
             .collect();
     };
     // The angle 2 asin(chord / 2) grows with the chord: a chord past the one of
-    // alpha + max_radius, with a margin far above rounding, rules a texel out before any
-    // arcsine.
+    // reach = alpha + max_radius rules a texel out before any arcsine, since then its angle
+    // exceeds reach >= alpha + r. The margin (1e-9 relative) is about 1e7 times the few ulp
+    // that sin, asin and the chord's norm err by; reach / 2 below 1.5 keeps sin increasing
+    // (below pi / 2), and a larger reach culls nothing.
     let reach = alpha + discs.max_radius;
     let far_chord = if reach < 3.0 {
         2.0 * (0.5 * reach).sin() * (1.0 + 1e-9) + 1e-12

@@ -8,9 +8,12 @@
 //! They depend on the grid alone, while a sun-position study asks for them dozens of times of
 //! the same grid (each position builds a map and takes two variances), each time for the half
 //! of the sphere facing the sun: nine forward maps and eight arcsines a texel. So the discs of
-//! the grids asked for lately are kept, 32 bytes a texel (16 MB for 1024 x 512), up to
-//! [`KEPT_BYTES`] in all; a grid too large to keep is not tabled at all, and its caller
-//! takes each texel's disc as it needs it ([`texel_centre`], [`texel_radius`]).
+//! the grids used last are kept, 32 bytes a texel (16 MB for 1024 x 512), up to
+//! [`KEPT_BYTES`] and [`KEPT_GRIDS`] in all, for the life of the process; a grid too large
+//! to keep is not tabled at all, and its caller takes each texel's disc as it needs it
+//! ([`texel_centre`], [`texel_radius`]). A table covers the whole sphere, so a single look-up
+//! of a grid takes about twice the radius work of one that tests only the texels facing the
+//! disk; the second look-up repays it.
 
 use super::parametrization::Parametrization;
 use crate::geometry::{angle_between, Vec3};
@@ -19,6 +22,8 @@ use std::sync::{Arc, Mutex};
 
 /// The most bytes of discs kept, over all grids: the three parametrizations at 1024 x 512.
 const KEPT_BYTES: usize = 48 << 20;
+/// The most grids kept, however small (the list is searched in turn).
+const KEPT_GRIDS: usize = 16;
 
 /// The discs of one W x H grid, row-major.
 pub(crate) struct TexelDiscs {
@@ -40,33 +45,36 @@ fn bytes_of(w: usize, h: usize) -> usize {
         .saturating_mul(std::mem::size_of::<Vec3<f64>>() + std::mem::size_of::<f64>())
 }
 
-/// The discs of the W x H grid of `param`, from the kept ones when it was asked for lately;
+/// The discs of the W x H grid of `param`, from the kept ones when it was used lately;
 /// `None` for a grid larger than a third of [`KEPT_BYTES`].
 pub(crate) fn texel_discs(param: Parametrization, w: usize, h: usize) -> Option<Arc<TexelDiscs>> {
     if bytes_of(w, h) > KEPT_BYTES / 3 {
         return None;
     }
     let key = (param, w, h);
-    let kept = |list: &Vec<(Key, Arc<TexelDiscs>)>| {
-        list.iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, d)| Arc::clone(d))
+    // A grid found moves to the back, so that the grids used least lately leave first.
+    let kept = |list: &mut Vec<(Key, Arc<TexelDiscs>)>| {
+        let at = list.iter().position(|(k, _)| *k == key)?;
+        let entry = list.remove(at);
+        let d = Arc::clone(&entry.1);
+        list.push(entry);
+        Some(d)
     };
     // A poisoned lock only means another thread panicked while holding it; the list of
     // finished tables it guards is still whole.
     let lock = || KEPT_DISCS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(d) = kept(&lock()) {
+    if let Some(d) = kept(&mut lock()) {
         return Some(d);
     }
     // Built outside the lock: two threads asking at once both build, and one table is kept.
     let discs = Arc::new(build(param, w, h));
     let mut list = lock();
-    if let Some(d) = kept(&list) {
+    if let Some(d) = kept(&mut list) {
         return Some(d);
     }
-    // The oldest grids make room.
+    // The grids used least lately make room.
     let mut held: usize = list.iter().map(|((_, w, h), _)| bytes_of(*w, *h)).sum();
-    while held + bytes_of(w, h) > KEPT_BYTES && !list.is_empty() {
+    while (held + bytes_of(w, h) > KEPT_BYTES || list.len() >= KEPT_GRIDS) && !list.is_empty() {
         let ((_, ow, oh), _) = list.remove(0);
         held -= bytes_of(ow, oh);
     }
@@ -113,6 +121,7 @@ pub(crate) fn texel_radius(
     1.1 * r
 }
 
+/// The discs of every texel, a row a task.
 fn build(param: Parametrization, w: usize, h: usize) -> TexelDiscs {
     let rows: Vec<(Vec<Vec3<f64>>, Vec<f64>)> = (0..h)
         .into_par_iter()

@@ -30,6 +30,7 @@ struct Folded<F> {
 }
 
 impl<F: Real> Folded<F> {
+    /// The folding of (u, v), the steps `forward` and `height` share.
     #[inline(always)]
     fn of(u: F, v: F) -> Folded<F> {
         let one = F::one();

@@ -155,8 +155,10 @@ impl UniformityFamily {
                     }
                     *l = self.in_target_frame(*l, i < keep, true, pit, (mw, &mut *mphi));
                 }
-                // So are the transforms, whose entries hold their w until here.
+                // The transforms are a vector pass of their own; their entries hold w until
+                // here, one for each direction of `local`.
                 if self.needs_pit {
+                    debug_assert_eq!(pit.len(), local.len());
                     with_widest_vectors(
                         #[inline(always)]
                         || uniform_with_azimuth_of_block(pit, local),
