@@ -88,10 +88,7 @@ pub(crate) fn azimuth_about_z(omega: Vec3<f64>) -> f64 {
 /// come only from directions outside the support, which the vector checks count).
 #[inline]
 pub(crate) fn uniform_with_azimuth_of(w: f64, l: Vec3<f64>) -> Vec3<f64> {
-    let w = w.clamp(0.0, 1.0);
-    let z = 1.0 - 2.0 * w;
-    let r = 2.0 * (w * (1.0 - w)).sqrt();
-    let rho = (l[0] * l[0] + l[1] * l[1]).sqrt();
+    let TransformParts { z, r, rho, .. } = TransformParts::of(w, l);
     let (c, s) = if rho > 0.0 {
         (l[0] / rho, l[1] / rho)
     } else {
@@ -101,6 +98,32 @@ pub(crate) fn uniform_with_azimuth_of(w: f64, l: Vec3<f64>) -> Vec3<f64> {
     [r * c, r * s, z]
 }
 
+/// What the transform of [`uniform_with_azimuth_of`] takes before the azimuth, shared with its
+/// block form so that the two compute the same bits.
+struct TransformParts {
+    /// `w` clamped into [0, 1].
+    w: f64,
+    /// `z = 1 - 2 w`.
+    z: f64,
+    /// `r = 2 sqrt(w (1 - w))`, the radius at height z.
+    r: f64,
+    /// `rho = sqrt(x^2 + y^2)` of `l`: zero on the axis.
+    rho: f64,
+}
+
+impl TransformParts {
+    #[inline(always)]
+    fn of(w: f64, l: Vec3<f64>) -> TransformParts {
+        let w = w.clamp(0.0, 1.0);
+        TransformParts {
+            w,
+            z: 1.0 - 2.0 * w,
+            r: 2.0 * (w * (1.0 - w)).sqrt(),
+            rho: (l[0] * l[0] + l[1] * l[1]).sqrt(),
+        }
+    }
+}
+
 /// [`uniform_with_azimuth_of`] of a block in vector lanes: on entry `pit[i][0]` holds the
 /// `w` of `local[i]`, on return `pit[i]` is `uniform_with_azimuth_of(w, local[i])`, the same
 /// bits. The lanes on the axis (`rho = 0`), which need the trigonometric azimuth, keep their
@@ -108,11 +131,8 @@ pub(crate) fn uniform_with_azimuth_of(w: f64, l: Vec3<f64>) -> Vec3<f64> {
 #[inline(always)]
 pub(crate) fn uniform_with_azimuth_of_block(pit: &mut [Vec3<f64>], local: &[Vec3<f64>]) {
     let mut on_axis = false;
-    for (p, l) in pit.iter_mut().zip(local) {
-        let w = p[0].clamp(0.0, 1.0);
-        let z = 1.0 - 2.0 * w;
-        let r = 2.0 * (w * (1.0 - w)).sqrt();
-        let rho = (l[0] * l[0] + l[1] * l[1]).sqrt();
+    for (p, &l) in pit.iter_mut().zip(local) {
+        let TransformParts { w, z, r, rho } = TransformParts::of(p[0], l);
         let off_axis = rho > 0.0;
         on_axis |= !off_axis;
         *p = [
@@ -122,10 +142,10 @@ pub(crate) fn uniform_with_azimuth_of_block(pit: &mut [Vec3<f64>], local: &[Vec3
         ];
     }
     if on_axis {
-        for (p, l) in pit.iter_mut().zip(local) {
-            let off_axis = (l[0] * l[0] + l[1] * l[1]).sqrt() > 0.0;
+        for (p, &l) in pit.iter_mut().zip(local) {
+            let off_axis = TransformParts::of(p[1], l).rho > 0.0;
             if !off_axis {
-                *p = uniform_with_azimuth_of(p[1], *l);
+                *p = uniform_with_azimuth_of(p[1], l);
             }
         }
     }
