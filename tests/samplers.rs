@@ -553,7 +553,7 @@ fn map_based_pdfs_are_the_inverse_area_element() {
         for (u, v) in uv {
             let w = s.warp_f64(&[u, v]).unwrap();
             if e.name == EqualAreaCylindricalFast::NAME {
-                // Its own sincos: within 2.25e-16 of sin/cos 2 pi u, libm's within 1 ulp of
+                // Its own sincos: within 1.91e-16 of sin/cos 2 pi u, libm's within 1 ulp of
                 // sin/cos of the rounded TAU u; 4e-15 covers both (see its module tests).
                 let f = map.forward_f64(u, v);
                 assert!(

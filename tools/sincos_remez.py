@@ -22,8 +22,12 @@ the proven pre-rounding error drops from 1.81 uu (plain form, also printed) to 1
    term), and the polynomial D = poly - T_N is bounded on each of K cells of [0, 1/4] by
    |D(z_i)| + h |D'(z_i)| + h^2/2 max|D''| (the last from the coefficients' absolute values).
 3. A rigorous bound of the rounding errors of the Horner evaluation in the target format
-   (round to nearest, unit roundoff uu = 2^-24 or 2^-53, no FMA), z itself computed as t*t,
-   by the running bound E_k of |computed q_k - exact q_k| along Horner's rule, on each cell.
+   (round to nearest, unit roundoff uu = 2^-24 or 2^-53), z itself computed as t*t, by the
+   running bound E_k of |computed q_k - exact q_k| along Horner's rule, on each cell. Two
+   evaluations: with separate multiplications and additions (two roundings a step), and
+   with fused multiply-adds q_k = fl(c_k + z q_k+1) (one rounding a step), the form the
+   f64 batch sampler uses (`sincos_quarter_turns_fused_f64`); both with the same
+   coefficients.
 
 All arithmetic here is mpmath at 60 significant digits, far below the bounds' margins.
 """
@@ -224,9 +228,14 @@ def lipschitz(c):
     return sum(k * abs(c[k]) * B ** (k - 1) for k in range(1, len(c)))
 
 
-def horner_cells(c, uu):
+def horner_cells(c, uu, fused=False):
     """Per cell: (E0, M0, Pup) with E0 >= |Phat - P| (final add included), M0 >= |m - z q1|
-    (the product before the final add), Pup >= |P| on the cell. z is computed as fl(t t)."""
+    (the product before the final add), Pup >= |P| on the cell. z is computed as fl(t t).
+
+    A step's product zhat qhat_k+1 differs from z q_k+1 by at most z (|q_k+1| + E_k+1) uu
+    (z's rounding) + z E_k+1, plus its own rounding when not fused; the step's sum then adds
+    its rounding, uu |q_k| with the error above inflated by (1 + uu)."""
+    product_roundings = uu if fused else uu + uu * (1 + uu)
     n = len(c) - 1
     h = B / K_CELLS
     # partial polynomials q_k(z) = sum_{j>=k} c_j z^(j-k)
@@ -239,15 +248,15 @@ def horner_cells(c, uu):
         E = mp.mpf(0)  # q_n = c_n exactly
         M = mp.mpf(0)
         for k in range(n - 1, -1, -1):
-            M = z1 * ((qup[k + 1] + E) * (uu + uu * (1 + uu)) + E)
+            M = z1 * ((qup[k + 1] + E) * product_roundings + E)
             E = M * (1 + uu) + uu * qup[k]
         out.append((E, M, qup[0]))
     return out
 
 
-def bounds(kind, c, uu, mode):
+def bounds(kind, c, uu, mode, fused=False):
     P = poly_cells(kind, c)
-    H = horner_cells(c, uu)
+    H = horner_cells(c, uu, fused)
     worst = mp.mpf(0)
     worst_poly = mp.mpf(0)
     for (z0, z1, perr, flow), (E, M, Pup) in zip(P, H):
@@ -309,7 +318,12 @@ def main():
         what = ("pre-final-rounding relative error rho" if mode.startswith("f32")
                 else "total absolute error of the computed value")
         print(f"  proven {what}: {mp.nstr(tot, 6)} = {mp.nstr(tot / uu, 6)} uu"
-              f" (uu = 2^-{24 if bits == 24 else 53})\n")
+              f" (uu = 2^-{24 if bits == 24 else 53})")
+        if bits == 53:
+            _, fused = bounds(kind, c, uu, mode, fused=True)
+            print(f"  proven {what}, Horner by fused multiply-adds: {mp.nstr(fused, 6)}"
+                  f" = {mp.nstr(fused / uu, 6)} uu")
+        print()
 
 
 if __name__ == "__main__":

@@ -21,12 +21,13 @@
 //! # Error bounds (proved by `tools/sincos_remez.py`; output in `tools/sincos_remez.out`)
 //!
 //! Notation: `uu` is the unit roundoff (`2^-24` in f32, `2^-53` in f64); every operation is
-//! rounded to nearest, no FMA. The polynomial error is bounded rigorously on 8192 cells of
-//! z in [0, 1/4] (the function replaced by its Taylor polynomial of degree 24 in z, remainder
-//! bounded by the first omitted term of the alternating series; on a cell the difference
-//! polynomial `D` is bounded by `|D(z_i)| + h |D'(z_i)| + h^2/2 max|D''|`). The rounding
-//! error of Horner's rule is bounded by the running bound `E_n = 0`,
-//! `M_k = z ((|q_k+1| + E_k+1)(2 uu + uu^2) + E_k+1)`, `E_k = M_k (1 + uu) + uu |q_k|` on the
+//! rounded to nearest, without FMA unless said. The polynomial error is bounded rigorously
+//! on 8192 cells of z in [0, 1/4] (the function replaced by its Taylor polynomial of degree
+//! 24 in z, remainder bounded by the first omitted term of the alternating series; on a cell
+//! the difference polynomial `D` is bounded by `|D(z_i)| + h |D'(z_i)| + h^2/2 max|D''|`).
+//! The rounding error of Horner's rule is bounded by the running bound `E_n = 0`,
+//! `M_k = z ((|q_k+1| + E_k+1)(2 uu + uu^2) + E_k+1)`, `E_k = M_k (1 + uu) + uu |q_k|` (with
+//! fused multiply-adds the product is not rounded: `uu` in place of `2 uu + uu^2`) on the
 //! same cells (`q_k` the exact partial Horner sums; the `uu z` error of `z = fl(t t)` is
 //! included). Reduction and quadrant steps add no error. Underflow (for tiny t) adds absolute
 //! errors below `2^-150` to quantities of size >= 0.7, and the final product's rounding in
@@ -42,6 +43,10 @@
 //!   `RN(y)`** ([`SINCOS_2PI_F32_MAX_ULP`]), and within `0.5 + 1.32` ulp of `y` itself.
 //! - **f64**: absolute error `<= 1.861e-16` (sin), `<= 2.234e-16` (cos, of which 6.1e-17 is
 //!   the polynomial), so **at most 2.25e-16** ([`SINCOS_2PI_F64_MAX_ABS_ERROR`]).
+//! - **f64, Horner by fused multiply-adds** ([`sincos_2pi_fused_f64`]; the same coefficients,
+//!   each step `fl(c_k + z q_k+1)` rounded once, so the running bound loses its product
+//!   term): `<= 1.772e-16` (sin), `<= 1.901e-16` (cos), so **at most 1.91e-16**
+//!   ([`SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR`]).
 //!
 //! At the quadrant points `u = k/4` (t = 0) the results are exact: 0 and +-1 (a zero may be
 //! -0.0, which compares equal to 0.0).
@@ -61,6 +66,10 @@ pub const SINCOS_2PI_F32_MAX_ULP: u32 = 2;
 
 /// The proven bound of [`sincos_2pi_f64`]: absolute error of each output for `u` in [0, 1).
 pub const SINCOS_2PI_F64_MAX_ABS_ERROR: f64 = 2.25e-16;
+
+/// The proven bound of [`sincos_2pi_fused_f64`]: absolute error of each output for `u` in
+/// [0, 1).
+pub const SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR: f64 = 1.91e-16;
 
 /// `1.5 * 2^23`: adding it rounds an f32 of magnitude below `2^22` to an integer.
 const ROUND_F32: f32 = 12_582_912.0;
@@ -104,19 +113,54 @@ pub fn sincos_2pi_f64(u: f64) -> (f64, f64) {
 /// `(sin pi/2 x, cos pi/2 x)` in f64, `x` in quarter turns: `sincos_2pi_f64(u)` is this at the
 /// (exact) `x = 4u`, with the same bounds for x in [0, 4).
 #[inline(always)]
-pub(crate) fn sincos_quarter_turns_f64(x: f64) -> (f64, f64) {
-    let m = x + ROUND_F64;
-    let t = x - (m - ROUND_F64);
+fn sincos_quarter_turns_f64(x: f64) -> (f64, f64) {
+    let (t, m) = reduce_quarter_turns_f64(x);
     let z = t * t;
     let p = SIN_F64[0]
         + z * (SIN_F64[1]
             + z * (SIN_F64[2]
                 + z * (SIN_F64[3] + z * (SIN_F64[4] + z * (SIN_F64[5] + z * SIN_F64[6])))));
-    let s = t * p;
     let c = COS_F64[0]
         + z * (COS_F64[1]
             + z * (COS_F64[2]
                 + z * (COS_F64[3] + z * (COS_F64[4] + z * (COS_F64[5] + z * COS_F64[6])))));
+    place_in_quadrant_f64(m, t * p, c)
+}
+
+/// `(sin 2 pi u, cos 2 pi u)` in f64 as [`sincos_2pi_f64`], with each Horner step one fused
+/// multiply-add (module docs: absolute error at most 1.91e-16 on [0, 1)). Fast where `mul_add`
+/// compiles to one instruction: in code compiled with the `fma` target feature on x86-64
+/// (`fastmath::with_fused_multiply_add`), and on aarch64. Elsewhere `mul_add` calls the C
+/// library's correctly rounded `fma`, which gives the same bits, more slowly.
+#[inline(always)]
+pub fn sincos_2pi_fused_f64(u: f64) -> (f64, f64) {
+    sincos_quarter_turns_fused_f64(4.0 * u)
+}
+
+/// [`sincos_2pi_fused_f64`] in quarter turns, as [`sincos_quarter_turns_f64`].
+#[inline(always)]
+pub(crate) fn sincos_quarter_turns_fused_f64(x: f64) -> (f64, f64) {
+    let (t, m) = reduce_quarter_turns_f64(x);
+    let z = t * t;
+    let (mut p, mut c) = (SIN_F64[6], COS_F64[6]);
+    for k in (0..6).rev() {
+        p = p.mul_add(z, SIN_F64[k]);
+        c = c.mul_add(z, COS_F64[k]);
+    }
+    place_in_quadrant_f64(m, t * p, c)
+}
+
+/// Step 1 (exact): `t = x - round(x)` in [-1/2, 1/2], and `m = x + M` whose low
+/// significand bits are `round(x) mod 4`.
+#[inline(always)]
+fn reduce_quarter_turns_f64(x: f64) -> (f64, f64) {
+    let m = x + ROUND_F64;
+    (x - (m - ROUND_F64), m)
+}
+
+/// Step 3 (exact): the kernels' `(s, c)` at `t` moved to the quadrant `q mod 4` held in `m`.
+#[inline(always)]
+fn place_in_quadrant_f64(m: f64, s: f64, c: f64) -> (f64, f64) {
     let q = m.to_bits();
     let swap = (q & 1).wrapping_neg();
     let (sb, cb) = (s.to_bits(), c.to_bits());

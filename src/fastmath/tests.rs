@@ -69,8 +69,9 @@ impl F32Errors {
     }
 }
 
-#[derive(Default)]
+/// The largest errors seen of one f64 kernel (`sincos_2pi_f64` or `sincos_2pi_fused_f64`).
 struct F64Errors {
+    kernel: fn(f64) -> (f64, f64),
     max_abs: f64,
     at: f64,
     max_pythagoras: f64,
@@ -78,8 +79,18 @@ struct F64Errors {
 }
 
 impl F64Errors {
+    fn of(kernel: fn(f64) -> (f64, f64)) -> Self {
+        F64Errors {
+            kernel,
+            max_abs: 0.0,
+            at: 0.0,
+            max_pythagoras: 0.0,
+            n: 0,
+        }
+    }
+
     fn add(&mut self, u: f64) {
-        let (s, c) = sincos_2pi_f64(u);
+        let (s, c) = (self.kernel)(u);
         let (rs, rc) = reference(u);
         let e = ((s - rs.0) - rs.1).abs().max(((c - rc.0) - rc.1).abs());
         if e > self.max_abs {
@@ -186,6 +197,7 @@ fn quadrant_points_are_exact() {
     for (u, (s, c)) in cases {
         assert_eq!(sincos_2pi_f32(u as f32), (s as f32, c as f32), "u = {u}");
         assert_eq!(sincos_2pi_f64(u), (s, c), "u = {u}");
+        assert_eq!(sincos_2pi_fused_f64(u), (s, c), "u = {u}");
     }
 }
 
@@ -220,10 +232,10 @@ fn f32_within_two_ulp_of_correct_rounding() {
     assert!(e.max_pythagoras <= 4.65 * uu + 2f64.powi(-52));
 }
 
-#[test]
-fn f64_within_proven_bound() {
-    const { assert!(SINCOS_2PI_F64_MAX_ABS_ERROR + REF_ALLOWANCE < 1e-15) };
-    let mut e = F64Errors::default();
+/// Every kind of input: uniforms as the samplers make them, random bit patterns down to the
+/// subnormals, a regular sweep, 100 000 consecutive floats on each side of every k/8, edges.
+fn f64_errors(kernel: fn(f64) -> (f64, f64)) -> F64Errors {
+    let mut e = F64Errors::of(kernel);
     let mut rng = chunk_rng(5, 64, 0);
     for _ in 0..5_000_000 {
         e.add(uniform_f64(&mut rng));
@@ -231,7 +243,6 @@ fn f64_within_proven_bound() {
     for _ in 0..2_000_000 {
         e.add(f64::from_bits(rng.next_u64() % 0x3ff0_0000_0000_0000));
     }
-    // Dense: a regular sweep, and 100 000 consecutive floats on each side of every k/8.
     for k in 0..1u64 << 21 {
         e.add(k as f64 / (1u64 << 21) as f64);
     }
@@ -249,33 +260,65 @@ fn f64_within_proven_bound() {
     for u in edges_f64() {
         e.add(u);
     }
+    e
+}
+
+/// The checks of one f64 kernel against its proven bound `b`.
+fn assert_f64_within(name: &str, e: &F64Errors, b: f64) {
     println!(
-        "f64: {} points, max abs error {:e} at u = {:e}, max |s^2+c^2-1| = {:e}",
+        "{name}: {} points, max abs error {:e} at u = {:e}, max |s^2+c^2-1| = {:e}",
         e.n, e.max_abs, e.at, e.max_pythagoras
     );
     assert!(e.n >= 10_000_000);
-    assert!(
-        e.max_abs <= SINCOS_2PI_F64_MAX_ABS_ERROR + REF_ALLOWANCE,
-        "u = {:e}",
-        e.at
-    );
+    assert!(e.max_abs <= b + REF_ALLOWANCE, "{name}: u = {:e}", e.at);
     // |s - S|, |c - C| <= B: |s^2 + c^2 - 1| <= 2 B (|S| + |C|) + 2 B^2 <= 2 sqrt(2) B + 2 B^2,
     // plus the f64 evaluation of s s + c c - 1 (two roundings of size <= 1: 2 * 2^-53).
-    let b = SINCOS_2PI_F64_MAX_ABS_ERROR;
     assert!(e.max_pythagoras <= 2.0 * 2f64.sqrt() * b + 2.0 * b * b + 2f64.powi(-52));
+}
+
+#[test]
+fn f64_within_proven_bound() {
+    const { assert!(SINCOS_2PI_F64_MAX_ABS_ERROR + REF_ALLOWANCE < 1e-15) };
+    let e = f64_errors(sincos_2pi_f64);
+    assert_f64_within("f64", &e, SINCOS_2PI_F64_MAX_ABS_ERROR);
+}
+
+#[test]
+fn fused_f64_within_proven_bound() {
+    const { assert!(SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR < SINCOS_2PI_F64_MAX_ABS_ERROR) };
+    // Run with the FMA instruction where the CPU has it: `mul_add` then gives the same bits
+    // as the C library's `fma` (checked in `fused_kernel_is_the_same_with_and_without_fma`).
+    let e = crate::fastmath::with_fused_multiply_add(|| f64_errors(sincos_2pi_fused_f64));
+    assert_f64_within("fused f64", &e, SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR);
+}
+
+#[test]
+fn fused_kernel_is_the_same_with_and_without_fma() {
+    // Outside `with_fused_multiply_add` the crate's baseline build calls the C library's `fma`
+    // (x86-64 without the `fma` feature); inside, the instruction. Both round once.
+    let mut rng = chunk_rng(5, 65, 0);
+    let us: Vec<f64> = (0..200_000).map(|_| uniform_f64(&mut rng)).collect();
+    let plain: Vec<(f64, f64)> = us.iter().map(|&u| sincos_2pi_fused_f64(u)).collect();
+    let fused: Vec<(f64, f64)> = crate::fastmath::with_fused_multiply_add(|| {
+        us.iter().map(|&u| sincos_2pi_fused_f64(u)).collect()
+    });
+    assert_eq!(plain, fused);
 }
 
 #[test]
 fn periodic_outside_the_unit_interval() {
     let mut rng = chunk_rng(5, 99, 0);
-    let mut e64 = F64Errors::default();
+    let mut e64 = F64Errors::of(sincos_2pi_f64);
+    let mut fused64 = F64Errors::of(sincos_2pi_fused_f64);
     let mut e32 = F32Errors::default();
     for _ in 0..100_000 {
         let u = 8.0 * uniform_f64(&mut rng) - 4.0;
         e64.add(u);
+        fused64.add(u);
         e32.add(u as f32);
     }
     assert!(e64.max_abs <= SINCOS_2PI_F64_MAX_ABS_ERROR + REF_ALLOWANCE);
+    assert!(fused64.max_abs <= SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR + REF_ALLOWANCE);
     assert!(e32.max_steps <= SINCOS_2PI_F32_MAX_ULP as u64);
     let (s, c) = sincos_2pi_f64(-0.25);
     assert_eq!((s, c), (-1.0, 0.0));
@@ -285,6 +328,8 @@ fn periodic_outside_the_unit_interval() {
 fn non_finite_inputs_give_nan() {
     for u in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let (s, c) = sincos_2pi_f64(u);
+        assert!(s.is_nan() && c.is_nan(), "u = {u}");
+        let (s, c) = sincos_2pi_fused_f64(u);
         assert!(s.is_nan() && c.is_nan(), "u = {u}");
         let (s, c) = sincos_2pi_f32(u as f32);
         assert!(s.is_nan() && c.is_nan(), "u = {u}");

@@ -1,4 +1,5 @@
-//! Run-time dispatch of the engine's pass loops to AVX2.
+//! Run-time dispatch of the engine's pass loops to AVX2, and of fused multiply-adds to the
+//! FMA instruction.
 //!
 //! The crate is built for baseline x86-64 (SSE2: two f64 lanes). [`with_widest_vectors`]
 //! runs a closure inside a function compiled with `#[target_feature(enable = "avx2")]`, into
@@ -24,6 +25,27 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has the one feature `avx2` is compiled for.
             return unsafe { avx2(f) };
+        }
+    }
+    f()
+}
+
+/// Runs `f` compiled with the `fma` target feature when the running CPU has it, so that each
+/// `mul_add` in it is one instruction; otherwise compiled for the baseline, where `mul_add`
+/// calls the C library's `fma`. Both round each fused operation once, correctly, so the bits
+/// are the same either way: only the speed depends on the CPU. For scalar code whose batch
+/// form already runs in an FMA-compiled variant (the samplers' `dispatch`).
+#[inline(always)]
+pub(crate) fn with_fused_multiply_add<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "fma")]
+        unsafe fn fused<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has the one feature `fused` is compiled for.
+            return unsafe { fused(f) };
         }
     }
     f()

@@ -1,22 +1,24 @@
 //! Run-time dispatch of the batch samplers to the widest vector unit the CPU has, and the
 //! exact integer-to-float conversion their vectorized bodies share. Each batch sampler
 //! writes one portable body, generic where the vector width matters, and `dispatched!`
-//! compiles it three times (AVX-512, AVX2, baseline) behind one function; the results are
+//! compiles it three times (AVX-512, AVX2 with FMA, baseline) behind one function; the results are
 //! bit-identical across the three (tested in each sampler), so a machine's vector features
 //! change its speed, never its output.
 //!
 //! How the dispatch works. The crate is built for the baseline x86-64 (SSE2), so an ordinary
 //! function may use no wider instructions. `dispatched!` wraps the body, marked
-//! `#[inline(always)]`, in `unsafe fn`s carrying `#[target_feature(enable = "avx2")]` (or the
-//! AVX-512 set): the body is inlined into each and LLVM vectorizes that copy for those
+//! `#[inline(always)]`, in `unsafe fn`s carrying `#[target_feature(enable = "avx2,fma")]` (or
+//! the AVX-512 set): the body is inlined into each and LLVM vectorizes that copy for those
 //! features. At each call `is_x86_feature_detected!` asks whether the running CPU has them
 //! (CPUID once, then a cached atomic load, a few ns against a batch of thousands of
 //! samples), and the widest variant it has runs; calling a `target_feature` function is
 //! `unsafe` exactly because it must not run on a CPU without its features, which that check
 //! rules out. Elsewhere than x86-64 only the baseline is compiled. The variants cannot
 //! differ in their results: Rust never contracts `a * b + c` into a fused multiply-add by
-//! itself, the bodies use no estimates (`rsqrt`, `rcp`) and the same operations in the same
-//! order in every lane, and the one conversion a width changes ([`int53_to_f64`]) is exact.
+//! itself, an explicit `mul_add` rounds once whether it is the instruction (AVX2 and AVX-512
+//! variants) or the C library's `fma` (baseline), the bodies use no estimates (`rsqrt`,
+//! `rcp`) and the same operations in the same order in every lane, and the one conversion a
+//! width changes ([`int53_to_f64`]) is exact.
 
 /// `n as f64` for `n < 2^53`, exact either way. `NATIVE = false` avoids the integer-to-float
 /// conversion, which x86 has in packed form for 64-bit integers only from AVX-512DQ on. The
@@ -47,8 +49,9 @@ pub(crate) fn uniform53<const NATIVE: bool>(w: u64) -> f64 {
 }
 
 /// `$name(rng, out)`: the batch body compiled for AVX-512 (packed 64-bit integer conversion,
-/// 8 f64 lanes), for AVX2, and for the baseline, chosen at run time by CPU feature detection. The AVX-512 variant needs Rust 1.89
-/// (`avx512*` target features); older compilers build the other two.
+/// 8 f64 lanes), for AVX2 with FMA (a CPU with AVX2 and without FMA takes the baseline), and for
+/// the baseline, chosen at run time by CPU feature detection. The AVX-512 variant needs Rust
+/// 1.89 (`avx512*` target features); older compilers build the other two.
 macro_rules! dispatched {
     ($name:ident, $vec:ty, $avx512:expr, $avx2:expr, $base:expr) => {
         fn $name(rng: &mut HatRng, out: &mut [$vec]) {
@@ -57,13 +60,14 @@ macro_rules! dispatched {
                 /// Runs the AVX-512 variant if the CPU has it; false if it did not run.
                 #[rustversion::since(1.89)]
                 fn try_avx512(rng: &mut HatRng, out: &mut [$vec]) -> bool {
-                    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+                    #[target_feature(enable = "avx512f,avx512dq,avx512vl,fma")]
                     unsafe fn avx512(rng: &mut HatRng, out: &mut [$vec]) {
                         $avx512(rng, out)
                     }
                     let has = std::arch::is_x86_feature_detected!("avx512f")
                         && std::arch::is_x86_feature_detected!("avx512dq")
-                        && std::arch::is_x86_feature_detected!("avx512vl");
+                        && std::arch::is_x86_feature_detected!("avx512vl")
+                        && std::arch::is_x86_feature_detected!("fma");
                     if has {
                         // SAFETY: the features the function is compiled for are present.
                         unsafe { avx512(rng, out) };
@@ -74,14 +78,16 @@ macro_rules! dispatched {
                 fn try_avx512(_: &mut HatRng, _: &mut [$vec]) -> bool {
                     false
                 }
-                #[target_feature(enable = "avx2")]
+                #[target_feature(enable = "avx2,fma")]
                 unsafe fn avx2(rng: &mut HatRng, out: &mut [$vec]) {
                     $avx2(rng, out)
                 }
                 if try_avx512(rng, out) {
                     return;
                 }
-                if std::arch::is_x86_feature_detected!("avx2") {
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
                     // SAFETY: the features the function is compiled for are present.
                     return unsafe { avx2(rng, out) };
                 }

@@ -4,8 +4,9 @@
 //! Archimedes' hat-box theorem): `z = 2v - 1`, `r = 2 sqrt(v (1 - v))` (= `sqrt(1 - z^2)`
 //! without its cancellation at the poles), `(x, y) = r (cos 2 pi u, sin 2 pi u)`, area element
 //! `4 pi`, so for uniform (u, v) the pdf is `1 / (4 pi)` on the whole sphere. The only change
-//! is `(sin, cos)(2 pi u)` by [`crate::fastmath::sincos_2pi_f64`] / `_f32` (at most 2.25e-16
-//! absolute, resp. 2 ulp, proven there) instead of the library `sin_cos` of `TAU * u`.
+//! is `(sin, cos)(2 pi u)` by [`crate::fastmath::sincos_2pi_fused_f64`] / `sincos_2pi_f32`
+//! (at most 1.91e-16 absolute, resp. 2 ulp, proven there) instead of the library `sin_cos` of
+//! `TAU * u`.
 //!
 //! Uniforms: two per sample, u first, then v; in f64 each from one 64-bit output
 //! ([`crate::rng::f64_from_bits`]), in f32 both from one output, u from its high half and v
@@ -18,13 +19,22 @@
 //! block of `BLOCK_F64` (16) samples' raw words into arrays (a scalar loop), then maps the block
 //! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
 //! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
-//! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 and the
-//! baseline and chosen at run time (`samplers::dispatch`); without FMA contraction (Rust
-//! never contracts `a * b + c`) every variant computes the same IEEE operations with the
-//! same roundings, so the results do not depend on the CPU.
+//! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 with FMA and
+//! the baseline and chosen at run time (`samplers::dispatch`). Every variant computes the
+//! same IEEE operations with the same roundings, so the results do not depend on the CPU:
+//! Rust never contracts `a * b + c` by itself, and the f64 sincos's explicit fused
+//! multiply-adds round once wherever they run (one instruction with FMA; the C library's
+//! `fma` in the baseline variant, and in the single-sample forms on a CPU without FMA).
+//!
+//! The f64 sincos is the fused one because its Horner chains are the bulk of the map's
+//! floating-point work: twelve fused operations a direction instead of twelve products and
+//! twelve sums. On this project's AVX2 machine that takes the batch from 1.9x to 1.7x the
+//! two-uniform baseline (README, "Speed").
 
 use super::dispatch::{dispatched_fills, int53_to_f64};
-use crate::fastmath::{sincos_quarter_turns_f32, sincos_quarter_turns_f64};
+use crate::fastmath::{
+    sincos_quarter_turns_f32, sincos_quarter_turns_fused_f64, with_fused_multiply_add,
+};
 use crate::geometry::Vec3;
 use crate::rng::HatRng;
 use crate::samplers::{Sampler, SamplerInfo, Uniforms};
@@ -87,7 +97,7 @@ fn direction_f64<const NATIVE: bool>(wu: u64, wv: u64) -> Vec3<f64> {
 fn map_f64(quarter_turns: f64, v: f64) -> Vec3<f64> {
     let z = 2.0 * v - 1.0;
     let r = 2.0 * (v * (1.0 - v)).sqrt();
-    let (s, c) = sincos_quarter_turns_f64(quarter_turns);
+    let (s, c) = sincos_quarter_turns_fused_f64(quarter_turns);
     [r * c, r * s, z]
 }
 
@@ -164,7 +174,7 @@ impl Sampler for EqualAreaCylindricalFast {
 
     fn sample_f64(&self, rng: &mut HatRng) -> Vec3<f64> {
         let (wu, wv) = (rng.next_u64(), rng.next_u64());
-        direction_f64::<false>(wu, wv)
+        with_fused_multiply_add(|| direction_f64::<false>(wu, wv))
     }
 
     fn sample_f32(&self, rng: &mut HatRng) -> Vec3<f32> {
@@ -192,7 +202,7 @@ impl Sampler for EqualAreaCylindricalFast {
     /// the rng's uniforms it equals `sample_f64` bit for bit.
     fn warp_f64(&self, u: &[f64]) -> Option<Vec3<f64>> {
         match *u {
-            [a, b] => Some(map_f64(4.0 * a, b)),
+            [a, b] => Some(with_fused_multiply_add(|| map_f64(4.0 * a, b))),
             _ => None,
         }
     }
@@ -253,7 +263,7 @@ mod tests {
     fn agrees_with_the_library_map_on_the_same_uniforms() {
         // The same words through the map with libm sin_cos of TAU u: the uniforms are the rng
         // makers' (z equal exactly), and x, y differ by the two sincos errors, at most
-        // 2.25e-16 (ours) + 1 ulp (libm) + |d sin/du| * |TAU u - 2 pi u| <= 2 pi * 4.4e-16,
+        // 1.91e-16 (ours) + 1 ulp (libm) + |d sin/du| * |TAU u - 2 pi u| <= 2 pi * 4.4e-16,
         // times r <= 1, plus the product's rounding: 4e-15 covers it.
         let mut rng = chunk_rng(11, 0, 0);
         for _ in 0..200_000 {
