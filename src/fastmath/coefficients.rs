@@ -28,7 +28,7 @@ pub(super) const COS_F32: [f32; 5] = [
 ];
 
 /// sin, f64: degree 6 in z (13 in t), absolute weight. Proven |poly - sin| <= 2.18e-18.
-pub(super) const SIN_F64: [f64; 7] = [
+pub(crate) const SIN_F64: [f64; 7] = [
     std::f64::consts::FRAC_PI_2, // 0x3ff921fb54442d18 (pi/2 rounded)
     -0.6459640975062377,         // 0xbfe4abbce625be06
     0.07969262624582422,         // 0x3fb466bc67754a63
@@ -39,7 +39,7 @@ pub(super) const SIN_F64: [f64; 7] = [
 ];
 
 /// cos, f64: degree 6 in z (12 in t), relative weight. Proven |poly - cos| <= 6.14e-17.
-pub(super) const COS_F64: [f64; 7] = [
+pub(crate) const COS_F64: [f64; 7] = [
     1.0,                    // 0x3ff0000000000000
     -1.2337005501361553,    // 0xbff3bd3cc9be459d
     0.2536695078999563,     // 0x3fd03c1f081b0df1

@@ -74,7 +74,7 @@ pub const SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR: f64 = 1.91e-16;
 /// `1.5 * 2^23`: adding it rounds an f32 of magnitude below `2^22` to an integer.
 const ROUND_F32: f32 = 12_582_912.0;
 /// `1.5 * 2^52`: adding it rounds an f64 of magnitude below `2^51` to an integer.
-const ROUND_F64: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUND_F64: f64 = 6_755_399_441_055_744.0;
 
 /// `(sin 2 pi u, cos 2 pi u)` in f32; at most 2 ulp from the correctly rounded values on
 /// [0, 1) (module docs: method, proof, behaviour outside [0, 1)).

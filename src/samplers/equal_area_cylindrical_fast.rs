@@ -26,12 +26,17 @@
 //! multiply-adds round once wherever they run (one instruction with FMA; the C library's
 //! `fma` in the baseline variant, and in the single-sample forms on a CPU without FMA).
 //!
+//! The AVX2 variant of the f64 batch is written in intrinsics
+//! (`equal_area_cylindrical_fast_avx2`): four directions a step, their words drawn into
+//! registers, so that the generator of one step overlaps the map of the one before (a block
+//! of the portable body is too long for that). Same operations, same bits (tested).
+//!
 //! The f64 sincos is the fused one because its Horner chains are the bulk of the map's
 //! floating-point work: twelve fused operations a direction instead of twelve products and
 //! twelve sums. On this project's AVX2 machine that takes the batch from 1.9x to 1.7x the
 //! two-uniform baseline (README, "Speed").
 
-use super::dispatch::{dispatched_fills, int53_to_f64};
+use super::dispatch::{dispatched, int53_to_f64};
 use crate::fastmath::{
     sincos_quarter_turns_f32, sincos_quarter_turns_fused_f64, with_fused_multiply_add,
 };
@@ -165,7 +170,32 @@ fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
     }
 }
 
-dispatched_fills!(fill_f64_body, fill_f32_body);
+/// The AVX2 variant's f64 body: four directions a step in registers
+/// (`equal_area_cylindrical_fast_avx2`), the same bits as [`fill_f64_body`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn fill_f64_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
+    // SAFETY: called only from the dispatcher's AVX2 and FMA variant, which runs only on a
+    // CPU that has both.
+    unsafe {
+        super::equal_area_cylindrical_fast_avx2::fill_f64_avx2(rng, out, direction_f64::<false>)
+    }
+}
+
+dispatched!(
+    fill_f64_dispatched,
+    Vec3<f64>,
+    fill_f64_body::<true>,
+    fill_f64_avx2_body,
+    fill_f64_body::<false>
+);
+dispatched!(
+    fill_f32_dispatched,
+    Vec3<f32>,
+    fill_f32_body,
+    fill_f32_body,
+    fill_f32_body
+);
 
 impl Sampler for EqualAreaCylindricalFast {
     fn info(&self) -> &SamplerInfo {
@@ -257,6 +287,27 @@ mod tests {
             &[0, 1, 15, 16, 17, 63, 64, 65, 5 * 64 + 17],
             fill_f64_body::<false>,
         );
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_body_equals_the_portable_body() {
+        // The dispatcher runs the AVX2 body only where AVX-512 is missing; test it directly
+        // wherever the CPU can run it.
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            eprintln!("avx2_body_equals_the_portable_body: not run, the CPU lacks AVX2 or FMA");
+            return;
+        }
+        for n in [0, 1, 3, 4, 5, 15, 16, 17, 4 * 257 + 3] {
+            let mut a = chunk_rng(17, n as u64, 0);
+            let mut b = a.clone();
+            let mut simd = vec![[0.0f64; 3]; n];
+            fill_f64_avx2_body(&mut a, &mut simd);
+            let mut portable = vec![[0.0f64; 3]; n];
+            fill_f64_body::<false>(&mut b, &mut portable);
+            assert_eq!(simd, portable, "n = {n}");
+            assert_eq!(a.next_u64(), b.next_u64(), "n = {n}: same generator state");
+        }
     }
 
     #[test]

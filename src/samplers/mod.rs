@@ -45,6 +45,8 @@ pub(crate) use rand_distr_unit_sphere::RandDistrUnitSphere;
 pub(crate) use through_map::ThroughMap;
 
 pub mod equal_area_cylindrical_fast;
+#[cfg(target_arch = "x86_64")]
+mod equal_area_cylindrical_fast_avx2;
 
 use crate::error::HatboxError;
 use crate::geometry::Vec3;

@@ -1,0 +1,119 @@
+//! The f64 batch of [`super::EqualAreaCylindricalFast`] written in AVX2 and FMA intrinsics,
+//! four directions a step, the same operations as its portable body in the same order.
+//!
+//! Why a hand-written form. The portable body draws a block's words into arrays, then maps
+//! the block; a block's generator loop is longer than the core's reorder window, so the
+//! generator's scalar chain and the map's vector arithmetic hardly overlap, and the map's
+//! vector loads of words just stored cannot be forwarded from the stores. Here each step
+//! draws four directions' words into registers (no memory in between) and maps them at once:
+//! one step is short enough that the core runs the next step's generator beside this step's
+//! map.
+//!
+//! Bits: each lane computes exactly `direction_f64::<false>` (the exact 53-bit conversion by
+//! the exponent trick, `2 v - 1`, `2 sqrt(v (1 - v))`, the reduction to a quarter turn, the
+//! two polynomials by fused multiply-adds, the quadrant by bit masks), with IEEE operations
+//! that round the same way, so the result equals the portable body and the single-sample
+//! form bit for bit (tested in the sampler's module).
+
+use crate::fastmath::{COS_F64, SIN_F64};
+use crate::geometry::Vec3;
+use crate::rng::HatRng;
+use rand::RngCore;
+use std::arch::x86_64::*;
+
+/// Fills `out` with the sampler's f64 directions; the tail of fewer than four goes through
+/// `single`, the portable per-direction form.
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn fill_f64_avx2(
+    rng: &mut HatRng,
+    out: &mut [Vec3<f64>],
+    single: impl Fn(u64, u64) -> Vec3<f64>,
+) {
+    let mut chunks = out.chunks_exact_mut(4);
+    for chunk in &mut chunks {
+        let w: [u64; 8] = std::array::from_fn(|_| rng.next_u64());
+        let wu = _mm256_set_epi64x(w[6] as i64, w[4] as i64, w[2] as i64, w[0] as i64);
+        let wv = _mm256_set_epi64x(w[7] as i64, w[5] as i64, w[3] as i64, w[1] as i64);
+        let [x, y, z] = directions(wu, wv);
+        // Four (x, y, z) triples as twelve consecutive f64: unpack to pairs, then move halves.
+        let xy_even = _mm256_unpacklo_pd(x, y); // x0 y0 | x2 y2
+        let xy_odd = _mm256_unpackhi_pd(x, y); // x1 y1 | x3 y3
+        let zx = _mm256_unpacklo_pd(z, xy_odd); // z0 x1 | z2 x3
+        let yz = _mm256_unpackhi_pd(xy_odd, z); // y1 z1 | y3 z3
+        let p = chunk.as_mut_ptr() as *mut f64;
+        // SAFETY: the chunk is four [f64; 3], twelve consecutive f64.
+        unsafe {
+            _mm256_storeu_pd(p, _mm256_permute2f128_pd(xy_even, zx, 0x20));
+            _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd(yz, xy_even, 0x30));
+            _mm256_storeu_pd(p.add(8), _mm256_permute2f128_pd(zx, yz, 0x31));
+        }
+    }
+    for o in chunks.into_remainder() {
+        let (a, b) = (rng.next_u64(), rng.next_u64());
+        *o = single(a, b);
+    }
+}
+
+/// `n as f64` for four `n < 2^53`, as `dispatch::int53_to_f64::<false>`.
+#[inline(always)]
+unsafe fn int53_to_f64(n: __m256i) -> __m256d {
+    let two_52 = _mm256_set1_epi64x(0x4330_0000_0000_0000);
+    let m = _mm256_castsi256_pd(_mm256_or_si256(two_52, n));
+    let bit_52_clear = _mm256_sub_epi64(_mm256_srli_epi64::<52>(n), _mm256_set1_epi64x(1));
+    _mm256_sub_pd(
+        m,
+        _mm256_castsi256_pd(_mm256_and_si256(two_52, bit_52_clear)),
+    )
+}
+
+/// Four directions from the words for u and v, as `direction_f64` lane by lane.
+#[inline(always)]
+unsafe fn directions(wu: __m256i, wv: __m256i) -> [__m256d; 3] {
+    let quarter_turns = _mm256_mul_pd(
+        int53_to_f64(_mm256_srli_epi64::<11>(wu)),
+        _mm256_set1_pd(1.0 / (1u64 << 51) as f64),
+    );
+    let v = _mm256_mul_pd(
+        int53_to_f64(_mm256_srli_epi64::<11>(wv)),
+        _mm256_set1_pd(1.0 / (1u64 << 53) as f64),
+    );
+    let one = _mm256_set1_pd(1.0);
+    let two = _mm256_set1_pd(2.0);
+    let z = _mm256_sub_pd(_mm256_mul_pd(two, v), one);
+    let r = _mm256_mul_pd(two, _mm256_sqrt_pd(_mm256_mul_pd(v, _mm256_sub_pd(one, v))));
+    let (s, c) = sincos_quarter_turns(quarter_turns);
+    [_mm256_mul_pd(r, c), _mm256_mul_pd(r, s), z]
+}
+
+/// `fastmath::sincos_quarter_turns_fused_f64` in four lanes.
+#[inline(always)]
+unsafe fn sincos_quarter_turns(x: __m256d) -> (__m256d, __m256d) {
+    let round = _mm256_set1_pd(crate::fastmath::ROUND_F64);
+    let m = _mm256_add_pd(x, round);
+    let t = _mm256_sub_pd(x, _mm256_sub_pd(m, round));
+    let zz = _mm256_mul_pd(t, t);
+    let (mut p, mut c) = (_mm256_set1_pd(SIN_F64[6]), _mm256_set1_pd(COS_F64[6]));
+    for k in (0..6).rev() {
+        p = _mm256_fmadd_pd(p, zz, _mm256_set1_pd(SIN_F64[k]));
+        c = _mm256_fmadd_pd(c, zz, _mm256_set1_pd(COS_F64[k]));
+    }
+    let s = _mm256_mul_pd(t, p);
+    let q = _mm256_castpd_si256(m);
+    let one = _mm256_set1_epi64x(1);
+    let two = _mm256_set1_epi64x(2);
+    let swap = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(q, one));
+    let (sb, cb) = (_mm256_castpd_si256(s), _mm256_castpd_si256(c));
+    let sin_bits = _mm256_xor_si256(
+        _mm256_or_si256(_mm256_andnot_si256(swap, sb), _mm256_and_si256(cb, swap)),
+        _mm256_slli_epi64::<62>(_mm256_and_si256(q, two)),
+    );
+    let cos_bits = _mm256_xor_si256(
+        _mm256_or_si256(_mm256_andnot_si256(swap, cb), _mm256_and_si256(sb, swap)),
+        _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(q, one), two)),
+    );
+    (_mm256_castsi256_pd(sin_bits), _mm256_castsi256_pd(cos_bits))
+}
