@@ -11,7 +11,7 @@
 
 /// sin, f32, split form `sin(pi/2 t) ~ t + t K(z)`: `K ~ sin(pi/2 t)/t - 1`, degree 3 in z,
 /// weight `t / sin(pi/2 t)`. Proven |t + t K - sin| / sin <= 1.02e-8.
-pub(super) const SIN_F32: [f32; 4] = [
+pub(crate) const SIN_F32: [f32; 4] = [
     0.5707963,     // 0x3f121fb5
     -0.6459626,    // 0xbf255dce
     0.07967021,    // 0x3da32a23
@@ -19,7 +19,7 @@ pub(super) const SIN_F32: [f32; 4] = [
 ];
 
 /// cos, f32: degree 4 in z (8 in t), relative weight. Proven |poly - cos| / cos <= 4.37e-10.
-pub(super) const COS_F32: [f32; 5] = [
+pub(crate) const COS_F32: [f32; 5] = [
     1.0,          // 0x3f800000
     -1.2337005,   // 0xbf9de9e6
     0.25366855,   // 0x3e81e0d8

@@ -28,12 +28,14 @@ pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 pub(crate) use select::{select_f64, select_usize, truncate_clamped};
 pub(crate) use vector_dispatch::{with_fused_multiply_add, with_widest_vectors};
 
-pub(crate) use coefficients::{COS_F64, SIN_F64};
+pub(crate) use coefficients::{COS_F32, COS_F64, SIN_F32, SIN_F64};
 pub use sincos_2pi::{
     sincos_2pi_f32, sincos_2pi_f64, sincos_2pi_fused_f64, SINCOS_2PI_F32_MAX_ULP,
     SINCOS_2PI_F64_MAX_ABS_ERROR, SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR,
 };
-pub(crate) use sincos_2pi::{sincos_quarter_turns_f32, sincos_quarter_turns_fused_f64, ROUND_F64};
+pub(crate) use sincos_2pi::{
+    sincos_quarter_turns_f32, sincos_quarter_turns_fused_f64, ROUND_F32, ROUND_F64,
+};
 
 #[cfg(test)]
 mod tests;

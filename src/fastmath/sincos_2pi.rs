@@ -72,7 +72,7 @@ pub const SINCOS_2PI_F64_MAX_ABS_ERROR: f64 = 2.25e-16;
 pub const SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR: f64 = 1.91e-16;
 
 /// `1.5 * 2^23`: adding it rounds an f32 of magnitude below `2^22` to an integer.
-const ROUND_F32: f32 = 12_582_912.0;
+pub(crate) const ROUND_F32: f32 = 12_582_912.0;
 /// `1.5 * 2^52`: adding it rounds an f64 of magnitude below `2^51` to an integer.
 pub(crate) const ROUND_F64: f64 = 6_755_399_441_055_744.0;
 

@@ -26,10 +26,10 @@
 //! multiply-adds round once wherever they run (one instruction with FMA; the C library's
 //! `fma` in the baseline variant, and in the single-sample forms on a CPU without FMA).
 //!
-//! The AVX2 variant of the f64 batch is written in intrinsics
-//! (`equal_area_cylindrical_fast_avx2`): four directions a step, their words drawn into
-//! registers, so that the generator of one step overlaps the map of the one before (a block
-//! of the portable body is too long for that). Same operations, same bits (tested).
+//! The AVX2 variants of the batch forms are written in intrinsics
+//! (`equal_area_cylindrical_fast_avx2`): four f64 or eight f32 directions a step, their words
+//! drawn into registers, so that the generator of one step overlaps the map of the one before
+//! (a block of the portable body is too long for that). Same operations, same bits (tested).
 //!
 //! The f64 sincos is the fused one because its Horner chains are the bulk of the map's
 //! floating-point work: twelve fused operations a direction instead of twelve products and
@@ -189,11 +189,20 @@ dispatched!(
     fill_f64_avx2_body,
     fill_f64_body::<false>
 );
+/// The AVX2 variant's f32 body: eight directions a step in registers, the same bits as
+/// [`fill_f32_body`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn fill_f32_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
+    // SAFETY: as for `fill_f64_avx2_body`.
+    unsafe { super::equal_area_cylindrical_fast_avx2::fill_f32_avx2(rng, out, direction_f32) }
+}
+
 dispatched!(
     fill_f32_dispatched,
     Vec3<f32>,
     fill_f32_body,
-    fill_f32_body,
+    fill_f32_avx2_body,
     fill_f32_body
 );
 
@@ -291,21 +300,31 @@ mod tests {
 
     #[test]
     #[cfg(target_arch = "x86_64")]
-    fn avx2_body_equals_the_portable_body() {
-        // The dispatcher runs the AVX2 body only where AVX-512 is missing; test it directly
-        // wherever the CPU can run it.
+    fn avx2_bodies_equal_the_portable_bodies() {
+        // The dispatcher runs the AVX2 bodies only where AVX-512 is missing; test them
+        // directly wherever the CPU can run them, by bit patterns (so that the sign of a zero
+        // counts).
         if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
-            eprintln!("avx2_body_equals_the_portable_body: not run, the CPU lacks AVX2 or FMA");
+            eprintln!("avx2_bodies_equal_the_portable_bodies: not run, the CPU lacks AVX2 or FMA");
             return;
         }
-        for n in [0, 1, 3, 4, 5, 15, 16, 17, 4 * 257 + 3] {
+        for n in [0, 1, 3, 4, 5, 7, 8, 9, 15, 16, 17, 64, 8 * 257 + 5] {
             let mut a = chunk_rng(17, n as u64, 0);
             let mut b = a.clone();
             let mut simd = vec![[0.0f64; 3]; n];
             fill_f64_avx2_body(&mut a, &mut simd);
             let mut portable = vec![[0.0f64; 3]; n];
             fill_f64_body::<false>(&mut b, &mut portable);
-            assert_eq!(simd, portable, "n = {n}");
+            let bits64 =
+                |v: &[Vec3<f64>]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits64(&simd), bits64(&portable), "f64, n = {n}");
+            let mut simd = vec![[0.0f32; 3]; n];
+            fill_f32_avx2_body(&mut a, &mut simd);
+            let mut portable = vec![[0.0f32; 3]; n];
+            fill_f32_body(&mut b, &mut portable);
+            let bits32 =
+                |v: &[Vec3<f32>]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits32(&simd), bits32(&portable), "f32, n = {n}");
             assert_eq!(a.next_u64(), b.next_u64(), "n = {n}: same generator state");
         }
     }

@@ -1,5 +1,6 @@
-//! The f64 batch of [`super::EqualAreaCylindricalFast`] written in AVX2 and FMA intrinsics,
-//! four directions a step, the same operations as its portable body in the same order.
+//! The batch forms of [`super::EqualAreaCylindricalFast`] written in AVX2 and FMA intrinsics,
+//! four f64 or eight f32 directions a step, the same operations as its portable bodies in the
+//! same order.
 //!
 //! Why a hand-written form. The portable body draws a block's words into arrays, then maps
 //! the block; a block's generator loop is longer than the core's reorder window, so the
@@ -9,13 +10,15 @@
 //! one step is short enough that the core runs the next step's generator beside this step's
 //! map.
 //!
-//! Bits: each lane computes exactly `direction_f64::<false>` (the exact 53-bit conversion by
+//! Bits: each f64 lane computes exactly `direction_f64::<false>` (the exact 53-bit conversion by
 //! the exponent trick, `2 v - 1`, `2 sqrt(v (1 - v))`, the reduction to a quarter turn, the
 //! two polynomials by fused multiply-adds, the quadrant by bit masks), with IEEE operations
 //! that round the same way, so the result equals the portable body and the single-sample
-//! form bit for bit (tested in the sampler's module).
+//! form bit for bit (tested in the sampler's module). Each f32 lane computes `direction_f32`:
+//! the 24-bit halves converted exactly, and the f32 sincos without fused operations, as the
+//! portable form has it.
 
-use crate::fastmath::{COS_F64, SIN_F64};
+use crate::fastmath::{COS_F32, COS_F64, ROUND_F32, ROUND_F64, SIN_F32, SIN_F64};
 use crate::geometry::Vec3;
 use crate::rng::HatRng;
 use rand::RngCore;
@@ -92,7 +95,7 @@ unsafe fn directions(wu: __m256i, wv: __m256i) -> [__m256d; 3] {
 /// `fastmath::sincos_quarter_turns_fused_f64` in four lanes.
 #[inline(always)]
 unsafe fn sincos_quarter_turns(x: __m256d) -> (__m256d, __m256d) {
-    let round = _mm256_set1_pd(crate::fastmath::ROUND_F64);
+    let round = _mm256_set1_pd(ROUND_F64);
     let m = _mm256_add_pd(x, round);
     let t = _mm256_sub_pd(x, _mm256_sub_pd(m, round));
     let zz = _mm256_mul_pd(t, t);
@@ -116,4 +119,106 @@ unsafe fn sincos_quarter_turns(x: __m256d) -> (__m256d, __m256d) {
         _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(q, one), two)),
     );
     (_mm256_castsi256_pd(sin_bits), _mm256_castsi256_pd(cos_bits))
+}
+
+/// Fills `out` with the sampler's f32 directions, eight a step; the tail of fewer than eight
+/// goes through `single`, the portable per-direction form (from a word's two halves).
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn fill_f32_avx2(
+    rng: &mut HatRng,
+    out: &mut [Vec3<f32>],
+    single: impl Fn(u32, u32) -> Vec3<f32>,
+) {
+    let mut chunks = out.chunks_exact_mut(8);
+    for chunk in &mut chunks {
+        let w: [u64; 8] = std::array::from_fn(|_| rng.next_u64());
+        let a = _mm256_set_epi64x(w[3] as i64, w[2] as i64, w[1] as i64, w[0] as i64);
+        let b = _mm256_set_epi64x(w[7] as i64, w[6] as i64, w[5] as i64, w[4] as i64);
+        // Low and high halves of the words, in 128-bit lanes as (0 1 4 5 | 2 3 6 7); the
+        // 64-bit permutation puts them in order 0..8.
+        let (af, bf) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
+        let in_order = |v: __m256| {
+            _mm256_castpd_ps(_mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_castps_pd(v)))
+        };
+        let lo = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b10_00_10_00>(af, bf)));
+        let hi = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b11_01_11_01>(af, bf)));
+        let [x, y, z] = directions_f32(hi, lo);
+        // Eight (x, y, z) triples as 24 consecutive f32: within each 128-bit lane the four
+        // triples of that lane's directions (three vectors' worth), then whole lanes moved.
+        let xy = _mm256_unpacklo_ps(x, y); // x0 y0 x1 y1 (per lane)
+        let xy_hi = _mm256_unpackhi_ps(x, y); // x2 y2 x3 y3
+        let zx = _mm256_shuffle_ps::<0b01_01_00_00>(z, x); // z0 z0 x1 x1
+        let yz = _mm256_shuffle_ps::<0b01_01_01_01>(y, z); // y1 y1 z1 z1
+        let zx3 = _mm256_shuffle_ps::<0b11_11_10_10>(z, x); // z2 z2 x3 x3
+        let yz3 = _mm256_shuffle_ps::<0b11_11_11_11>(y, z); // y3 y3 z3 z3
+        let o0 = _mm256_shuffle_ps::<0b10_00_01_00>(xy, zx); // x0 y0 z0 x1
+        let o1 = _mm256_shuffle_ps::<0b01_00_10_00>(yz, xy_hi); // y1 z1 x2 y2
+        let o2 = _mm256_shuffle_ps::<0b10_00_10_00>(zx3, yz3); // z2 x3 y3 z3
+        let p = chunk.as_mut_ptr() as *mut f32;
+        // SAFETY: the chunk is eight [f32; 3], 24 consecutive f32.
+        unsafe {
+            _mm256_storeu_ps(p, _mm256_permute2f128_ps::<0x20>(o0, o1));
+            _mm256_storeu_ps(p.add(8), _mm256_permute2f128_ps::<0x30>(o2, o0));
+            _mm256_storeu_ps(p.add(16), _mm256_permute2f128_ps::<0x31>(o1, o2));
+        }
+    }
+    for o in chunks.into_remainder() {
+        let w = rng.next_u64();
+        *o = single((w >> 32) as u32, w as u32);
+    }
+}
+
+/// Eight f32 directions from the words' high (u) and low (v) halves, as `direction_f32`.
+#[inline(always)]
+unsafe fn directions_f32(hi: __m256i, lo: __m256i) -> [__m256; 3] {
+    let quarter_turns = _mm256_mul_ps(
+        _mm256_cvtepi32_ps(_mm256_srli_epi32::<8>(hi)),
+        _mm256_set1_ps(1.0 / (1u32 << 22) as f32),
+    );
+    let v = _mm256_mul_ps(
+        _mm256_cvtepi32_ps(_mm256_srli_epi32::<8>(lo)),
+        _mm256_set1_ps(1.0 / (1u32 << 24) as f32),
+    );
+    let one = _mm256_set1_ps(1.0);
+    let two = _mm256_set1_ps(2.0);
+    let z = _mm256_sub_ps(_mm256_mul_ps(two, v), one);
+    let r = _mm256_mul_ps(two, _mm256_sqrt_ps(_mm256_mul_ps(v, _mm256_sub_ps(one, v))));
+    let (s, c) = sincos_quarter_turns_f32(quarter_turns);
+    [_mm256_mul_ps(r, c), _mm256_mul_ps(r, s), z]
+}
+
+/// `fastmath::sincos_quarter_turns_f32` in eight lanes: Horner by separate products and sums.
+#[inline(always)]
+unsafe fn sincos_quarter_turns_f32(x: __m256) -> (__m256, __m256) {
+    let round = _mm256_set1_ps(ROUND_F32);
+    let m = _mm256_add_ps(x, round);
+    let t = _mm256_sub_ps(x, _mm256_sub_ps(m, round));
+    let zz = _mm256_mul_ps(t, t);
+    let horner = |c: &[f32]| {
+        let mut p = _mm256_set1_ps(c[c.len() - 1]);
+        for &ck in c[..c.len() - 1].iter().rev() {
+            p = _mm256_add_ps(_mm256_set1_ps(ck), _mm256_mul_ps(zz, p));
+        }
+        p
+    };
+    let s = _mm256_add_ps(t, _mm256_mul_ps(t, horner(&SIN_F32)));
+    let c = horner(&COS_F32);
+    let q = _mm256_castps_si256(m);
+    let one = _mm256_set1_epi32(1);
+    let two = _mm256_set1_epi32(2);
+    let swap = _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_and_si256(q, one));
+    let (sb, cb) = (_mm256_castps_si256(s), _mm256_castps_si256(c));
+    let sin_bits = _mm256_xor_si256(
+        _mm256_or_si256(_mm256_andnot_si256(swap, sb), _mm256_and_si256(cb, swap)),
+        _mm256_slli_epi32::<30>(_mm256_and_si256(q, two)),
+    );
+    let cos_bits = _mm256_xor_si256(
+        _mm256_or_si256(_mm256_andnot_si256(swap, cb), _mm256_and_si256(sb, swap)),
+        _mm256_slli_epi32::<30>(_mm256_and_si256(_mm256_add_epi32(q, one), two)),
+    );
+    (_mm256_castsi256_ps(sin_bits), _mm256_castsi256_ps(cos_bits))
 }
