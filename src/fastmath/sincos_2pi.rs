@@ -129,9 +129,12 @@ fn sincos_quarter_turns_f64(x: f64) -> (f64, f64) {
 
 /// `(sin 2 pi u, cos 2 pi u)` in f64 as [`sincos_2pi_f64`], with each Horner step one fused
 /// multiply-add (module docs: absolute error at most 1.91e-16 on [0, 1)). Fast where `mul_add`
-/// compiles to one instruction: in code compiled with the `fma` target feature on x86-64
-/// (`fastmath::with_fused_multiply_add`), and on aarch64. Elsewhere `mul_add` calls the C
-/// library's correctly rounded `fma`, which gives the same bits, more slowly.
+/// compiles to one instruction: in code inlined into a function compiled with the `fma` target
+/// feature on x86-64 (`fastmath::with_fused_multiply_add`), and on aarch64. Elsewhere
+/// `mul_add` calls the C library's `fma`, which IEEE 754 and C99 require to round once,
+/// correctly, as the instruction does: the same bits, more slowly (glibc's is; a test checks
+/// the platform's against an exact reference). Some C libraries' software `fma` has been
+/// reported wrong on CPUs without FMA (the Microsoft CRT's); there the bits could differ.
 #[inline(always)]
 pub fn sincos_2pi_fused_f64(u: f64) -> (f64, f64) {
     sincos_quarter_turns_fused_f64(4.0 * u)
@@ -140,12 +143,22 @@ pub fn sincos_2pi_fused_f64(u: f64) -> (f64, f64) {
 /// [`sincos_2pi_fused_f64`] in quarter turns, as [`sincos_quarter_turns_f64`].
 #[inline(always)]
 pub(crate) fn sincos_quarter_turns_fused_f64(x: f64) -> (f64, f64) {
+    sincos_quarter_turns_by_f64(x, f64::mul_add)
+}
+
+/// The fused kernel with the fused multiply-add `fma(a, b, c) = RN(a b + c)` given, so that a
+/// test can run it with an exact reference in place of `mul_add`.
+#[inline(always)]
+pub(super) fn sincos_quarter_turns_by_f64(
+    x: f64,
+    fma: impl Fn(f64, f64, f64) -> f64,
+) -> (f64, f64) {
     let (t, m) = reduce_quarter_turns_f64(x);
     let z = t * t;
     let (mut p, mut c) = (SIN_F64[6], COS_F64[6]);
     for k in (0..6).rev() {
-        p = p.mul_add(z, SIN_F64[k]);
-        c = c.mul_add(z, COS_F64[k]);
+        p = fma(p, z, SIN_F64[k]);
+        c = fma(c, z, COS_F64[k]);
     }
     place_in_quadrant_f64(m, t * p, c)
 }

@@ -286,23 +286,113 @@ fn f64_within_proven_bound() {
 #[test]
 fn fused_f64_within_proven_bound() {
     const { assert!(SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR < SINCOS_2PI_F64_MAX_ABS_ERROR) };
-    // Run with the FMA instruction where the CPU has it: `mul_add` then gives the same bits
-    // as the C library's `fma` (checked in `fused_kernel_is_the_same_with_and_without_fma`).
-    let e = crate::fastmath::with_fused_multiply_add(|| f64_errors(sincos_2pi_fused_f64));
+    // The kernel goes in as a function pointer, so it runs as compiled for the crate's target
+    // (on x86-64 without the `fma` feature: the C library's `fma`); that its fused operations
+    // are the exactly rounded ones is `fused_kernel_rounds_like_an_exact_fma`. The allowance
+    // for the libm reference (1 ulp of sin, 1.1e-16) is larger than the gap between this bound
+    // and the plain kernel's, so this test checks the bound, not that the kernel is fused.
+    let e = f64_errors(sincos_2pi_fused_f64);
     assert_f64_within("fused f64", &e, SINCOS_2PI_FUSED_F64_MAX_ABS_ERROR);
 }
 
+/// `(m, e)` with `x = m 2^e` exactly, for finite `x` (`m` signed, subnormals included).
+fn integer_and_exponent(x: f64) -> (num_bigint::BigInt, i64) {
+    let bits = x.to_bits();
+    let field = ((bits >> 52) & 0x7ff) as i64;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (m, e) = if field == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | 1 << 52, field - 1075)
+    };
+    let m = num_bigint::BigInt::from(m);
+    (if x.is_sign_negative() { -m } else { m }, e)
+}
+
+/// `RN(a b + c)`, rounded once to nearest with ties to even, from the exact value as a big
+/// integer times a power of two: an `fma` that shares no code with the C library's or the
+/// CPU's. For finite operands whose result is finite and not an exact zero (the kernel's: its
+/// coefficients are nonzero and far from one another's negatives).
+fn exact_fma(a: f64, b: f64, c: f64) -> f64 {
+    use num_bigint::{BigInt, Sign};
+    let ((ma, ea), (mb, eb), (mc, ec)) = (
+        integer_and_exponent(a),
+        integer_and_exponent(b),
+        integer_and_exponent(c),
+    );
+    let e0 = (ea + eb).min(ec);
+    let sum: BigInt = ((ma * mb) << (ea + eb - e0) as usize) + (mc << (ec - e0) as usize);
+    let (sign, magnitude) = sum.into_parts();
+    assert!(sign != Sign::NoSign, "an exact zero: {a} {b} {c}");
+    // The result's last bit: 53 bits below the top, but not below the subnormals' 2^-1074.
+    let lsb = (e0 + magnitude.bits() as i64 - 53).max(-1074);
+    let mut q = magnitude.clone();
+    if lsb > e0 {
+        let shift = (lsb - e0) as usize;
+        q = &magnitude >> shift;
+        let rest = &magnitude - (&q << shift);
+        let half = num_bigint::BigUint::from(1u8) << (shift - 1);
+        if rest > half || (rest == half && q.bit(0)) {
+            q += 1u8;
+        }
+    } else {
+        q <<= (e0 - lsb) as usize;
+    }
+    assert!(
+        q.bits() <= 54 && lsb + 53 <= 1023,
+        "out of range: {a} {b} {c}"
+    );
+    // q <= 2^53 and the power of two are exact, so is their product: the value is an f64.
+    let q = q.iter_u64_digits().next().unwrap_or(0) as f64;
+    let power = if lsb >= -1022 {
+        f64::from_bits(((lsb + 1023) as u64) << 52)
+    } else {
+        f64::from_bits(1u64 << (lsb + 1074))
+    };
+    let magnitude = q * power;
+    if sign == Sign::Minus {
+        -magnitude
+    } else {
+        magnitude
+    }
+}
+
 #[test]
-fn fused_kernel_is_the_same_with_and_without_fma() {
-    // Outside `with_fused_multiply_add` the crate's baseline build calls the C library's `fma`
-    // (x86-64 without the `fma` feature); inside, the instruction. Both round once.
+fn exact_fma_rounds_as_the_definition_says() {
+    // Cases whose rounding is known: exact, a tie to even either way, just off a tie.
+    let eps = f64::EPSILON;
+    assert_eq!(exact_fma(3.0, 5.0, 1.0), 16.0);
+    assert_eq!(exact_fma(1.0 + eps, 1.0 - eps, f64::from_bits(1)), 1.0);
+    assert_eq!(exact_fma(1.0, 1.0, eps / 2.0), 1.0); // tie, to the even 1.0
+    assert_eq!(exact_fma(1.0 + eps, 1.0, eps / 2.0), 1.0 + 2.0 * eps); // tie, to even
+    assert_eq!(exact_fma(1.0, 1.0, eps / 2.0 + eps * eps), 1.0 + eps); // past the tie
+    assert_eq!(exact_fma(1.0 + eps, 1.0 + eps, -1.0), 2.0 * eps + eps * eps);
+    assert_eq!(exact_fma(-2.0, 3.0, 1.0), -5.0);
+    assert_eq!(exact_fma(1e-300, 1e-20, 5e-324), 1e-300f64 * 1e-20 + 5e-324);
+}
+
+#[test]
+fn fused_kernel_rounds_like_an_exact_fma() {
+    // The kernel as the samplers run it (`mul_add`: here the C library's `fma`, or the
+    // instruction inside `with_fused_multiply_add`) against the same kernel with every fused
+    // step computed exactly and rounded once, bit for bit.
     let mut rng = chunk_rng(5, 65, 0);
-    let us: Vec<f64> = (0..200_000).map(|_| uniform_f64(&mut rng)).collect();
-    let plain: Vec<(f64, f64)> = us.iter().map(|&u| sincos_2pi_fused_f64(u)).collect();
+    let mut us: Vec<f64> = (0..100_000).map(|_| uniform_f64(&mut rng)).collect();
+    us.extend(edges_f64());
+    for &u in &us {
+        let want = super::sincos_2pi::sincos_quarter_turns_by_f64(4.0 * u, exact_fma);
+        let got = sincos_2pi_fused_f64(u);
+        assert_eq!(
+            (got.0.to_bits(), got.1.to_bits()),
+            (want.0.to_bits(), want.1.to_bits()),
+            "u = {u:e}"
+        );
+    }
     let fused: Vec<(f64, f64)> = crate::fastmath::with_fused_multiply_add(|| {
         us.iter().map(|&u| sincos_2pi_fused_f64(u)).collect()
     });
-    assert_eq!(plain, fused);
+    let plain: Vec<(f64, f64)> = us.iter().map(|&u| sincos_2pi_fused_f64(u)).collect();
+    assert_eq!(fused, plain);
 }
 
 #[test]

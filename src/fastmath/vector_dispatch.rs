@@ -31,9 +31,11 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
 }
 
 /// Runs `f` compiled with the `fma` target feature when the running CPU has it, so that each
-/// `mul_add` in it is one instruction; otherwise compiled for the baseline, where `mul_add`
-/// calls the C library's `fma`. Both round each fused operation once, correctly, so the bits
-/// are the same either way: only the speed depends on the CPU. For scalar code whose batch
+/// `mul_add` inlined into it is one instruction (one reached through a function pointer or a
+/// call that is not inlined stays as compiled for the baseline); otherwise compiled for the
+/// baseline, where `mul_add` calls the C library's `fma`. Both round each fused operation
+/// once, correctly (`fastmath::sincos_2pi_fused_f64` has the caveat), so the bits are the
+/// same either way: only the speed depends on the CPU. For scalar code whose batch
 /// form already runs in an FMA-compiled variant (the samplers' `dispatch`).
 #[inline(always)]
 pub(crate) fn with_fused_multiply_add<R>(f: impl FnOnce() -> R) -> R {

@@ -1,9 +1,12 @@
 //! Run-time dispatch of the batch samplers to the widest vector unit the CPU has, and the
 //! exact integer-to-float conversion their vectorized bodies share. Each batch sampler
 //! writes one portable body, generic where the vector width matters, and `dispatched!`
-//! compiles it three times (AVX-512, AVX2 with FMA, baseline) behind one function; the results are
-//! bit-identical across the three (tested in each sampler), so a machine's vector features
-//! change its speed, never its output.
+//! compiles it three times (AVX-512, AVX2 with FMA, baseline) behind one function; a sampler
+//! may give a hand-written body for one variant instead (the fast equal-area sampler's AVX2
+//! intrinsics). The results are bit-identical across the three (tested in each sampler), so
+//! a machine's vector features change its speed, never its output. Intel and AMD CPUs with
+//! AVX2 also have FMA (both came with Haswell and Excavator); one without would take the
+//! baseline for every sampler.
 //!
 //! How the dispatch works. The crate is built for the baseline x86-64 (SSE2), so an ordinary
 //! function may use no wider instructions. `dispatched!` wraps the body, marked

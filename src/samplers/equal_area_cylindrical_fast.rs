@@ -15,12 +15,13 @@
 //!
 //! # Batch form
 //!
-//! The generator is sequential, the map is not: [`fill_f64`](Sampler::fill_f64) first draws a
-//! block of `BLOCK_F64` (16) samples' raw words into arrays (a scalar loop), then maps the block
-//! in a separate loop with no branches and no calls, which the compiler vectorizes (checked in
-//! the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm registers, `vcvtqq2pd` for the
-//! uniforms, no calls). On x86-64 the batch forms are compiled for AVX-512, AVX2 with FMA and
-//! the baseline and chosen at run time (`samplers::dispatch`). Every variant computes the
+//! The generator is sequential, the map is not. The portable batch body (the baseline and
+//! AVX-512 variants) first draws a block of `BLOCK_F64` (16) samples' raw words into arrays (a
+//! scalar loop), then maps the block in a separate loop with no branches and no calls, which
+//! the compiler vectorizes (checked in the assembly: packed `vmulpd`/`vaddpd`/`vsqrtpd` on zmm
+//! registers, `vcvtqq2pd` for the uniforms, no calls). The AVX2 variant is written by hand
+//! (below). On x86-64 the batch forms are compiled for AVX-512, AVX2 with FMA and the
+//! baseline and chosen at run time (`samplers::dispatch`). Every variant computes the
 //! same IEEE operations with the same roundings, so the results do not depend on the CPU:
 //! Rust never contracts `a * b + c` by itself, and the f64 sincos's explicit fused
 //! multiply-adds round once wherever they run (one instruction with FMA; the C library's
@@ -46,11 +47,10 @@ use crate::samplers::{Sampler, SamplerInfo, Uniforms};
 use crate::targets::Target;
 use rand::RngCore;
 
-/// Samples per block of the f64 batch form: small, so that the out-of-order core overlaps one
-/// block's generator chain with the previous block's vector arithmetic (8 and 16 the fastest
-/// of 4 to 64).
+/// Samples per block of the portable f64 batch body: 8 and 16 were the fastest of 4 to 64
+/// (before the AVX2 variant was written by hand, measured with it on AVX2).
 pub(crate) const BLOCK_F64: usize = 16;
-/// Samples per block of the f32 batch form: four 16-lane vectors, the fastest size.
+/// Samples per block of the portable f32 batch body: four 16-lane vectors, the fastest size.
 pub(crate) const BLOCK_F32: usize = 64;
 
 /// The note's map with the polynomial sincos; registry name `equal-area-cylindrical-fast`.
@@ -172,11 +172,14 @@ fn fill_f32_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
 
 /// The AVX2 variant's f64 body: four directions a step in registers
 /// (`equal_area_cylindrical_fast_avx2`), the same bits as [`fill_f64_body`].
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn fill_f64_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
-    // SAFETY: called only from the dispatcher's AVX2 and FMA variant, which runs only on a
-    // CPU that has both.
+unsafe fn fill_f64_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f64>]) {
+    // SAFETY: the caller's promise.
     unsafe {
         super::equal_area_cylindrical_fast_avx2::fill_f64_avx2(rng, out, direction_f64::<false>)
     }
@@ -191,10 +194,14 @@ dispatched!(
 );
 /// The AVX2 variant's f32 body: eight directions a step in registers, the same bits as
 /// [`fill_f32_body`].
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn fill_f32_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
-    // SAFETY: as for `fill_f64_avx2_body`.
+unsafe fn fill_f32_avx2_body(rng: &mut HatRng, out: &mut [Vec3<f32>]) {
+    // SAFETY: the caller's promise.
     unsafe { super::equal_area_cylindrical_fast_avx2::fill_f32_avx2(rng, out, direction_f32) }
 }
 
@@ -312,20 +319,88 @@ mod tests {
             let mut a = chunk_rng(17, n as u64, 0);
             let mut b = a.clone();
             let mut simd = vec![[0.0f64; 3]; n];
-            fill_f64_avx2_body(&mut a, &mut simd);
+            // SAFETY: the CPU has AVX2 and FMA (checked above).
+            unsafe { fill_f64_avx2_body(&mut a, &mut simd) };
             let mut portable = vec![[0.0f64; 3]; n];
             fill_f64_body::<false>(&mut b, &mut portable);
             let bits64 =
                 |v: &[Vec3<f64>]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits64(&simd), bits64(&portable), "f64, n = {n}");
             let mut simd = vec![[0.0f32; 3]; n];
-            fill_f32_avx2_body(&mut a, &mut simd);
+            // SAFETY: as above.
+            unsafe { fill_f32_avx2_body(&mut a, &mut simd) };
             let mut portable = vec![[0.0f32; 3]; n];
             fill_f32_body(&mut b, &mut portable);
             let bits32 =
                 |v: &[Vec3<f32>]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits32(&simd), bits32(&portable), "f32, n = {n}");
             assert_eq!(a.next_u64(), b.next_u64(), "n = {n}: same generator state");
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_steps_equal_the_portable_map_at_the_edges() {
+        use crate::samplers::equal_area_cylindrical_fast_avx2::{
+            directions_of_words_f32, directions_of_words_f64,
+        };
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            eprintln!("avx2_steps_equal_the_portable_map_at_the_edges: not run, no AVX2 or FMA");
+            return;
+        }
+        // u words: the quadrant points (t = 0), the ties t = +-1/2 between quadrants and
+        // their neighbours, the largest word, junk in the bits below the uniform's; v words:
+        // v = 0, the smallest v, v = 1/2 (bit 52 of the 53-bit integer set) and just below,
+        // the largest v.
+        let mut us: Vec<u64> = (0..4u64).map(|k| k << 62).collect();
+        for k in 0..4u64 {
+            let tie = ((1u64 << 50) + (k << 51)) << 11;
+            us.extend([tie, tie.wrapping_sub(1 << 11), tie.wrapping_add(1 << 11)]);
+        }
+        us.extend([u64::MAX, 0x7ff, (1 << 62) | 0x7ff]);
+        let vs = [0, 1 << 11, 1 << 63, (1 << 63) - (1 << 11), u64::MAX, 0x7ff];
+        let pairs: Vec<(u64, u64)> = us
+            .iter()
+            .flat_map(|&u| vs.iter().map(move |&v| (u, v)))
+            .collect();
+        let bits64 = |d: Vec3<f64>| d.map(f64::to_bits);
+        for four in pairs.chunks(4).filter(|c| c.len() == 4) {
+            let w: [u64; 8] = std::array::from_fn(|i| [four[i / 2].0, four[i / 2].1][i % 2]);
+            let mut simd = [[0.0f64; 3]; 4];
+            // SAFETY: the CPU has AVX2 and FMA (checked above).
+            unsafe { directions_of_words_f64(&w, &mut simd) };
+            for (d, &(u, v)) in simd.iter().zip(four) {
+                assert_eq!(
+                    bits64(*d),
+                    bits64(direction_f64::<false>(u, v)),
+                    "{u:#x} {v:#x}"
+                );
+            }
+        }
+        // f32: the same points in the high (u) and low (v) halves.
+        let hs: Vec<u32> = (0..4u32)
+            .map(|k| k << 30)
+            .chain((0..4u32).flat_map(|k| {
+                let tie = ((1u32 << 21) + (k << 22)) << 8;
+                [tie, tie.wrapping_sub(1 << 8), tie.wrapping_add(1 << 8)]
+            }))
+            .chain([u32::MAX, 0xff])
+            .collect();
+        let ls = [0, 1 << 8, 1 << 31, (1 << 31) - (1 << 8), u32::MAX, 0xff];
+        let words: Vec<u64> = hs
+            .iter()
+            .flat_map(|&h| ls.iter().map(move |&l| (h as u64) << 32 | l as u64))
+            .collect();
+        let bits32 = |d: Vec3<f32>| d.map(f32::to_bits);
+        for eight in words.chunks(8).filter(|c| c.len() == 8) {
+            let w: [u64; 8] = eight.try_into().unwrap();
+            let mut simd = [[0.0f32; 3]; 8];
+            // SAFETY: as above.
+            unsafe { directions_of_words_f32(&w, &mut simd) };
+            for (d, &w) in simd.iter().zip(eight) {
+                let want = direction_f32((w >> 32) as u32, w as u32);
+                assert_eq!(bits32(*d), bits32(want), "{w:#x}");
+            }
         }
     }
 

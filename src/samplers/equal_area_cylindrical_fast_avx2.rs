@@ -39,25 +39,38 @@ pub(super) unsafe fn fill_f64_avx2(
     let mut chunks = out.chunks_exact_mut(4);
     for chunk in &mut chunks {
         let w: [u64; 8] = std::array::from_fn(|_| rng.next_u64());
-        let wu = _mm256_set_epi64x(w[6] as i64, w[4] as i64, w[2] as i64, w[0] as i64);
-        let wv = _mm256_set_epi64x(w[7] as i64, w[5] as i64, w[3] as i64, w[1] as i64);
-        let [x, y, z] = directions(wu, wv);
-        // Four (x, y, z) triples as twelve consecutive f64: unpack to pairs, then move halves.
-        let xy_even = _mm256_unpacklo_pd(x, y); // x0 y0 | x2 y2
-        let xy_odd = _mm256_unpackhi_pd(x, y); // x1 y1 | x3 y3
-        let zx = _mm256_unpacklo_pd(z, xy_odd); // z0 x1 | z2 x3
-        let yz = _mm256_unpackhi_pd(xy_odd, z); // y1 z1 | y3 z3
-        let p = chunk.as_mut_ptr() as *mut f64;
-        // SAFETY: the chunk is four [f64; 3], twelve consecutive f64.
-        unsafe {
-            _mm256_storeu_pd(p, _mm256_permute2f128_pd(xy_even, zx, 0x20));
-            _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd(yz, xy_even, 0x30));
-            _mm256_storeu_pd(p.add(8), _mm256_permute2f128_pd(zx, yz, 0x31));
-        }
+        let chunk: &mut [Vec3<f64>; 4] = chunk.try_into().expect("chunks of 4");
+        // SAFETY: the caller's promise.
+        unsafe { directions_of_words_f64(&w, chunk) };
     }
     for o in chunks.into_remainder() {
         let (a, b) = (rng.next_u64(), rng.next_u64());
         *o = single(a, b);
+    }
+}
+
+/// The four directions of eight words, u and v alternating as the generator gives them.
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(super) unsafe fn directions_of_words_f64(w: &[u64; 8], out: &mut [Vec3<f64>; 4]) {
+    let wu = _mm256_set_epi64x(w[6] as i64, w[4] as i64, w[2] as i64, w[0] as i64);
+    let wv = _mm256_set_epi64x(w[7] as i64, w[5] as i64, w[3] as i64, w[1] as i64);
+    let [x, y, z] = directions(wu, wv);
+    // Four (x, y, z) triples as twelve consecutive f64: unpack to pairs, then move halves.
+    let xy_even = _mm256_unpacklo_pd(x, y); // x0 y0 | x2 y2
+    let xy_odd = _mm256_unpackhi_pd(x, y); // x1 y1 | x3 y3
+    let zx = _mm256_unpacklo_pd(z, xy_odd); // z0 x1 | z2 x3
+    let yz = _mm256_unpackhi_pd(xy_odd, z); // y1 z1 | y3 z3
+    let p = out.as_mut_ptr() as *mut f64;
+    // SAFETY: `out` is four [f64; 3], twelve consecutive f64.
+    unsafe {
+        _mm256_storeu_pd(p, _mm256_permute2f128_pd(xy_even, zx, 0x20));
+        _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd(yz, xy_even, 0x30));
+        _mm256_storeu_pd(p.add(8), _mm256_permute2f128_pd(zx, yz, 0x31));
     }
 }
 
@@ -136,39 +149,51 @@ pub(super) unsafe fn fill_f32_avx2(
     let mut chunks = out.chunks_exact_mut(8);
     for chunk in &mut chunks {
         let w: [u64; 8] = std::array::from_fn(|_| rng.next_u64());
-        let a = _mm256_set_epi64x(w[3] as i64, w[2] as i64, w[1] as i64, w[0] as i64);
-        let b = _mm256_set_epi64x(w[7] as i64, w[6] as i64, w[5] as i64, w[4] as i64);
-        // Low and high halves of the words, in 128-bit lanes as (0 1 4 5 | 2 3 6 7); the
-        // 64-bit permutation puts them in order 0..8.
-        let (af, bf) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
-        let in_order = |v: __m256| {
-            _mm256_castpd_ps(_mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_castps_pd(v)))
-        };
-        let lo = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b10_00_10_00>(af, bf)));
-        let hi = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b11_01_11_01>(af, bf)));
-        let [x, y, z] = directions_f32(hi, lo);
-        // Eight (x, y, z) triples as 24 consecutive f32: within each 128-bit lane the four
-        // triples of that lane's directions (three vectors' worth), then whole lanes moved.
-        let xy = _mm256_unpacklo_ps(x, y); // x0 y0 x1 y1 (per lane)
-        let xy_hi = _mm256_unpackhi_ps(x, y); // x2 y2 x3 y3
-        let zx = _mm256_shuffle_ps::<0b01_01_00_00>(z, x); // z0 z0 x1 x1
-        let yz = _mm256_shuffle_ps::<0b01_01_01_01>(y, z); // y1 y1 z1 z1
-        let zx3 = _mm256_shuffle_ps::<0b11_11_10_10>(z, x); // z2 z2 x3 x3
-        let yz3 = _mm256_shuffle_ps::<0b11_11_11_11>(y, z); // y3 y3 z3 z3
-        let o0 = _mm256_shuffle_ps::<0b10_00_01_00>(xy, zx); // x0 y0 z0 x1
-        let o1 = _mm256_shuffle_ps::<0b01_00_10_00>(yz, xy_hi); // y1 z1 x2 y2
-        let o2 = _mm256_shuffle_ps::<0b10_00_10_00>(zx3, yz3); // z2 x3 y3 z3
-        let p = chunk.as_mut_ptr() as *mut f32;
-        // SAFETY: the chunk is eight [f32; 3], 24 consecutive f32.
-        unsafe {
-            _mm256_storeu_ps(p, _mm256_permute2f128_ps::<0x20>(o0, o1));
-            _mm256_storeu_ps(p.add(8), _mm256_permute2f128_ps::<0x30>(o2, o0));
-            _mm256_storeu_ps(p.add(16), _mm256_permute2f128_ps::<0x31>(o1, o2));
-        }
+        let chunk: &mut [Vec3<f32>; 8] = chunk.try_into().expect("chunks of 8");
+        // SAFETY: the caller's promise.
+        unsafe { directions_of_words_f32(&w, chunk) };
     }
     for o in chunks.into_remainder() {
         let w = rng.next_u64();
         *o = single((w >> 32) as u32, w as u32);
+    }
+}
+
+/// The eight directions of eight words, one a direction (u from its high half, v from its low).
+///
+/// # Safety
+///
+/// The CPU must have AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(super) unsafe fn directions_of_words_f32(w: &[u64; 8], out: &mut [Vec3<f32>; 8]) {
+    let a = _mm256_set_epi64x(w[3] as i64, w[2] as i64, w[1] as i64, w[0] as i64);
+    let b = _mm256_set_epi64x(w[7] as i64, w[6] as i64, w[5] as i64, w[4] as i64);
+    // Low and high halves of the words, in 128-bit lanes as (0 1 4 5 | 2 3 6 7); the
+    // 64-bit permutation puts them in order 0..8.
+    let (af, bf) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
+    let in_order =
+        |v: __m256| _mm256_castpd_ps(_mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_castps_pd(v)));
+    let lo = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b10_00_10_00>(af, bf)));
+    let hi = _mm256_castps_si256(in_order(_mm256_shuffle_ps::<0b11_01_11_01>(af, bf)));
+    let [x, y, z] = directions_f32(hi, lo);
+    // Eight (x, y, z) triples as 24 consecutive f32: within each 128-bit lane the four
+    // triples of that lane's directions (three vectors' worth), then whole lanes moved.
+    let xy = _mm256_unpacklo_ps(x, y); // x0 y0 x1 y1 (per lane)
+    let xy_hi = _mm256_unpackhi_ps(x, y); // x2 y2 x3 y3
+    let zx = _mm256_shuffle_ps::<0b01_01_00_00>(z, x); // z0 z0 x1 x1
+    let yz = _mm256_shuffle_ps::<0b01_01_01_01>(y, z); // y1 y1 z1 z1
+    let zx3 = _mm256_shuffle_ps::<0b11_11_10_10>(z, x); // z2 z2 x3 x3
+    let yz3 = _mm256_shuffle_ps::<0b11_11_11_11>(y, z); // y3 y3 z3 z3
+    let o0 = _mm256_shuffle_ps::<0b10_00_01_00>(xy, zx); // x0 y0 z0 x1
+    let o1 = _mm256_shuffle_ps::<0b01_00_10_00>(yz, xy_hi); // y1 z1 x2 y2
+    let o2 = _mm256_shuffle_ps::<0b10_00_10_00>(zx3, yz3); // z2 x3 y3 z3
+    let p = out.as_mut_ptr() as *mut f32;
+    // SAFETY: `out` is eight [f32; 3], 24 consecutive f32.
+    unsafe {
+        _mm256_storeu_ps(p, _mm256_permute2f128_ps::<0x20>(o0, o1));
+        _mm256_storeu_ps(p.add(8), _mm256_permute2f128_ps::<0x30>(o2, o0));
+        _mm256_storeu_ps(p.add(16), _mm256_permute2f128_ps::<0x31>(o1, o2));
     }
 }
 
