@@ -305,14 +305,23 @@ mod tests {
         );
     }
 
+    /// Whether this CPU can run the AVX2 bodies; says so when a test cannot run.
+    #[cfg(target_arch = "x86_64")]
+    fn cpu_runs_avx2_bodies(test: &str) -> bool {
+        let runs = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+        if !runs {
+            eprintln!("{test}: not run, the CPU lacks AVX2 or FMA");
+        }
+        runs
+    }
+
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn avx2_bodies_equal_the_portable_bodies() {
         // The dispatcher runs the AVX2 bodies only where AVX-512 is missing; test them
         // directly wherever the CPU can run them, by bit patterns (so that the sign of a zero
         // counts).
-        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
-            eprintln!("avx2_bodies_equal_the_portable_bodies: not run, the CPU lacks AVX2 or FMA");
+        if !cpu_runs_avx2_bodies("avx2_bodies_equal_the_portable_bodies") {
             return;
         }
         for n in [0, 1, 3, 4, 5, 7, 8, 9, 15, 16, 17, 64, 8 * 257 + 5] {
@@ -344,8 +353,7 @@ mod tests {
         use crate::samplers::equal_area_cylindrical_fast_avx2::{
             directions_of_words_f32, directions_of_words_f64,
         };
-        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
-            eprintln!("avx2_steps_equal_the_portable_map_at_the_edges: not run, no AVX2 or FMA");
+        if !cpu_runs_avx2_bodies("avx2_steps_equal_the_portable_map_at_the_edges") {
             return;
         }
         // u words: the quadrant points (t = 0), the ties t = +-1/2 between quadrants and

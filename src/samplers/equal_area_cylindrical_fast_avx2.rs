@@ -59,7 +59,7 @@ pub(super) unsafe fn fill_f64_avx2(
 pub(super) unsafe fn directions_of_words_f64(w: &[u64; 8], out: &mut [Vec3<f64>; 4]) {
     let wu = _mm256_set_epi64x(w[6] as i64, w[4] as i64, w[2] as i64, w[0] as i64);
     let wv = _mm256_set_epi64x(w[7] as i64, w[5] as i64, w[3] as i64, w[1] as i64);
-    let [x, y, z] = directions(wu, wv);
+    let [x, y, z] = directions_f64(wu, wv);
     // Four (x, y, z) triples as twelve consecutive f64: unpack to pairs, then move halves.
     let xy_even = _mm256_unpacklo_pd(x, y); // x0 y0 | x2 y2
     let xy_odd = _mm256_unpackhi_pd(x, y); // x1 y1 | x3 y3
@@ -88,7 +88,7 @@ unsafe fn int53_to_f64(n: __m256i) -> __m256d {
 
 /// Four directions from the words for u and v, as `direction_f64` lane by lane.
 #[inline(always)]
-unsafe fn directions(wu: __m256i, wv: __m256i) -> [__m256d; 3] {
+unsafe fn directions_f64(wu: __m256i, wv: __m256i) -> [__m256d; 3] {
     let quarter_turns = _mm256_mul_pd(
         int53_to_f64(_mm256_srli_epi64::<11>(wu)),
         _mm256_set1_pd(1.0 / (1u64 << 51) as f64),
@@ -101,13 +101,13 @@ unsafe fn directions(wu: __m256i, wv: __m256i) -> [__m256d; 3] {
     let two = _mm256_set1_pd(2.0);
     let z = _mm256_sub_pd(_mm256_mul_pd(two, v), one);
     let r = _mm256_mul_pd(two, _mm256_sqrt_pd(_mm256_mul_pd(v, _mm256_sub_pd(one, v))));
-    let (s, c) = sincos_quarter_turns(quarter_turns);
+    let (s, c) = sincos_quarter_turns_f64(quarter_turns);
     [_mm256_mul_pd(r, c), _mm256_mul_pd(r, s), z]
 }
 
 /// `fastmath::sincos_quarter_turns_fused_f64` in four lanes.
 #[inline(always)]
-unsafe fn sincos_quarter_turns(x: __m256d) -> (__m256d, __m256d) {
+unsafe fn sincos_quarter_turns_f64(x: __m256d) -> (__m256d, __m256d) {
     let round = _mm256_set1_pd(ROUND_F64);
     let m = _mm256_add_pd(x, round);
     let t = _mm256_sub_pd(x, _mm256_sub_pd(m, round));

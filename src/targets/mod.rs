@@ -119,8 +119,14 @@ impl TransformParts {
             w,
             z: 1.0 - 2.0 * w,
             r: 2.0 * (w * (1.0 - w)).sqrt(),
-            rho: (l[0] * l[0] + l[1] * l[1]).sqrt(),
+            rho: TransformParts::rho(l),
         }
+    }
+
+    /// `rho = sqrt(x^2 + y^2)` of `l`.
+    #[inline(always)]
+    fn rho(l: Vec3<f64>) -> f64 {
+        (l[0] * l[0] + l[1] * l[1]).sqrt()
     }
 }
 
@@ -143,7 +149,8 @@ pub(crate) fn uniform_with_azimuth_of_block(pit: &mut [Vec3<f64>], local: &[Vec3
     }
     if on_axis {
         for (p, &l) in pit.iter_mut().zip(local) {
-            let off_axis = TransformParts::of(p[1], l).rho > 0.0;
+            // As in the vector pass: a NaN rho counts as on the axis.
+            let off_axis = TransformParts::rho(l) > 0.0;
             if !off_axis {
                 *p = uniform_with_azimuth_of(p[1], l);
             }
