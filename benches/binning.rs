@@ -72,10 +72,10 @@ fn generate_and_bin(s: &EqualAreaCylindricalFast, p: &CubeFacePartition, n: u64)
 /// Binning alone: `dirs` binned `BIN_REPEATS` times, half of each pass a thread.
 fn bin(p: &CubeFacePartition, dirs: &[Vec3<f32>]) -> u64 {
     let halves: Vec<&[Vec3<f32>]> = dirs.chunks(dirs.len().div_ceil(THREADS)).collect();
-    let totals: Vec<Vec<u64>> = halves
+    let totals: Vec<Vec<u32>> = halves
         .par_iter()
         .map(|part| {
-            let mut counts = vec![0u64; p.len()];
+            let mut counts = vec![0u32; p.len()];
             // As the engine bins: a block converted to f64, then the partition's own
             // `count_into` (its look-ups in vector lanes).
             let mut block = [[0.0f64; 3]; 256];
@@ -90,7 +90,7 @@ fn bin(p: &CubeFacePartition, dirs: &[Vec3<f32>]) -> u64 {
             counts
         })
         .collect();
-    totals.iter().map(|c| c[0]).sum()
+    totals.iter().map(|c| u64::from(c[0])).sum()
 }
 
 fn directions(s: &EqualAreaCylindricalFast) -> Vec<Vec3<f32>> {

@@ -13,7 +13,7 @@
 //!
 //! After the criterion group it prints its own table: the median of 5 runs of each, in ns per
 //! direction and M directions per second, and each test's marginal cost in ns per direction
-//! per core.
+//! per core (unless `HATBOX_FAMILY_SUMMARY=0`).
 //!
 //! `cargo bench --bench family` (add `-- --quick` for a shorter criterion pass).
 
@@ -167,7 +167,10 @@ fn summary() {
 fn main() {
     benches();
     Criterion::default().configure_from_args().final_summary();
-    if std::env::args().any(|a| a == "--bench") {
+    // `HATBOX_FAMILY_SUMMARY=0` leaves the table out, so that a profile of one filtered
+    // case holds that case alone.
+    let table = std::env::var("HATBOX_FAMILY_SUMMARY").map_or(true, |v| v != "0");
+    if table && std::env::args().any(|a| a == "--bench") {
         summary();
     }
 }

@@ -60,11 +60,11 @@ fn healpix(c: &mut Criterion) {
     let mut g = c.benchmark_group("healpix-64");
     g.throughput(Throughput::Elements(N as u64));
     g.bench_function("hatbox-count-into", |b| {
-        let mut counts = vec![0u64; cells];
+        let mut counts = vec![0u32; cells];
         b.iter(|| partition.count_into(black_box(&dirs), &mut counts))
     });
     g.bench_function("cdshealpix-ring-hash", |b| {
-        let mut counts = vec![0u64; cells];
+        let mut counts = vec![0u32; cells];
         b.iter(|| {
             for &d in black_box(&dirs) {
                 let (lon, lat) = lon_lat(d);
@@ -73,7 +73,7 @@ fn healpix(c: &mut Criterion) {
         })
     });
     g.bench_function("cdshealpix-ring-hash-only", |b| {
-        let mut counts = vec![0u64; cells];
+        let mut counts = vec![0u32; cells];
         b.iter(|| {
             for &(lon, lat) in black_box(&angles) {
                 counts[cdshealpix::ring::hash(NSIDE, lon, lat) as usize] += 1;

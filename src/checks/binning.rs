@@ -281,11 +281,26 @@ pub fn add_counts(into: &mut [u64], from: &[u64]) {
     }
 }
 
-/// Counts on one partition (index = `partition.cell(direction)`).
+/// Adds the u32 counts `from` of [`Partition::count_into`] into `into`, cell by cell.
+pub fn add_narrow_counts(into: &mut [u64], from: &[u32]) {
+    for (a, &b) in into.iter_mut().zip(from) {
+        *a += u64::from(b);
+    }
+}
+
+/// Counts on one partition (index = `partition.cell(direction)`), exact for any number of
+/// directions: they are counted in u32 ([`Partition::count_into`]) and added into u64 counts
+/// before more than `u32::MAX` directions have gone into the u32 ones. The u64 table is made
+/// only then, so a worker's tally below 2^32 directions holds 4 bytes a cell.
 pub struct CellCounts<'p, P: ?Sized> {
     partition: &'p P,
-    /// Count of directions in each cell.
-    pub counts: Vec<u64>,
+    narrow: Vec<u32>,
+    /// Directions counted in `narrow`, at most `limit`.
+    in_narrow: u64,
+    /// `u32::MAX` (smaller in tests, to exercise the widening).
+    limit: u64,
+    /// Empty until `narrow` first fills.
+    wide: Vec<u64>,
 }
 
 impl<'p, P: Partition + ?Sized> CellCounts<'p, P> {
@@ -293,15 +308,46 @@ impl<'p, P: Partition + ?Sized> CellCounts<'p, P> {
     pub fn new(partition: &'p P) -> CellCounts<'p, P> {
         CellCounts {
             partition,
-            counts: vec![0u64; partition.len()],
+            narrow: vec![0u32; partition.len()],
+            in_narrow: 0,
+            limit: u64::from(u32::MAX),
+            wide: Vec::new(),
         }
+    }
+
+    /// [`CellCounts::new`], widened every `limit` directions.
+    #[cfg(test)]
+    fn with_limit(partition: &'p P, limit: u64) -> CellCounts<'p, P> {
+        CellCounts {
+            limit,
+            ..CellCounts::new(partition)
+        }
+    }
+
+    /// Moves the u32 counts into the u64 ones.
+    fn widen(&mut self) {
+        if self.wide.is_empty() {
+            self.wide = vec![0u64; self.narrow.len()];
+        }
+        add_narrow_counts(&mut self.wide, &self.narrow);
+        self.narrow.fill(0);
+        self.in_narrow = 0;
+    }
+
+    /// The count of directions in each cell.
+    pub fn into_counts(mut self) -> Vec<u64> {
+        if self.wide.is_empty() {
+            return self.narrow.into_iter().map(u64::from).collect();
+        }
+        self.widen();
+        self.wide
     }
 }
 
 /// Adds the cells of `dirs` to `counts`, a block at a time through the partition's own
 /// [`Partition::count_into`] (its look-ups in vector lanes, with the same cells as `cell`).
 #[inline(always)]
-fn bin<F: Real, P: Partition + ?Sized>(p: &P, dirs: &[Vec3<F>], counts: &mut [u64]) {
+fn bin<F: Real, P: Partition + ?Sized>(p: &P, dirs: &[Vec3<F>], counts: &mut [u32]) {
     let mut block = [[0.0; 3]; LOOKUP_BLOCK];
     for chunk in dirs.chunks(LOOKUP_BLOCK) {
         for (b, &d) in block.iter_mut().zip(chunk) {
@@ -314,11 +360,31 @@ fn bin<F: Real, P: Partition + ?Sized>(p: &P, dirs: &[Vec3<F>], counts: &mut [u6
 impl<P: Partition + ?Sized> Tally for CellCounts<'_, P> {
     #[inline(always)]
     fn add_chunk<F: Real>(&mut self, _k: u64, dirs: &[Vec3<F>]) {
-        bin(self.partition, dirs, &mut self.counts);
+        // A chunk longer than the limit is counted in parts.
+        for part in dirs.chunks(self.limit as usize) {
+            if self.in_narrow + part.len() as u64 > self.limit {
+                self.widen();
+            }
+            bin(self.partition, part, &mut self.narrow);
+            self.in_narrow += part.len() as u64;
+        }
     }
 
     fn merge(mut self, other: Self) -> Self {
-        add_counts(&mut self.counts, &other.counts);
+        if self.in_narrow + other.in_narrow > self.limit {
+            self.widen();
+        }
+        if !other.wide.is_empty() {
+            if self.wide.is_empty() {
+                self.wide = vec![0u64; self.narrow.len()];
+            }
+            add_counts(&mut self.wide, &other.wide);
+        }
+        // No cell of the sum exceeds the directions in both, at most u32::MAX here.
+        for (a, &b) in self.narrow.iter_mut().zip(&other.narrow) {
+            *a += b;
+        }
+        self.in_narrow += other.in_narrow;
         self
     }
 }
@@ -330,7 +396,7 @@ where
     P: Partition + ?Sized,
     S: Draw,
 {
-    run(source, 0..source.chunks(), || CellCounts::new(partition)).counts
+    run(source, 0..source.chunks(), || CellCounts::new(partition)).into_counts()
 }
 
 /// Counts of `n` directions of `sampler` in `precision` over the cells of `partition`, chunk
@@ -402,6 +468,32 @@ mod tests {
         // Non-overlapping pairs within each chunk: 2^15 a full chunk, 500 in the last.
         let pairs = (n / CHUNK as u64) * (CHUNK as u64 / 2) + (n % CHUNK as u64) / 2;
         assert_eq!(data.serial_counts.iter().sum::<u64>(), pairs);
+    }
+
+    /// The u32 counts are added into u64 ones before they could overflow: with the limit
+    /// lowered to a few hundred directions (so that chunks are counted in parts and merges
+    /// widen), the counts are those of the usual limit, which this run never reaches.
+    #[test]
+    fn narrow_counts_widen_before_the_limit() {
+        let s = build("equal-area-cylindrical-fast", &SamplerParams::default()).unwrap();
+        let p = CubeFacePartition::new(3).unwrap();
+        let n = 3 * CHUNK as u64 + 123;
+        let source = Generated::new(
+            n,
+            CHUNK,
+            7,
+            11,
+            SamplerDraw::new(s.as_ref(), Precision::F64),
+        );
+        let want = count_source(&p, &source);
+        for limit in [300, CHUNK as u64 - 1, CHUNK as u64 + 1] {
+            let got = run(&source, 0..source.chunks(), || {
+                CellCounts::with_limit(&p, limit)
+            });
+            assert!(got.in_narrow <= limit, "limit {limit}");
+            assert_eq!(got.into_counts(), want, "limit {limit}");
+        }
+        assert_eq!(want.iter().sum::<u64>(), n);
     }
 
     #[test]

@@ -33,7 +33,9 @@
 //! floating-point Sobolev sums are kept per chunk and added in chunk order. So results are
 //! bit-identical for any number of threads.
 
-use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw};
+use crate::checks::binning::{
+    self, add_counts, add_narrow_counts, ChunkSource, Generated, SamplerDraw,
+};
 use crate::error::HatboxError;
 use crate::fastmath::with_widest_vectors;
 use crate::geometry::{frame_from_axis, Vec3};
@@ -63,6 +65,10 @@ pub use verdict::{FamilyVerdict, GateRow};
 pub use crate::checks::binning::CHUNK;
 /// Chunks processed per parallel wave of a generated stream; bounds the Sobolev partials.
 pub(crate) const WAVE: usize = 64;
+/// The most directions a wave holds (generated, or [`readers`]' waves of 16 chunks): the
+/// workers' cell counts of a wave are u32.
+pub(crate) const WAVE_DIRECTIONS: u64 = (WAVE * CHUNK) as u64;
+const _: () = assert!(WAVE_DIRECTIONS <= u32::MAX as u64);
 /// Below this many directions the Sobolev statistics' chi-square limit is not trusted.
 pub const SOBOLEV_MIN_SAMPLES: u64 = 100;
 /// Below this many directions the KS and AD p-values are not trusted.
@@ -380,7 +386,7 @@ impl UniformityFamily {
         let mut merged = binning::run(source, range, || Partial::new(self, spares));
         data.vectors.merge(&merged.vectors);
         for (c, m) in data.counts.iter_mut().zip(&merged.counts) {
-            add_counts(c, m);
+            add_narrow_counts(c, m);
         }
         add_counts(&mut data.serial_counts, &merged.serial_counts);
         let mut chunks = std::mem::take(&mut merged.chunks);

@@ -213,11 +213,16 @@ pub trait Partition: Send + Sync {
     /// it once a chunk, so that behind a `dyn Partition` the look-up loop still runs with
     /// `cell` inlined: this default body is compiled for each partition type.
     ///
+    /// The counts are u32, half the cache of u64 counts, so that large tables (HEALPix 64's
+    /// 49152 cells, several partitions at once) stay in a core's L2 cache: the caller counts
+    /// at most `u32::MAX` directions into them before it adds them into wider counts
+    /// ([`crate::checks::binning::CellCounts`] does).
+    ///
     /// The look-ups of a block go into a buffer first and the counts after, so that a
     /// branch-free `cell` vectorizes, compiled for the widest vector unit the CPU has
     /// (`crate::fastmath::with_widest_vectors`).
     #[inline]
-    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         crate::fastmath::with_widest_vectors(
             #[inline(always)]
             || {

@@ -276,7 +276,7 @@ impl WaveSpares {
 
 /// The tables of a [`Partial`], which a worker of a later wave reuses.
 struct PartialTables {
-    counts: Vec<Vec<u64>>,
+    counts: Vec<Vec<u32>>,
     serial_counts: Vec<u64>,
     local: Vec<Vec3<f64>>,
     pit: Vec<Vec3<f64>>,
@@ -288,7 +288,9 @@ pub(super) struct Partial<'f> {
     family: &'f UniformityFamily,
     spares: &'f WaveSpares,
     pub(super) vectors: VectorStats,
-    pub(super) counts: Vec<Vec<u64>>,
+    /// Cell counts of [`Partition::count_into`](crate::stats::Partition::count_into), in u32:
+    /// a wave has at most [`WAVE_DIRECTIONS`](super::WAVE_DIRECTIONS) directions.
+    pub(super) counts: Vec<Vec<u32>>,
     pub(super) serial_counts: Vec<u64>,
     pub(super) chunks: Vec<ChunkSums>,
     /// Scratch of [`UniformityFamily::process_chunk`], reused from chunk to chunk: the
@@ -310,7 +312,7 @@ impl<'f> Partial<'f> {
                 counts: f
                     .binnings
                     .iter()
-                    .map(|b| vec![0u64; b.partition.len()])
+                    .map(|b| vec![0u32; b.partition.len()])
                     .collect(),
                 serial_counts: f.serial_cell_counts(),
                 local: Vec::new(),
@@ -350,8 +352,11 @@ impl Tally for Partial<'_> {
 
     fn merge(mut self, mut o: Self) -> Self {
         self.vectors.merge(&o.vectors);
+        // The two hold different directions of one wave, fewer than 2^32 together.
         for (c, m) in self.counts.iter_mut().zip(&o.counts) {
-            add_counts(c, m);
+            for (a, &b) in c.iter_mut().zip(m) {
+                *a += b;
+            }
         }
         add_counts(&mut self.serial_counts, &o.serial_counts);
         self.chunks.append(&mut o.chunks);

@@ -25,6 +25,7 @@ pub trait DirectionReader: Send {
 /// Chunks per wave of a file for the uniformity family: two waves are in memory (one
 /// counted, the next being read), 2 x 16 x 1.5 MB.
 const READ_WAVE: usize = 16;
+const _: () = assert!((READ_WAVE * CHUNK) as u64 <= super::WAVE_DIRECTIONS);
 
 /// Chunks of directions read from a file, in stream order.
 type Wave = Vec<Vec<Vec3<f64>>>;

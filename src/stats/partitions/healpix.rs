@@ -32,7 +32,7 @@
 
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
-use crate::fastmath::with_widest_vectors;
+use crate::fastmath::{quarter_turns, with_widest_vectors};
 use crate::geometry::Vec3;
 use crate::stats::quadrature::gauss_legendre_3;
 use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
@@ -40,6 +40,7 @@ use crate::targets::Target;
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
 
 mod fast_cell;
+use fast_cell::FastKeys;
 
 /// The squared lengths at which a look-up takes the coordinates as they are. Outside it
 /// (where `x^2 + y^2 + z^2` may have overflowed or underflowed) the exact path first scales
@@ -356,17 +357,41 @@ impl Partition for Healpix {
     /// The fast look-ups of a block first, in vector lanes (compiled for the widest vector
     /// unit the CPU has), then the counts, with the exact look-up for the few directions the
     /// fast one does not certify.
-    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         with_widest_vectors(
             #[inline(always)]
             || {
                 // A copy, so that the compiler sees that the stores below cannot change it.
                 let h = *self;
+                let mut zn = [0.0; LOOKUP_BLOCK];
+                let mut t = [0.0; LOOKUP_BLOCK];
+                let mut usable = [false; LOOKUP_BLOCK];
+                let mut tt = [0.0; LOOKUP_BLOCK];
                 let mut cells = [0u32; LOOKUP_BLOCK];
                 let mut certified = [false; LOOKUP_BLOCK];
                 for block in dirs.chunks(LOOKUP_BLOCK) {
-                    for ((c, ok), &omega) in cells.iter_mut().zip(&mut certified).zip(block) {
-                        (*c, *ok) = h.fast_cell(omega);
+                    // Three passes, each a short chain of dependent operations (a square root
+                    // and two divisions; the azimuth's division and series; the integers), so
+                    // that the core overlaps many directions of each; as one loop, a
+                    // direction's chain is longer than the core's reorder window holds. The
+                    // keys go in one array each, so that each pass runs in vector lanes.
+                    for (((zn, t), usable), &omega) in
+                        zn.iter_mut().zip(&mut t).zip(&mut usable).zip(block)
+                    {
+                        let k = h.heights(omega);
+                        (*zn, *t, *usable) = (k.zn, k.t, k.usable);
+                    }
+                    for (tt, &[x, y, _]) in tt.iter_mut().zip(block) {
+                        *tt = quarter_turns(x, y);
+                    }
+                    for (i, (c, ok)) in cells.iter_mut().zip(&mut certified).enumerate() {
+                        let k = FastKeys {
+                            zn: zn[i],
+                            t: t[i],
+                            tt: tt[i],
+                            usable: usable[i],
+                        };
+                        (*c, *ok) = h.fast_cell_of_keys(k);
                     }
                     for ((&c, &ok), &omega) in cells.iter().zip(&certified).zip(block) {
                         let c = if ok {

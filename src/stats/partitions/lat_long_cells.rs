@@ -140,7 +140,7 @@ impl Partition for LatLongCells {
     }
 
     #[inline]
-    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         with_widest_vectors(
             #[inline(always)]
             || {

@@ -96,7 +96,7 @@ impl<P: Partition + ?Sized> Partition for Box<P> {
     fn cell(&self, omega: Vec3<f64>) -> usize {
         (**self).cell(omega)
     }
-    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         (**self).count_into(dirs, counts)
     }
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {

@@ -62,7 +62,7 @@ impl<P: Partition> Partition for Rotated<P> {
     /// A block at a time: the rotated directions into a buffer, then the inner partition's
     /// own `count_into` on it, so that an inner partition behind a `dyn` is called once a
     /// block and keeps its vectorized look-up.
-    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u64]) {
+    fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         let mut rotated = [[0.0; 3]; LOOKUP_BLOCK];
         for block in dirs.chunks(LOOKUP_BLOCK) {
             for (r, &omega) in rotated.iter_mut().zip(block) {

@@ -23,16 +23,17 @@
 //!   to `4 ring`), and `mod 4 ring` is one conditional subtraction.
 
 use super::{Healpix, UNSCALED_NORM2};
-use crate::fastmath::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
+use crate::fastmath::{quarter_turns, select_f64, QUARTER_TURNS_MAX_ABS_ERROR};
 use crate::geometry::Vec3;
 
-/// `floor(s)` for `s` in `[0, 2^31)`; any other `s` (NaN included) gives some value in
-/// `[0, 2^31)` and is never certified.
+/// `s` truncated toward zero, which is its floor for `s >= 0`. Only for the bounded values of
+/// [`Healpix::fast_cell_of_keys`] (`|s| < 2^31`): a single packed truncation in a vectorized
+/// loop, without the clamps a conversion of arbitrary floats needs.
 #[inline(always)]
-fn floor_i32(s: f64) -> i32 {
-    let c = s.max(0.0).min(i32::MAX as f64);
-    // SAFETY: `c` is finite and in [0, 2^31 - 1].
-    unsafe { c.to_int_unchecked::<i32>() }
+fn truncate_bounded(s: f64) -> i32 {
+    debug_assert!(s.abs() < 2147483648.0, "{s}");
+    // SAFETY: the caller's values are finite and below 2^31 in magnitude (see its comment).
+    unsafe { s.to_int_unchecked::<i32>() }
 }
 
 /// `if c { a } else { b }` on `i32`, by masking.
@@ -40,6 +41,18 @@ fn floor_i32(s: f64) -> i32 {
 fn select_i32(c: bool, a: i32, b: i32) -> i32 {
     let mask = -(c as i32);
     (a & mask) | (b & !mask)
+}
+
+/// What the fast look-up needs of a direction before its integer work: the normalized
+/// height, the polar scale `T = N sqrt(3 (1 - |zn|))`, the fast azimuth, and whether the
+/// direction is one the fast path may certify at all (its squared length in
+/// [`UNSCALED_NORM2`], off the polar axis).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct FastKeys {
+    pub zn: f64,
+    pub t: f64,
+    pub tt: f64,
+    pub usable: bool,
 }
 
 impl Healpix {
@@ -50,24 +63,50 @@ impl Healpix {
     /// handles exactly.
     #[inline(always)]
     pub(super) fn fast_cell(&self, omega: Vec3<f64>) -> (u32, bool) {
-        // The same heights as the exact path, which takes them unscaled in this range.
+        let mut keys = self.heights(omega);
+        keys.tt = quarter_turns(omega[0], omega[1]);
+        self.fast_cell_of_keys(keys)
+    }
+
+    /// The heights of [`FastKeys`] (the azimuth is left at 0): the same operations as the
+    /// exact path, which takes the coordinates unscaled in this range.
+    #[inline(always)]
+    pub(super) fn heights(&self, omega: Vec3<f64>) -> FastKeys {
         let [x, y, z] = omega;
         let rxy2 = x * x + y * y;
         let norm2 = rxy2 + z * z;
         let r = norm2.sqrt();
-        let zn = z / r;
         let polar_v = rxy2 / (r * (r + z.abs()));
-        let tt = quarter_turns(x, y);
+        FastKeys {
+            zn: z / r,
+            t: self.nside as f64 * (3.0 * polar_v).sqrt(),
+            tt: 0.0,
+            // `&`, not `&&`: no jumps, so that the loop over a block vectorizes.
+            usable: UNSCALED_NORM2.contains(&norm2) & (rxy2 > 0.0),
+        }
+    }
+
+    /// The cell from a direction's [`FastKeys`], and whether it is certified: the line
+    /// indices at both ends of the azimuth's error interval.
+    #[inline(always)]
+    pub(super) fn fast_cell_of_keys(&self, keys: FastKeys) -> (u32, bool) {
+        // The keys of a lane the fast path cannot certify are zeros, so that every value
+        // converted below is bounded: `|zn| <= 1 + eps`, `0 <= t <= 1.8 N`, `0 <= tt <= 4`,
+        // hence every line argument is below `6 N < 2^14` in magnitude. Where it is
+        // certified every argument is also `>= 0` (the checks `lo >= 0`, `p0 >= 0`,
+        // `m0 >= 0`, and monotonicity for the upper ends), so truncation is the floor there.
+        let FastKeys { zn, t, tt, usable } = keys;
+        let (zn, t, tt) = (
+            select_f64(usable, zn, 0.0),
+            select_f64(usable, t, 0.0),
+            select_f64(usable, tt, 0.0),
+        );
         let (lo, hi) = (
             tt - QUARTER_TURNS_MAX_ABS_ERROR,
             tt + QUARTER_TURNS_MAX_ABS_ERROR,
         );
-        // `&`, not `&&`: no jumps, so that the loop over a block vectorizes.
-        let in_one_quadrant = UNSCALED_NORM2.contains(&norm2)
-            & (rxy2 > 0.0)
-            & (lo >= 0.0)
-            & (hi < 4.0)
-            & (floor_i32(lo) == floor_i32(hi));
+        let in_one_quadrant =
+            usable & (lo >= 0.0) & (hi < 4.0) & (truncate_bounded(lo) == truncate_bounded(hi));
         let nf = self.nside as f64;
         let n = self.nside as i32;
 
@@ -75,9 +114,9 @@ impl Healpix {
         let b = nf * 0.75 * zn;
         let (a_lo, a_hi) = (nf * (0.5 + lo), nf * (0.5 + hi));
         let (p0, m0, p1, m1) = (a_lo - b, a_lo + b, a_hi - b, a_hi + b);
-        let (jp, jm) = (floor_i32(p0), floor_i32(m0));
+        let (jp, jm) = (truncate_bounded(p0), truncate_bounded(m0));
         let equatorial_certain =
-            (p0 >= 0.0) & (m0 >= 0.0) & (jp == floor_i32(p1)) & (jm == floor_i32(m1));
+            (p0 >= 0.0) & (m0 >= 0.0) & (jp == truncate_bounded(p1)) & (jm == truncate_bounded(m1));
         let ir = (n + 1 + jp - jm).clamp(1, 2 * n + 1);
         let shift = 1 - (ir & 1);
         let q = (jp + jm - n + shift + 1) >> 1;
@@ -85,13 +124,12 @@ impl Healpix {
         let equatorial_cell = self.ncap as i32 + (ir - 1) * 4 * n + q;
 
         // Polar caps: the lines tp T and (1 - tp) T, and the step along the ring.
-        let t = nf * (3.0 * polar_v).sqrt();
         let lines = |tt: f64| {
-            let tp = tt - floor_i32(tt) as f64;
-            let jp = floor_i32(tp * t);
-            let jm = floor_i32((1.0 - tp) * t);
+            let tp = tt - truncate_bounded(tt) as f64;
+            let jp = truncate_bounded(tp * t);
+            let jm = truncate_bounded((1.0 - tp) * t);
             let ring = (jp + jm + 1).clamp(1, n);
-            (jp, jm, ring, floor_i32(tt * ring as f64))
+            (jp, jm, ring, truncate_bounded(tt * ring as f64))
         };
         let (jp_lo, jm_lo, ring, step) = lines(lo);
         let (jp_hi, jm_hi, _, step_hi) = lines(hi);

@@ -397,8 +397,9 @@ fn count_into_counts_exactly_the_cells_of_cell() {
         for &d in &dirs {
             one_at_a_time[p.cell(d)] += 1;
         }
-        let mut counted = vec![0u64; p.len()];
+        let mut counted = vec![0u32; p.len()];
         p.count_into(&dirs, &mut counted);
+        let counted: Vec<u64> = counted.into_iter().map(u64::from).collect();
         assert_eq!(counted, one_at_a_time, "{spec}");
     }
 }
