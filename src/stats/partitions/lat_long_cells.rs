@@ -149,15 +149,40 @@ impl Partition for LatLongCells {
                 // overlap across directions instead of queueing behind it.
                 let mut keys = [(0.0, 0.0); LOOKUP_BLOCK];
                 let mut buckets = [(0u32, 0u32); LOOKUP_BLOCK];
+                let mut cells = [0u32; LOOKUP_BLOCK];
+                let (rows, columns) = (&self.neg_cos_edges, &self.diamond_edges);
+                let uncrowded = !rows.crowded() && !columns.crowded();
+                let (nphi, last_row, last_column) = (
+                    self.nphi as u32,
+                    self.ntheta as u32 - 1,
+                    self.nphi as u32 - 1,
+                );
                 for block in dirs.chunks(LOOKUP_BLOCK) {
                     for (k, &omega) in keys.iter_mut().zip(block) {
                         *k = look_up_keys(omega);
                     }
                     for (b, &(nz, diamond)) in buckets.iter_mut().zip(&keys) {
-                        *b = (
-                            self.neg_cos_edges.bucket(nz) as u32,
-                            self.diamond_edges.bucket(diamond) as u32,
-                        );
+                        *b = (rows.bucket(nz) as u32, columns.bucket(diamond) as u32);
+                    }
+                    if uncrowded {
+                        // The table reads as gathers, the cells in vector lanes; a NaN key
+                        // gives some cell here, replaced below by the exact one.
+                        for ((c, &(nz, diamond)), &(row, column)) in
+                            cells.iter_mut().zip(&keys).zip(&buckets)
+                        {
+                            let j = rows.count_in_uncrowded_bucket(row, nz).min(last_row);
+                            let i = columns.count_in_uncrowded_bucket(column, diamond);
+                            *c = j * nphi + i.min(last_column);
+                        }
+                        for ((&c, &(nz, _)), &omega) in cells.iter().zip(&keys).zip(block) {
+                            let c = if nz.is_nan() {
+                                self.cell(omega)
+                            } else {
+                                c as usize
+                            };
+                            counts[c] += 1;
+                        }
+                        continue;
                     }
                     for ((&(nz, diamond), &(row, column)), &omega) in
                         keys.iter().zip(&buckets).zip(block)

@@ -115,6 +115,24 @@ impl SortedEdges {
         }
         k
     }
+
+    /// Whether some bucket holds more than two edges, so that [`SortedEdges::count_in_bucket`]
+    /// may step on past them.
+    #[inline(always)]
+    pub(crate) fn crowded(&self) -> bool {
+        self.crowded
+    }
+
+    /// [`SortedEdges::count_in_bucket`] for a table that is not [`SortedEdges::crowded`], as
+    /// u32: no branch and no bounds check (the bucket is clamped into the table), so that a
+    /// block of them runs in vector lanes, with gathers for the table reads.
+    #[inline(always)]
+    pub(crate) fn count_in_uncrowded_bucket(&self, b: u32, v: f64) -> u32 {
+        debug_assert!(!self.crowded);
+        let b = (b as usize).min(self.below.len() - 1);
+        let [e0, e1] = self.next[b];
+        self.below[b] + (e0 <= v) as u32 + (e1 <= v) as u32
+    }
 }
 
 #[cfg(test)]
@@ -147,9 +165,12 @@ mod tests {
             -1.0,
         ]);
         for &v in &values {
+            let want = neg_cos.partition_point(|&e| e <= v);
+            assert_eq!(table.count_at_most(v), want, "v = {v}");
+            let b = table.bucket(v) as u32;
             assert_eq!(
-                table.count_at_most(v),
-                neg_cos.partition_point(|&e| e <= v),
+                table.count_in_uncrowded_bucket(b, v) as usize,
+                want,
                 "v = {v}"
             );
         }
