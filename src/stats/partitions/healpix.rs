@@ -32,7 +32,7 @@
 
 use super::{check_size, AxialDensity, AxialKind};
 use crate::error::HatboxError;
-use crate::fastmath::{quarter_turns, with_widest_vectors};
+use crate::fastmath::{quarter_turns, select_u32, with_widest_vectors};
 use crate::geometry::Vec3;
 use crate::stats::quadrature::gauss_legendre_3;
 use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
@@ -384,22 +384,31 @@ impl Partition for Healpix {
                     for (tt, &[x, y, _]) in tt.iter_mut().zip(block) {
                         *tt = quarter_turns(x, y);
                     }
-                    for (i, (c, ok)) in cells.iter_mut().zip(&mut certified).enumerate() {
+                    let n = block.len();
+                    let mut all_certified = true;
+                    for (i, (c, ok)) in cells[..n].iter_mut().zip(&mut certified).enumerate() {
                         let k = FastKeys {
                             zn: zn[i],
                             t: t[i],
                             tt: tt[i],
                             usable: usable[i],
                         };
-                        (*c, *ok) = h.fast_cell_of_keys(k);
+                        let (cell, certain) = h.fast_cell_of_keys(k);
+                        // An uncertified lane's cell may be out of range: cell 0, counted 0.
+                        (*c, *ok) = (select_u32(certain, cell, 0), certain);
+                        all_certified &= certain;
                     }
-                    for ((&c, &ok), &omega) in cells.iter().zip(&certified).zip(block) {
-                        let c = if ok {
-                            c as usize
-                        } else {
-                            h.cell_by_exact_azimuth(omega)
-                        };
-                        counts[c] += 1;
+                    // The certified cells without a branch, then the rest (about one direction
+                    // in 1e7 / (4 N)) by the exact azimuth.
+                    for (&c, &ok) in cells[..n].iter().zip(&certified) {
+                        counts[c as usize] += ok as u32;
+                    }
+                    if !all_certified {
+                        for (&ok, &omega) in certified.iter().zip(block) {
+                            if !ok {
+                                counts[h.cell_by_exact_azimuth(omega)] += 1;
+                            }
+                        }
                     }
                 }
             },
