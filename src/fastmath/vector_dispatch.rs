@@ -13,6 +13,27 @@
 //! each lane exactly as the scalar loop would (the same reasoning as the samplers' dispatch,
 //! [`crate::samplers`]' `dispatch` module).
 
+/// A local of this type realigns its function's stack frame to 64 bytes ([`realign_frame`]).
+#[repr(C, align(64))]
+struct FrameAlignment(u8);
+
+/// Realigns the stack frame of the function it is inlined into to 64 bytes, so that the
+/// compiler's 32-byte spill slots of AVX2 registers never straddle two cache lines.
+///
+/// The compiler places those slots 32-byte aligned relative to the frame, and the frame is
+/// only 16-byte aligned (the ABI's); on a thread whose stack depth puts it at 16 mod 32, half
+/// the slots straddle two lines, and every spill and reload of them is a split access, whose
+/// reload also waits for the store to retire. Which threads that hits depends on every frame
+/// above, so an unrelated change can move it: the `sobolev` unit of 1e8 directions on two
+/// threads took 0.58 s against 0.46 s, the same loop compiled to the same instructions, after
+/// a change to the frames of its callers, and 0.47 s once its frame was realigned.
+#[inline(always)]
+pub(crate) fn realign_frame() {
+    let frame = FrameAlignment(0);
+    // Its address escapes, so it lives in the frame, with its alignment.
+    std::hint::black_box(&frame);
+}
+
 /// Runs `f`, compiled for AVX2 when the running CPU has it and for the baseline otherwise.
 #[inline(always)]
 pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
@@ -20,6 +41,8 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
     {
         #[target_feature(enable = "avx2")]
         unsafe fn avx2<R>(f: impl FnOnce() -> R) -> R {
+            // The pass loops inlined here hold more vectors than there are registers.
+            realign_frame();
             f()
         }
         if std::arch::is_x86_feature_detected!("avx2") {

@@ -13,6 +13,7 @@
 //! tests then never store or reload the polynomials.
 
 use super::spherical_harmonics::{polynomials_of_block_one_by_one, COUNT};
+use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
 use std::arch::x86_64::*;
 
@@ -31,6 +32,8 @@ pub(super) unsafe fn polynomials_of_block_avx2<const STORED: usize, const SUM: b
 ) {
     debug_assert!(STORED % 4 == 0 && STORED <= COUNT);
     debug_assert!(STORED == 0 || out.len() == dirs.len());
+    // The 24 polynomials and the six sums do not fit in 16 registers: some are spilled.
+    realign_frame();
     let groups = COUNT / 4;
     // The sums in six registers for the whole block; lane j of `acc[g]` is sum 4g + j.
     let mut acc = [_mm256_setzero_pd(); COUNT / 4];
