@@ -165,10 +165,11 @@ impl Partition for LatLongCells {
                         *b = (rows.bucket(nz) as u32, columns.bucket(diamond) as u32);
                     }
                     if uncrowded {
-                        // The table reads as gathers, the cells in vector lanes; a NaN key
-                        // gives some cell here, replaced below by the exact one.
+                        // No branch and no bounds check (the compiler keeps the table reads
+                        // scalar: AVX2 gathers cost as much on Zen 3); a NaN key gives some
+                        // cell here, replaced below by the exact one.
                         for ((c, &(nz, diamond)), &(row, column)) in
-                            cells.iter_mut().zip(&keys).zip(&buckets)
+                            cells[..block.len()].iter_mut().zip(&keys).zip(&buckets)
                         {
                             let j = rows.count_in_uncrowded_bucket(row, nz).min(last_row);
                             let i = columns.count_in_uncrowded_bucket(column, diamond);
