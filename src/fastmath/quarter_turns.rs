@@ -1,4 +1,4 @@
-//! The azimuth `tt = 2 atan2(y, x) / pi` in quarter turns, in [0, 4), without libm's
+//! The azimuth `tt = 2 atan2(y, x) / pi` in quarter turns, in [0, 4], without libm's
 //! `atan2`, to within [`QUARTER_TURNS_MAX_ABS_ERROR`]: a cell look-up (HEALPix) uses it where
 //! the cell is the same everywhere within that error, and the exact `atan2` elsewhere.
 //!
@@ -26,8 +26,9 @@ pub(crate) const QUARTER_TURNS_MAX_ABS_ERROR: f64 = 1e-7;
 /// `tan(pi / 8) = sqrt 2 - 1`, the switch between the two reductions.
 const TAN_PI_8: f64 = std::f64::consts::SQRT_2 - 1.0;
 
-/// `2 atan2(y, x) / pi`, wrapped into [0, 4) (quarter turns counterclockwise from +x), to
-/// within [`QUARTER_TURNS_MAX_ABS_ERROR`]. `(x, y)` finite and not both zero; a caller that
+/// `2 atan2(y, x) / pi`, wrapped into [0, 4] (quarter turns counterclockwise from +x), to
+/// within [`QUARTER_TURNS_MAX_ABS_ERROR`]; 4 itself only at the wrap, for `y < 0` so small
+/// that `4 - q` rounds to 4. `(x, y)` finite and not both zero; a caller that
 /// needs the exact value near a quadrant boundary (where the wrap may differ from libm's)
 /// falls back to `atan2`. The reductions are selects, not branches: the octant of a random
 /// direction is unpredictable.

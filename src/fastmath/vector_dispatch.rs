@@ -20,10 +20,11 @@ struct FrameAlignment(u8);
 /// Realigns the stack frame of the function it is inlined into to 64 bytes, so that the
 /// compiler's 32-byte spill slots of AVX2 registers never straddle two cache lines.
 ///
-/// The compiler places those slots 32-byte aligned relative to the frame, and the frame is
-/// only 16-byte aligned (the ABI's); on a thread whose stack depth puts it at 16 mod 32, half
-/// the slots straddle two lines, and every spill and reload of them is a split access, whose
-/// reload also waits for the store to retire. Which threads that hits depends on every frame
+/// Without it, the compiler keeps the frame 16-byte aligned (the ABI's) and spills with
+/// unaligned moves to slots at multiples of 32 from the stack pointer (as the disassembly of
+/// the harmonic block shows: `vmovupd %ymm0,(%rsp)`, no realignment); on a thread whose stack
+/// depth puts the stack pointer at 16 mod 32, half the slots straddle two cache lines, and
+/// every spill and reload of them is a split access. Which threads that hits depends on every frame
 /// above, so an unrelated change can move it: the `sobolev` unit of 1e8 directions on two
 /// threads took 0.58 s against 0.46 s, the same loop compiled to the same instructions, after
 /// a change to the frames of its callers, and 0.47 s once its frame was realigned.

@@ -9,6 +9,7 @@
 
 use super::no_exact_probabilities;
 use crate::error::HatboxError;
+use crate::fastmath::with_widest_vectors;
 use crate::geometry::{Rotation, Vec3};
 use crate::rng::{chunk_rng, stream_id, uniform_f64};
 use crate::stats::{CellProbabilities, Partition, LOOKUP_BLOCK};
@@ -59,15 +60,22 @@ impl<P: Partition> Partition for Rotated<P> {
         self.inner.cell(self.rotation.apply(omega))
     }
 
-    /// A block at a time: the rotated directions into a buffer, then the inner partition's
-    /// own `count_into` on it, so that an inner partition behind a `dyn` is called once a
-    /// block and keeps its vectorized look-up.
+    /// A block at a time: the rotated directions into a buffer (in vector lanes where the CPU
+    /// has them, the same bits), then the inner partition's own `count_into` on it, so that
+    /// an inner partition behind a `dyn` is called once a block and keeps its vectorized
+    /// look-up.
     fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         let mut rotated = [[0.0; 3]; LOOKUP_BLOCK];
+        let rotation = self.rotation;
         for block in dirs.chunks(LOOKUP_BLOCK) {
-            for (r, &omega) in rotated.iter_mut().zip(block) {
-                *r = self.rotation.apply(omega);
-            }
+            with_widest_vectors(
+                #[inline(always)]
+                || {
+                    for (r, &omega) in rotated.iter_mut().zip(block) {
+                        *r = rotation.apply(omega);
+                    }
+                },
+            );
             self.inner.count_into(&rotated[..block.len()], counts);
         }
     }

@@ -124,8 +124,9 @@ impl SortedEdges {
     }
 
     /// [`SortedEdges::count_in_bucket`] for a table that is not [`SortedEdges::crowded`], as
-    /// u32: no branch and no bounds check (the bucket is clamped into the table), so that a
-    /// block of them runs in vector lanes, with gathers for the table reads.
+    /// u32, without a branch: the bucket is clamped into the table, so its bounds checks never
+    /// fail, and the loop of a block is branch-free but for them (the table reads stay
+    /// scalar).
     #[inline(always)]
     pub(crate) fn count_in_uncrowded_bucket(&self, b: u32, v: f64) -> u32 {
         debug_assert!(!self.crowded);

@@ -13,7 +13,7 @@
 //! kept, and the integers are `i32` (packed conversion from f64 exists on AVX2 for 32-bit
 //! integers only). The floats are the same operations in the same order as the exact path's,
 //! so they round the same; the integers are the same as the exact path's `i64` ones over the
-//! ranges certified here (`0 <= tt < 4`, `nside <= 2365` since `12 nside^2 <= 2^26`), where the
+//! ranges certified here (`0 <= tt < 4`, `nside <= 2364` since `12 nside^2 <= 2^26`), where the
 //! Euclidean remainders reduce to one conditional subtraction:
 //!
 //! - equatorial zone: `p + m = 2 N (1/2 + tt)` lies in `[N, 9 N)`, so `jp + jm` lies in
@@ -92,9 +92,11 @@ impl Healpix {
     pub(super) fn fast_cell_of_keys(&self, keys: FastKeys) -> (u32, bool) {
         // The keys of a lane the fast path cannot certify are zeros, so that every value
         // converted below is bounded: `|zn| <= 1 + eps`, `0 <= t <= 1.8 N`, `0 <= tt <= 4`,
-        // hence every line argument is below `6 N < 2^14` in magnitude. Where it is
-        // certified every argument is also `>= 0` (the checks `lo >= 0`, `p0 >= 0`,
-        // `m0 >= 0`, and monotonicity for the upper ends), so truncation is the floor there.
+        // hence every line argument is below `6 N < 2^14` in magnitude. Where a lane is
+        // certified, every argument of the zone whose cell it keeps is also `>= 0`, so
+        // truncation is the floor there: in a cap because `lo >= 0` and `t >= 0`; in the
+        // equatorial zone by the checks `p0 >= 0` and `m0 >= 0`, and for the upper ends by
+        // monotonicity. (The other zone's arguments may be negative; its cell is dropped.)
         let FastKeys { zn, t, tt, usable } = keys;
         let (zn, t, tt) = (
             select_f64(usable, zn, 0.0),
