@@ -496,6 +496,35 @@ mod tests {
         assert_eq!(want.iter().sum::<u64>(), n);
     }
 
+    /// The serial pair table takes its cells from a finer cube binning of the family when it
+    /// has one (`cube:8` or `cube:16` for pairs on `cube:2`): the same pair counts as when it
+    /// looks them up itself (beside `cube:6` or a rotated cube, which it cannot take them
+    /// from), over blocks and chunks of every length.
+    #[test]
+    fn serial_pairs_from_a_finer_cube_are_its_own() {
+        let s = build("gaussian", &SamplerParams::default()).unwrap();
+        let n = CHUNK as u64 + 2 * 2048 + 77;
+        let run = |partitions: &[&str], derived: bool| {
+            let mut spec = FamilySpec::default_for(Target::UniformSphere, n, Precision::F64);
+            spec.partitions = partitions.iter().map(|p| p.to_string()).collect();
+            spec.sobolev = false;
+            spec.serial = Some(2);
+            spec.marginals = false;
+            let family = UniformityFamily::new(spec).unwrap();
+            assert_eq!(family.serial_pairs_derived(), derived, "{partitions:?}");
+            family
+                .run_sampler(s.as_ref(), Precision::F64, n, 5, 8, &|_| {})
+                .serial_counts
+        };
+        let own = run(&["cube:6"], false);
+        assert_eq!(run(&["cube:8@rot:1"], false), own);
+        assert_eq!(run(&["cube:8"], true), own);
+        assert_eq!(run(&["cube:6", "healpix:4", "cube:16"], true), own);
+        assert_eq!(run(&["cube:2"], true), own);
+        let pairs = (n / CHUNK as u64) * (CHUNK as u64 / 2) + (n % CHUNK as u64) / 2;
+        assert_eq!(own.iter().sum::<u64>(), pairs);
+    }
+
     #[test]
     fn chunks_are_cut_and_seeded_as_stated() {
         // Chunk k of a generated stream is drawn from chunk_rng(seed, stream, first_chunk + k)

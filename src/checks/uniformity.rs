@@ -123,7 +123,6 @@ impl SerialPairs {
         pending: Option<usize>,
         counts: &mut [u64],
     ) -> Option<usize> {
-        let k = self.partition.len();
         let partition = self.partition;
         with_widest_vectors(
             #[inline(always)]
@@ -134,21 +133,92 @@ impl SerialPairs {
                     for (c, &omega) in cells.iter_mut().zip(block) {
                         *c = partition.cell(omega) as u32;
                     }
-                    let mut rest = &cells[..block.len()];
-                    if let Some(a) = pending.take() {
-                        counts[a * k + rest[0] as usize] += 1;
-                        rest = &rest[1..];
-                    }
-                    let pairs = rest.chunks_exact(2);
-                    pending = pairs.remainder().first().map(|&c| c as usize);
-                    for pair in pairs {
-                        counts[pair[0] as usize * k + pair[1] as usize] += 1;
-                    }
+                    pending = self.pair_up(&cells[..block.len()], pending, counts);
                 }
                 pending
             },
         )
     }
+
+    /// [`SerialPairs::count_pairs`] for directions whose cells on `cube:m` (`m = M 2^p`, both
+    /// powers of two) the caller has: `fine[i]` for direction `i`. The cell of `cube:M` is
+    /// the fine cell's face with its in-face indices shifted right by `p`, exactly the cell
+    /// `cube:M` computes: the two scale their coordinate by `m / 2` and `M / 2`, powers of two
+    /// apart, so `s_m = 2^p s_M` bit for bit, and `floor(floor(2^p s) / 2^p) = floor(s)`,
+    /// clamps included.
+    fn count_pairs_from_finer(
+        &self,
+        fine: &[u32],
+        finer: FinerCube,
+        pending: Option<usize>,
+        counts: &mut [u64],
+    ) -> Option<usize> {
+        let FinerCube { log_m, p, .. } = finer;
+        let (m_mask, log_coarse) = ((1u32 << log_m) - 1, log_m - p);
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut pending = pending;
+                let mut cells = [0u32; LOOKUP_BLOCK];
+                for block in fine.chunks(LOOKUP_BLOCK) {
+                    for (c, &f) in cells.iter_mut().zip(block) {
+                        let (face, j, i) = (f >> (2 * log_m), (f >> log_m) & m_mask, f & m_mask);
+                        *c = (face << (2 * log_coarse)) | ((j >> p) << log_coarse) | (i >> p);
+                    }
+                    pending = self.pair_up(&cells[..block.len()], pending, counts);
+                }
+                pending
+            },
+        )
+    }
+
+    /// Counts the non-overlapping pairs of consecutive `cells`, the first pair opened by
+    /// `pending`; returns the cell left over at the end.
+    #[inline(always)]
+    fn pair_up(&self, cells: &[u32], pending: Option<usize>, counts: &mut [u64]) -> Option<usize> {
+        let k = self.partition.len();
+        let mut rest = cells;
+        if let Some(a) = pending {
+            let Some((&b, after)) = rest.split_first() else {
+                return Some(a);
+            };
+            counts[a * k + b as usize] += 1;
+            rest = after;
+        }
+        let pairs = rest.chunks_exact(2);
+        let left = pairs.remainder().first().map(|&c| c as usize);
+        for pair in pairs {
+            counts[pair[0] as usize * k + pair[1] as usize] += 1;
+        }
+        left
+    }
+
+    /// The binning of `binnings` in `space` whose cells give this pair partition's
+    /// ([`SerialPairs::count_pairs_from_finer`]): an unrotated `cube:m` with `m` a power of two
+    /// multiple of `M`, which is a power of two too.
+    fn finer_cube_in(&self, binnings: &[Binning], space: Space) -> Option<FinerCube> {
+        if !self.m.is_power_of_two() {
+            return None;
+        }
+        binnings.iter().enumerate().find_map(|(index, b)| {
+            let m: u32 = b.partition.name().strip_prefix("cube-")?.parse().ok()?;
+            (b.space == space && m.is_power_of_two() && m >= self.m).then(|| FinerCube {
+                index,
+                log_m: m.trailing_zeros(),
+                p: m.trailing_zeros() - self.m.trailing_zeros(),
+            })
+        })
+    }
+}
+
+/// A binning on `cube:m` whose cells the serial pair table derives its own from.
+#[derive(Clone, Copy, Debug)]
+struct FinerCube {
+    /// Its index in the family's binnings.
+    index: usize,
+    log_m: u32,
+    /// `m = M 2^p`.
+    p: u32,
 }
 
 struct Binning {
@@ -172,6 +242,8 @@ pub struct UniformityFamily {
     support_versine_z: f64,
     binnings: Vec<Binning>,
     serial_pairs: Option<SerialPairs>,
+    /// The binning whose cube cells give the serial pair table's, when there is one.
+    serial_from: Option<FinerCube>,
     needs_pit: bool,
     pdf_integral: Option<PdfIntegral>,
 }
@@ -293,6 +365,11 @@ impl UniformityFamily {
         }
         let needs_pit = !kind.sphere && kind.has_pit;
         let serial_pairs = spec.serial.map(SerialPairs::new).transpose()?;
+        // The serial pairs are taken in the space the serial tests run in.
+        let serial_space = if needs_pit { Space::Pit } else { Space::Local };
+        let serial_from = serial_pairs
+            .as_ref()
+            .and_then(|sp| sp.finer_cube_in(&binnings, serial_space));
         Ok(UniformityFamily {
             pdf_integral: PdfIntegral::of(&target_z)?,
             spec,
@@ -301,8 +378,15 @@ impl UniformityFamily {
             target_z,
             binnings,
             serial_pairs,
+            serial_from,
             needs_pit,
         })
+    }
+
+    /// Whether the serial pair table takes its cells from one of the binnings.
+    #[cfg(test)]
+    pub(crate) fn serial_pairs_derived(&self) -> bool {
+        self.serial_from.is_some()
     }
 
     /// The spec the family was built from.

@@ -238,6 +238,23 @@ pub trait Partition: Send + Sync {
             },
         )
     }
+    /// [`Partition::count_into`], and the cell of each direction of `dirs` in
+    /// `cells[..dirs.len()]`, for a caller that derives other cells from them (the serial
+    /// pair table from a finer cube partition's cells).
+    #[inline]
+    fn count_into_keeping_cells(&self, dirs: &[Vec3<f64>], counts: &mut [u32], cells: &mut [u32]) {
+        crate::fastmath::with_widest_vectors(
+            #[inline(always)]
+            || {
+                for (c, &omega) in cells[..dirs.len()].iter_mut().zip(dirs) {
+                    *c = self.cell(omega) as u32;
+                }
+                for &c in &cells[..dirs.len()] {
+                    counts[c as usize] += 1;
+                }
+            },
+        )
+    }
     /// Exact cell probabilities under `target`.
     /// An error when the partition cannot give exact probabilities for this target (say so,
     /// naming the target; never return approximate numbers silently).

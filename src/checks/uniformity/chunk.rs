@@ -62,6 +62,8 @@ impl UniformityFamily {
         };
         // The first member of a serial pair whose second is in the next block.
         let mut pending: Option<usize> = None;
+        // The cells of the binning the serial pair table derives its own from.
+        let mut fine = [0u32; BLOCK];
         for (b, block) in dirs.chunks(BLOCK).enumerate() {
             let start = b * BLOCK;
             let keep = keep.saturating_sub(start).min(block.len());
@@ -74,18 +76,29 @@ impl UniformityFamily {
                 (&mut sums.marginal_w, &mut sums.marginal_phi),
             );
             let pit: &[Vec3<f64>] = if self.needs_pit { pit } else { local };
-            for (b, counts) in self.binnings.iter().zip(counts.iter_mut()) {
+            for (i, (b, counts)) in self.binnings.iter().zip(counts.iter_mut()).enumerate() {
                 let x = match b.space {
                     Space::Local => &local[..],
                     Space::Pit => pit,
                 };
-                b.partition.count_into(x, counts);
+                match self.serial_from {
+                    Some(f) if f.index == i => {
+                        b.partition.count_into_keeping_cells(x, counts, &mut fine)
+                    }
+                    _ => b.partition.count_into(x, counts),
+                }
             }
             if self.spec.sobolev || self.serial_pairs.is_some() {
                 self.harmonic_sums(pit, &mut sums);
             }
             if let Some(sp) = &self.serial_pairs {
-                pending = sp.count_pairs(pit, pending, serial_counts);
+                pending = match self.serial_from {
+                    // The binning's cells of this block, in the serial space (`pit`).
+                    Some(f) => {
+                        sp.count_pairs_from_finer(&fine[..pit.len()], f, pending, serial_counts)
+                    }
+                    None => sp.count_pairs(pit, pending, serial_counts),
+                };
             }
         }
         sums

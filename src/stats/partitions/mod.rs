@@ -99,6 +99,9 @@ impl<P: Partition + ?Sized> Partition for Box<P> {
     fn count_into(&self, dirs: &[Vec3<f64>], counts: &mut [u32]) {
         (**self).count_into(dirs, counts)
     }
+    fn count_into_keeping_cells(&self, dirs: &[Vec3<f64>], counts: &mut [u32], cells: &mut [u32]) {
+        (**self).count_into_keeping_cells(dirs, counts, cells)
+    }
     fn cell_probabilities(&self, target: &Target) -> Result<CellProbabilities, HatboxError> {
         (**self).cell_probabilities(target)
     }
