@@ -65,6 +65,7 @@ macro_rules! dispatched {
                 fn try_avx512(rng: &mut HatRng, out: &mut [$vec]) -> bool {
                     #[target_feature(enable = "avx512f,avx512dq,avx512vl,fma")]
                     unsafe fn avx512(rng: &mut HatRng, out: &mut [$vec]) {
+                        crate::fastmath::realign_frame();
                         $avx512(rng, out)
                     }
                     let has = std::arch::is_x86_feature_detected!("avx512f")
@@ -83,6 +84,8 @@ macro_rules! dispatched {
                 }
                 #[target_feature(enable = "avx2,fma")]
                 unsafe fn avx2(rng: &mut HatRng, out: &mut [$vec]) {
+                    // Some batches spill vectors (`fastmath::realign_frame`).
+                    crate::fastmath::realign_frame();
                     $avx2(rng, out)
                 }
                 if try_avx512(rng, out) {
