@@ -274,9 +274,9 @@ impl Draw for SamplerDraw<'_> {
     }
 }
 
-/// Adds `from` into `into`, cell by cell.
-pub fn add_counts(into: &mut [u64], from: &[u64]) {
-    for (a, b) in into.iter_mut().zip(from) {
+/// Adds `from` into `into`, cell by cell (u64 counts, or u32 ones whose sums stay below 2^32).
+pub fn add_counts<T: Copy + std::ops::AddAssign>(into: &mut [T], from: &[T]) {
+    for (a, &b) in into.iter_mut().zip(from) {
         *a += b;
     }
 }
@@ -375,15 +375,11 @@ impl<P: Partition + ?Sized> Tally for CellCounts<'_, P> {
             self.widen();
         }
         if !other.wide.is_empty() {
-            if self.wide.is_empty() {
-                self.wide = vec![0u64; self.narrow.len()];
-            }
+            self.widen();
             add_counts(&mut self.wide, &other.wide);
         }
-        // No cell of the sum exceeds the directions in both, at most u32::MAX here.
-        for (a, &b) in self.narrow.iter_mut().zip(&other.narrow) {
-            *a += b;
-        }
+        // No cell of the sum exceeds the directions in both, at most the limit here.
+        add_counts(&mut self.narrow, &other.narrow);
         self.in_narrow += other.in_narrow;
         self
     }

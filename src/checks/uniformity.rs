@@ -124,20 +124,7 @@ impl SerialPairs {
         counts: &mut [u64],
     ) -> Option<usize> {
         let partition = self.partition;
-        with_widest_vectors(
-            #[inline(always)]
-            || {
-                let mut pending = pending;
-                let mut cells = [0u32; LOOKUP_BLOCK];
-                for block in dirs.chunks(LOOKUP_BLOCK) {
-                    for (c, &omega) in cells.iter_mut().zip(block) {
-                        *c = partition.cell(omega) as u32;
-                    }
-                    pending = self.pair_up(&cells[..block.len()], pending, counts);
-                }
-                pending
-            },
-        )
+        self.count_pairs_of(dirs, |omega| partition.cell(omega) as u32, pending, counts)
     }
 
     /// [`SerialPairs::count_pairs`] for directions whose cells on `cube:m` (`m = M 2^p`, both
@@ -155,15 +142,31 @@ impl SerialPairs {
     ) -> Option<usize> {
         let FinerCube { log_m, p, .. } = finer;
         let (m_mask, log_coarse) = ((1u32 << log_m) - 1, log_m - p);
+        let coarse = |f: u32| {
+            let (face, j, i) = (f >> (2 * log_m), (f >> log_m) & m_mask, f & m_mask);
+            (face << (2 * log_coarse)) | ((j >> p) << log_coarse) | (i >> p)
+        };
+        self.count_pairs_of(fine, coarse, pending, counts)
+    }
+
+    /// The pairs of `items` (directions, or finer cells) by their cells `cell(item)`: the
+    /// cells of a few hundred first, in vector lanes, then [`SerialPairs::pair_up`].
+    #[inline(always)]
+    fn count_pairs_of<T: Copy>(
+        &self,
+        items: &[T],
+        cell: impl Fn(T) -> u32,
+        pending: Option<usize>,
+        counts: &mut [u64],
+    ) -> Option<usize> {
         with_widest_vectors(
             #[inline(always)]
             || {
                 let mut pending = pending;
                 let mut cells = [0u32; LOOKUP_BLOCK];
-                for block in fine.chunks(LOOKUP_BLOCK) {
-                    for (c, &f) in cells.iter_mut().zip(block) {
-                        let (face, j, i) = (f >> (2 * log_m), (f >> log_m) & m_mask, f & m_mask);
-                        *c = (face << (2 * log_coarse)) | ((j >> p) << log_coarse) | (i >> p);
+                for block in items.chunks(LOOKUP_BLOCK) {
+                    for (c, &item) in cells.iter_mut().zip(block) {
+                        *c = cell(item);
                     }
                     pending = self.pair_up(&cells[..block.len()], pending, counts);
                 }

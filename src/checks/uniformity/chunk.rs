@@ -367,9 +367,7 @@ impl Tally for Partial<'_> {
         self.vectors.merge(&o.vectors);
         // The two hold different directions of one wave, fewer than 2^32 together.
         for (c, m) in self.counts.iter_mut().zip(&o.counts) {
-            for (a, &b) in c.iter_mut().zip(m) {
-                *a += b;
-            }
+            add_counts(c, m);
         }
         add_counts(&mut self.serial_counts, &o.serial_counts);
         self.chunks.append(&mut o.chunks);

@@ -47,7 +47,7 @@ fn select_i32(c: bool, a: i32, b: i32) -> i32 {
 /// height, the polar scale `T = N sqrt(3 (1 - |zn|))`, the fast azimuth, and whether the
 /// direction is one the fast path may certify at all (its squared length in
 /// [`UNSCALED_NORM2`], off the polar axis).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub(super) struct FastKeys {
     pub zn: f64,
     pub t: f64,
