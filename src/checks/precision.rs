@@ -27,6 +27,7 @@ use crate::maps::{self, SphereMap};
 use crate::real::{Precision, Real};
 use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
 use crate::samplers::{self, Param, Sampler, SamplerFacts, SweepRole};
+use rayon::prelude::*;
 use serde::Serialize;
 
 mod cone;
@@ -36,7 +37,7 @@ mod measure;
 
 use cone::cone_row;
 pub use cone::ConeRow;
-use inputs::{grid_step, special_directions, special_tuples, widen};
+use inputs::{grid_step, special_directions, special_tuples, widen_into};
 pub use lobe::{lobe_entries, sweep_values, LobeRow};
 pub use measure::{AngleStats, VectorStats};
 
@@ -219,7 +220,8 @@ pub struct PrecisionReport {
 }
 
 /// The most random inputs, and cone samples, a sweep takes per row: each row holds its
-/// outputs in memory (sorted for the KS test), 16 bytes apiece.
+/// outputs in memory (sorted for the KS test), 16 bytes apiece, and the rows run one a
+/// thread, so a sweep holds up to this many outputs a thread.
 pub const MAX_SWEEP_INPUTS: usize = 10_000_000;
 
 /// Runs the sweep. An error only for a configuration that cannot be swept.
@@ -238,44 +240,54 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
     }
     let tol = Tolerances::default();
     let mut failures = Vec::new();
-    let mut map_rows = Vec::new();
-    for map in maps::catalog() {
-        map_rows.push(map_row::<f32>(map.as_ref(), config, &tol));
-        map_rows.push(map_row::<f64>(map.as_ref(), config, &tol));
-    }
-    let mut sampler_rows = Vec::new();
+    // Each row draws its own stream (named by its id), so the rows run in parallel, one a
+    // task, and come out in catalog order with the same values for any thread count.
+    let maps = maps::catalog();
+    let map_rows: Vec<MapRow> = maps
+        .par_iter()
+        .flat_map_iter(|map| {
+            [
+                map_row::<f32>(map.as_ref(), config, &tol),
+                map_row::<f64>(map.as_ref(), config, &tol),
+            ]
+        })
+        .collect();
+    let mut built = Vec::new();
     for entry in samplers::catalog() {
         // At its listing parameters, a needed theta_max at the sweep's.
         let mut params = entry.listing_params();
         if entry.needs() == Some(Param::ThetaMax) {
             params.theta_max = Some(config.sweep_theta_max);
         }
-        let theta_max = params.theta_max;
         let s = (entry.build)(&params)?;
-        sampler_rows.push(sampler_row::<f32>(
-            s.as_ref(),
-            &entry.facts,
-            theta_max,
-            config,
-            &tol,
-        ));
-        sampler_rows.push(sampler_row::<f64>(
-            s.as_ref(),
-            &entry.facts,
-            theta_max,
-            config,
-            &tol,
-        ));
+        built.push((entry, params.theta_max, s));
     }
-    let mut cones = Vec::new();
-    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
-        let name = entry.name;
-        for prec in Precision::BOTH {
-            for &t in &config.cone_theta_maxes {
-                cones.push(cone_row(name, &entry.facts, prec, t, config, &tol)?);
-            }
-        }
-    }
+    let sampler_rows: Vec<SamplerRow> = built
+        .par_iter()
+        .flat_map_iter(|(entry, theta_max, s)| {
+            [
+                sampler_row::<f32>(s.as_ref(), &entry.facts, *theta_max, config, &tol),
+                sampler_row::<f64>(s.as_ref(), &entry.facts, *theta_max, config, &tol),
+            ]
+        })
+        .collect();
+    let catalog = samplers::catalog();
+    let cone_jobs: Vec<_> = catalog
+        .iter()
+        .filter(|e| e.facts.cone_table)
+        .flat_map(|entry| {
+            Precision::BOTH.into_iter().flat_map(move |prec| {
+                config
+                    .cone_theta_maxes
+                    .iter()
+                    .map(move |&t| (entry, prec, t))
+            })
+        })
+        .collect();
+    let cones = cone_jobs
+        .par_iter()
+        .map(|&(entry, prec, t)| cone_row(entry.name, &entry.facts, prec, t, config, &tol))
+        .collect::<Result<Vec<ConeRow>, HatboxError>>()?;
     for r in &map_rows {
         failures.extend(
             r.failures
@@ -461,22 +473,26 @@ fn sampler_row<F: SweepFloat>(
     let info = s.info();
     let k = s.warp_arity();
     let warp64 = |p: &[f64]| s.warp_f64(p);
-    let one = |u: &[F], stats: &mut VectorStats| {
-        let input = widen(u);
+    // The widened inputs, in one buffer for the row: a small allocation for each of 1e7
+    // inputs put about 5% of the sweep's time in malloc and free.
+    let mut wide = Vec::with_capacity(k);
+    let mut one = |u: &[F], stats: &mut VectorStats| {
+        widen_into(u, &mut wide);
+        let input = &wide[..];
         match F::warp(s, u) {
             None => {
                 stats.inputs += 1;
                 stats.rejected += 1;
-                if F::HAS_REFERENCE && s.warp_f64(&input).is_some() {
+                if F::HAS_REFERENCE && s.warp_f64(input).is_some() {
                     stats.unpaired += 1;
                 }
             }
             Some(w) => {
                 let w = to_f64(w);
-                if stats.output(&input, w) && F::HAS_REFERENCE {
-                    match s.warp_f64(&input) {
+                if stats.output(input, w) && F::HAS_REFERENCE {
+                    match s.warp_f64(input) {
                         Some(r) => {
-                            stats.compare(&input, w, r, tol, || grid_step(&warp64, &input, F::GRID))
+                            stats.compare(input, w, r, tol, || grid_step(&warp64, input, F::GRID))
                         }
                         None => stats.unpaired += 1,
                     }

@@ -102,8 +102,10 @@ pub(super) fn special_directions<F: Real>() -> Vec<Vec3<F>> {
     d.into_iter().map(|w| normalize(w).map(F::lit)).collect()
 }
 
-pub(super) fn widen<F: Real>(u: &[F]) -> Vec<f64> {
-    u.iter().map(|x| x.as_f64()).collect()
+/// `u` widened exactly to f64, into `wide` (cleared first).
+pub(super) fn widen_into<F: Real>(u: &[F], wide: &mut Vec<f64>) {
+    wide.clear();
+    wide.extend(u.iter().map(|x| x.as_f64()));
 }
 
 #[cfg(test)]

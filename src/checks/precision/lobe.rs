@@ -12,6 +12,7 @@ use crate::rng::{chunk_rng, stream_id};
 use crate::samplers::{self, Param, SamplerEntry, SamplerParams};
 use crate::stats::PValue;
 use crate::targets::Target;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The parameters each lobe family is swept at: the ends of its range that renderers reach
@@ -134,15 +135,21 @@ pub(super) fn lobe_table(
     config: &PrecisionConfig,
     tol: &Tolerances,
 ) -> Result<(Vec<LobeRow>, Vec<String>), HatboxError> {
-    let mut rows = Vec::new();
-    for entry in lobe_entries() {
+    let entries = lobe_entries();
+    let mut jobs = Vec::new();
+    for entry in &entries {
         let param = entry.param.expect("lobe entries take a parameter").param;
         for prec in Precision::BOTH {
             for &v in sweep_values(param) {
-                rows.push(lobe_row(&entry, prec, v, config, tol)?);
+                jobs.push((entry, prec, v));
             }
         }
     }
+    // Each row draws its own stream, so they run in parallel and come out in order.
+    let rows = jobs
+        .par_iter()
+        .map(|&(entry, prec, v)| lobe_row(entry, prec, v, config, tol))
+        .collect::<Result<Vec<LobeRow>, HatboxError>>()?;
     let failures = rows
         .iter()
         .filter(|r| r.gated && !r.meets_bound)

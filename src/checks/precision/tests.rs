@@ -63,3 +63,23 @@ fn a_sweep_without_samples_is_an_error() {
     };
     assert!(precision_sweep(&c).is_err());
 }
+
+#[test]
+fn the_sweep_is_the_same_on_one_thread_and_on_three() {
+    // Its rows run in parallel; each draws its own stream, so the report may not depend on
+    // how they are spread over threads.
+    let config = PrecisionConfig {
+        random_inputs: 2000,
+        cone_samples: 4000,
+        ..PrecisionConfig::default()
+    };
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let report = pool.install(|| precision_sweep(&config)).unwrap();
+        serde_json::to_string(&report).unwrap()
+    };
+    assert_eq!(on(1), on(3));
+}
