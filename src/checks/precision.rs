@@ -29,6 +29,7 @@ use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
 use crate::samplers::{self, Param, Sampler, SamplerFacts, SweepRole};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod cone;
 mod inputs;
@@ -226,6 +227,31 @@ pub const MAX_SWEEP_INPUTS: usize = 10_000_000;
 
 /// Runs the sweep. An error only for a configuration that cannot be swept.
 pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, HatboxError> {
+    precision_sweep_reporting(config, &|_, _| {})
+}
+
+/// The rows of a sweep done so far, out of its total, told to the caller as each ends.
+pub(crate) struct RowProgress<'a> {
+    done: AtomicUsize,
+    total: usize,
+    report: &'a (dyn Fn(usize, usize) + Sync),
+}
+
+impl RowProgress<'_> {
+    /// Counts `row` as done, and passes it on.
+    fn row_done<T>(&self, row: T) -> T {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        (self.report)(done, self.total);
+        row
+    }
+}
+
+/// [`precision_sweep`], calling `progress(rows done, rows in all)` as each row ends (from
+/// any thread).
+pub fn precision_sweep_reporting(
+    config: &PrecisionConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<PrecisionReport, HatboxError> {
     if !(2..=MAX_SWEEP_INPUTS).contains(&config.cone_samples) {
         return Err(HatboxError::Invalid(format!(
             "precision sweep: cone samples must be from 2 to {MAX_SWEEP_INPUTS} (got {})",
@@ -240,18 +266,7 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
     }
     let tol = Tolerances::default();
     let mut failures = Vec::new();
-    // Each row draws its own stream (named by its id), so the rows run in parallel, one a
-    // task, and come out in catalog order with the same values for any thread count.
     let maps = maps::catalog();
-    let map_rows: Vec<MapRow> = maps
-        .par_iter()
-        .flat_map_iter(|map| {
-            [
-                map_row::<f32>(map.as_ref(), config, &tol),
-                map_row::<f64>(map.as_ref(), config, &tol),
-            ]
-        })
-        .collect();
     let mut built = Vec::new();
     for entry in samplers::catalog() {
         // At its listing parameters, a needed theta_max at the sweep's.
@@ -262,15 +277,6 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
         let s = (entry.build)(&params)?;
         built.push((entry, params.theta_max, s));
     }
-    let sampler_rows: Vec<SamplerRow> = built
-        .par_iter()
-        .flat_map_iter(|(entry, theta_max, s)| {
-            [
-                sampler_row::<f32>(s.as_ref(), &entry.facts, *theta_max, config, &tol),
-                sampler_row::<f64>(s.as_ref(), &entry.facts, *theta_max, config, &tol),
-            ]
-        })
-        .collect();
     let catalog = samplers::catalog();
     let cone_jobs: Vec<_> = catalog
         .iter()
@@ -284,9 +290,50 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
             })
         })
         .collect();
+    let lobe_entries = lobe_entries();
+    let lobe_jobs = lobe::lobe_jobs(&lobe_entries);
+    let rows = RowProgress {
+        done: AtomicUsize::new(0),
+        total: 2 * maps.len() + 2 * built.len() + cone_jobs.len() + lobe_jobs.len(),
+        report: progress,
+    };
+    // Each row draws its own stream (named by its id), so the rows run in parallel, one a
+    // task, and come out in catalog order with the same values for any thread count.
+    let map_rows: Vec<MapRow> = maps
+        .par_iter()
+        .flat_map_iter(|map| {
+            [
+                rows.row_done(map_row::<f32>(map.as_ref(), config, &tol)),
+                rows.row_done(map_row::<f64>(map.as_ref(), config, &tol)),
+            ]
+        })
+        .collect();
+    let sampler_rows: Vec<SamplerRow> = built
+        .par_iter()
+        .flat_map_iter(|(entry, theta_max, s)| {
+            [
+                rows.row_done(sampler_row::<f32>(
+                    s.as_ref(),
+                    &entry.facts,
+                    *theta_max,
+                    config,
+                    &tol,
+                )),
+                rows.row_done(sampler_row::<f64>(
+                    s.as_ref(),
+                    &entry.facts,
+                    *theta_max,
+                    config,
+                    &tol,
+                )),
+            ]
+        })
+        .collect();
     let cones = cone_jobs
         .par_iter()
-        .map(|&(entry, prec, t)| cone_row(entry.name, &entry.facts, prec, t, config, &tol))
+        .map(|&(entry, prec, t)| {
+            cone_row(entry.name, &entry.facts, prec, t, config, &tol).map(|r| rows.row_done(r))
+        })
         .collect::<Result<Vec<ConeRow>, HatboxError>>()?;
     for r in &map_rows {
         failures.extend(
@@ -313,7 +360,7 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
         ));
     }
     let cone_naive_collapse = cone::collapses(&cones, config, &mut failures);
-    let (lobes, lobe_failures) = lobe::lobe_table(config, &tol)?;
+    let (lobes, lobe_failures) = lobe::lobe_table(&lobe_jobs, config, &tol, &rows)?;
     failures.extend(lobe_failures);
     Ok(PrecisionReport {
         seed: config.seed,

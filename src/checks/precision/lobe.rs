@@ -4,7 +4,7 @@
 //! against U(0, 1). The stable forms hold at every swept parameter; the textbook forms show
 //! where they collapse (vMF and Phong near the axis, HG as `|g| -> 0`, GGX as `alpha -> 0`).
 
-use super::{PrecisionConfig, Tolerances};
+use super::{PrecisionConfig, RowProgress, Tolerances};
 use crate::error::HatboxError;
 use crate::geometry::{angle_between, normalize, to_f64};
 use crate::real::Precision;
@@ -129,15 +129,10 @@ pub(super) fn lobe_row(
     })
 }
 
-/// Every lobe entry at every swept parameter in both float types, and the failures of the
-/// gated rows.
-pub(super) fn lobe_table(
-    config: &PrecisionConfig,
-    tol: &Tolerances,
-) -> Result<(Vec<LobeRow>, Vec<String>), HatboxError> {
-    let entries = lobe_entries();
+/// Every lobe entry at every swept parameter in both float types: the lobe table's rows.
+pub(super) fn lobe_jobs(entries: &[SamplerEntry]) -> Vec<(&SamplerEntry, Precision, f64)> {
     let mut jobs = Vec::new();
-    for entry in &entries {
+    for entry in entries {
         let param = entry.param.expect("lobe entries take a parameter").param;
         for prec in Precision::BOTH {
             for &v in sweep_values(param) {
@@ -145,10 +140,22 @@ pub(super) fn lobe_table(
             }
         }
     }
+    jobs
+}
+
+/// The rows of `jobs` ([`lobe_jobs`]), and the failures of the gated rows.
+pub(super) fn lobe_table(
+    jobs: &[(&SamplerEntry, Precision, f64)],
+    config: &PrecisionConfig,
+    tol: &Tolerances,
+    progress: &RowProgress<'_>,
+) -> Result<(Vec<LobeRow>, Vec<String>), HatboxError> {
     // Each row draws its own stream, so they run in parallel and come out in order.
     let rows = jobs
         .par_iter()
-        .map(|&(entry, prec, v)| lobe_row(entry, prec, v, config, tol))
+        .map(|&(entry, prec, v)| {
+            lobe_row(entry, prec, v, config, tol).map(|r| progress.row_done(r))
+        })
         .collect::<Result<Vec<LobeRow>, HatboxError>>()?;
     let failures = rows
         .iter()

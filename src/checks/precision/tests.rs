@@ -83,3 +83,26 @@ fn the_sweep_is_the_same_on_one_thread_and_on_three() {
     };
     assert_eq!(on(1), on(3));
 }
+
+#[test]
+fn the_sweep_reports_every_row_once() {
+    let calls = std::sync::Mutex::new(Vec::new());
+    let report = precision_sweep_reporting(
+        &PrecisionConfig {
+            random_inputs: 500,
+            cone_samples: 1000,
+            ..PrecisionConfig::default()
+        },
+        &|done, total| calls.lock().unwrap().push((done, total)),
+    )
+    .unwrap();
+    let rows = report.maps.len() + report.samplers.len() + report.cones.len() + report.lobes.len();
+    let mut calls = calls.into_inner().unwrap();
+    assert_eq!(calls.len(), rows);
+    assert!(calls.iter().all(|&(_, total)| total == rows));
+    calls.sort();
+    assert!(calls
+        .iter()
+        .enumerate()
+        .all(|(i, &(done, _))| done == i + 1));
+}

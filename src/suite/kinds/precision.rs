@@ -7,12 +7,15 @@
 //! Samplers the sweep only shows (known defects, and `cone-naive`, whose f32 collapse is the
 //! point) get `metrics.gate = false`: reported, not gated.
 
-use crate::checks::precision::{precision_sweep, MapRow, PrecisionConfig, PrecisionReport};
+use crate::checks::precision::{
+    precision_sweep_reporting, MapRow, PrecisionConfig, PrecisionReport,
+};
 use crate::error::HatboxError;
 use crate::results::{CheckResult, Outcome};
 use crate::suite::plan::{PlannedUnit, Subject};
 use crate::suite::run::{CheckKind, RunContext, UnitOutput};
 use serde_json::json;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// The precision kind.
@@ -38,14 +41,27 @@ impl CheckKind for PrecisionKind {
                 .clamp(16, crate::checks::precision::MAX_SWEEP_INPUTS as u64) as usize;
         let sweep_theta_max = unit.params.theta_max.unwrap_or(0.5);
         let key = format!("precision-sweep:{}:{inputs}:{sweep_theta_max}", ctx.seed());
+        // The sweep is made once a run, by the first of its units, whose bar shows its rows
+        // done (the rows end in any order, on any thread: the bar only moves forward).
+        let shown = AtomicU64::new(0);
+        let progress = |done: usize, total: usize| {
+            let target = unit.samples.saturating_mul(done as u64) / total.max(1) as u64;
+            let before = shown.fetch_max(target, Ordering::Relaxed);
+            if target > before {
+                ctx.advance(target - before);
+            }
+        };
         let report = ctx.cached(&key, || {
-            precision_sweep(&PrecisionConfig {
-                seed: ctx.seed(),
-                random_inputs: inputs,
-                cone_samples: inputs,
-                sweep_theta_max,
-                ..PrecisionConfig::default()
-            })
+            precision_sweep_reporting(
+                &PrecisionConfig {
+                    seed: ctx.seed(),
+                    random_inputs: inputs,
+                    cone_samples: inputs,
+                    sweep_theta_max,
+                    ..PrecisionConfig::default()
+                },
+                &progress,
+            )
         })?;
         let seconds = start.elapsed().as_secs_f64();
         let mut rows = match &unit.subject {
