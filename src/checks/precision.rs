@@ -220,9 +220,9 @@ pub struct PrecisionReport {
     pub failures: Vec<String>,
 }
 
-/// The most random inputs, and cone samples, a sweep takes per row: each row holds its
-/// outputs in memory (sorted for the KS test), 16 bytes apiece, and the rows run one a
-/// thread, so a sweep holds up to this many outputs a thread.
+/// The most random inputs, and cone samples, a sweep takes per row. Random inputs are
+/// streamed; a cone or lobe row holds its outputs in memory (sorted for the KS test), 16
+/// bytes apiece, and such rows run in parallel only as far as 512 MiB of outputs allows.
 pub const MAX_SWEEP_INPUTS: usize = 10_000_000;
 
 /// Runs the sweep. An error only for a configuration that cannot be swept.
@@ -297,8 +297,9 @@ pub fn precision_sweep_reporting(
         total: 2 * maps.len() + 2 * built.len() + cone_jobs.len() + lobe_jobs.len(),
         report: progress,
     };
-    // Each row draws its own stream (named by its id), so the rows run in parallel, one a
-    // task, and come out in catalog order with the same values for any thread count.
+    // Each row draws its own stream (named by its id), so the rows run in parallel (a map's
+    // or a sampler's two float types one after the other, in one task) and come out in
+    // catalog order, with the same values for any thread count.
     let map_rows: Vec<MapRow> = maps
         .par_iter()
         .flat_map_iter(|map| {
@@ -329,12 +330,9 @@ pub fn precision_sweep_reporting(
             ]
         })
         .collect();
-    let cones = cone_jobs
-        .par_iter()
-        .map(|&(entry, prec, t)| {
-            cone_row(entry.name, &entry.facts, prec, t, config, &tol).map(|r| rows.row_done(r))
-        })
-        .collect::<Result<Vec<ConeRow>, HatboxError>>()?;
+    let cones = rows_holding_outputs(&cone_jobs, config.cone_samples, |&(entry, prec, t)| {
+        cone_row(entry.name, &entry.facts, prec, t, config, &tol).map(|r| rows.row_done(r))
+    })?;
     for r in &map_rows {
         failures.extend(
             r.failures
@@ -377,6 +375,34 @@ pub fn precision_sweep_reporting(
         passed: failures.is_empty(),
         failures,
     })
+}
+
+/// The memory that the cone and lobe rows running at once may hold between them: each holds
+/// 16 bytes an output (its `w` and its polar angle) until its KS test.
+const HELD_OUTPUTS_BUDGET: usize = 512 << 20;
+
+/// `row` of each of `jobs`, in order, each row holding `samples` outputs: in parallel, but at
+/// most as many rows at once as [`HELD_OUTPUTS_BUDGET`] allows (at least one; a multiple of
+/// the threads where it allows that many), so that the sweep's memory does not grow with the
+/// thread count. The first error in order, as a serial loop would give.
+fn rows_holding_outputs<J: Sync, R: Send>(
+    jobs: &[J],
+    samples: usize,
+    row: impl Fn(&J) -> Result<R, HatboxError> + Sync,
+) -> Result<Vec<R>, HatboxError> {
+    let threads = rayon::current_num_threads().max(1);
+    let mut at_once = (HELD_OUTPUTS_BUDGET / (16 * samples.max(1))).max(1);
+    if at_once >= threads {
+        at_once -= at_once % threads;
+    }
+    let mut rows = Vec::with_capacity(jobs.len());
+    for batch in jobs.chunks(at_once) {
+        let made: Vec<Result<R, HatboxError>> = batch.par_iter().map(&row).collect();
+        for r in made {
+            rows.push(r?);
+        }
+    }
+    Ok(rows)
 }
 
 /// The float type a row runs in: its uniforms, chosen values, and the dispatch to the

@@ -4,7 +4,7 @@
 //! against U(0, 1). The stable forms hold at every swept parameter; the textbook forms show
 //! where they collapse (vMF and Phong near the axis, HG as `|g| -> 0`, GGX as `alpha -> 0`).
 
-use super::{PrecisionConfig, RowProgress, Tolerances};
+use super::{rows_holding_outputs, PrecisionConfig, RowProgress, Tolerances};
 use crate::error::HatboxError;
 use crate::geometry::{angle_between, normalize, to_f64};
 use crate::real::Precision;
@@ -12,7 +12,6 @@ use crate::rng::{chunk_rng, stream_id};
 use crate::samplers::{self, Param, SamplerEntry, SamplerParams};
 use crate::stats::PValue;
 use crate::targets::Target;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// The parameters each lobe family is swept at: the ends of its range that renderers reach
@@ -151,12 +150,9 @@ pub(super) fn lobe_table(
     progress: &RowProgress<'_>,
 ) -> Result<(Vec<LobeRow>, Vec<String>), HatboxError> {
     // Each row draws its own stream, so they run in parallel and come out in order.
-    let rows = jobs
-        .par_iter()
-        .map(|&(entry, prec, v)| {
-            lobe_row(entry, prec, v, config, tol).map(|r| progress.row_done(r))
-        })
-        .collect::<Result<Vec<LobeRow>, HatboxError>>()?;
+    let rows = rows_holding_outputs(jobs, config.cone_samples, |&(entry, prec, v)| {
+        lobe_row(entry, prec, v, config, tol).map(|r| progress.row_done(r))
+    })?;
     let failures = rows
         .iter()
         .filter(|r| r.gated && !r.meets_bound)

@@ -106,3 +106,68 @@ fn the_sweep_reports_every_row_once() {
         .enumerate()
         .all(|(i, &(done, _))| done == i + 1));
 }
+
+#[test]
+fn the_sweep_gives_the_rows_of_a_serial_loop_in_catalog_order() {
+    let config = PrecisionConfig {
+        random_inputs: 300,
+        cone_samples: 600,
+        ..PrecisionConfig::default()
+    };
+    let tol = Tolerances::default();
+    let report = precision_sweep(&config).unwrap();
+    let mut map_rows = Vec::new();
+    for map in maps::catalog() {
+        map_rows.push(map_row::<f32>(map.as_ref(), &config, &tol));
+        map_rows.push(map_row::<f64>(map.as_ref(), &config, &tol));
+    }
+    assert_eq!(json(&report.maps), json(&map_rows));
+    let mut sampler_rows = Vec::new();
+    for entry in samplers::catalog() {
+        let mut params = entry.listing_params();
+        if entry.needs() == Some(Param::ThetaMax) {
+            params.theta_max = Some(config.sweep_theta_max);
+        }
+        let s = (entry.build)(&params).unwrap();
+        let t = params.theta_max;
+        sampler_rows.push(sampler_row::<f32>(
+            s.as_ref(),
+            &entry.facts,
+            t,
+            &config,
+            &tol,
+        ));
+        sampler_rows.push(sampler_row::<f64>(
+            s.as_ref(),
+            &entry.facts,
+            t,
+            &config,
+            &tol,
+        ));
+    }
+    assert_eq!(json(&report.samplers), json(&sampler_rows));
+    let mut cones = Vec::new();
+    for entry in samplers::catalog().iter().filter(|e| e.facts.cone_table) {
+        for prec in Precision::BOTH {
+            for &t in &config.cone_theta_maxes {
+                cones.push(cone_row(entry.name, &entry.facts, prec, t, &config, &tol).unwrap());
+            }
+        }
+    }
+    assert_eq!(json(&report.cones), json(&cones));
+    let mut lobes = Vec::new();
+    for entry in lobe_entries() {
+        let param = entry.param.unwrap().param;
+        for prec in Precision::BOTH {
+            for &v in sweep_values(param) {
+                lobes.push(lobe::lobe_row(&entry, prec, v, &config, &tol).unwrap());
+            }
+        }
+    }
+    assert_eq!(json(&report.lobes), json(&lobes));
+}
+
+/// Rows as JSON, to compare a report's with a serial loop's.
+fn json<T: Serialize>(rows: &[T]) -> String {
+    serde_json::to_string(rows).unwrap()
+}

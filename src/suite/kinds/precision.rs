@@ -42,7 +42,8 @@ impl CheckKind for PrecisionKind {
         let sweep_theta_max = unit.params.theta_max.unwrap_or(0.5);
         let key = format!("precision-sweep:{}:{inputs}:{sweep_theta_max}", ctx.seed());
         // The sweep is made once a run, by the first of its units, whose bar shows its rows
-        // done (the rows end in any order, on any thread: the bar only moves forward).
+        // done. They end in any order, on any thread; `fetch_max` makes the samples advanced
+        // add up to the unit's budget when the last ends.
         let shown = AtomicU64::new(0);
         let progress = |done: usize, total: usize| {
             let target = unit.samples.saturating_mul(done as u64) / total.max(1) as u64;
