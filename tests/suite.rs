@@ -469,3 +469,32 @@ fn the_suites_in_suites_parse() {
     }
     assert!(n >= 3, "ci, claims and stress suites");
 }
+
+#[test]
+fn a_precision_sweep_is_estimated_once_in_the_unit_that_makes_it() {
+    // The three precision units of the frame suite read one sweep (4096 inputs a row): the
+    // run makes it in the first, so the plan charges that unit alone, whichever it is.
+    let dir = temp_dir("sweep-estimate");
+    let plan = suite_plan(&dir, 1);
+    let precision: Vec<f64> = plan
+        .units
+        .iter()
+        .filter(|u| u.id.starts_with("fake-"))
+        .map(|u| u.estimate_seconds)
+        .collect();
+    assert_eq!(precision.len(), 3);
+    assert!(precision[0] > 0.0, "{precision:?}");
+    assert!(precision[1..].iter().all(|&s| s == 0.0), "{precision:?}");
+    let later = hatbox::suite::plan(
+        &plan.suite,
+        &PlanOptions {
+            only: Some("fake-defect".into()),
+            threads: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(later.units.len(), 1);
+    assert_eq!(later.units[0].estimate_seconds, precision[0]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

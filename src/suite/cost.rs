@@ -38,8 +38,11 @@ pub const NS_CELL_SETUP: f64 = 2_000.0;
 pub const NS_AREA_POINT: f64 = 60.0;
 /// One exact texel solid angle, ns.
 pub const NS_TEXEL: f64 = 100.0;
-/// One precision comparison (f32 against the f64 reference), ns.
-pub const NS_PRECISION: f64 = 60.0;
+/// The whole precision sweep, CPU ns per random input of a row: every map and sampler in
+/// both float types against its f64 reference, and the cone and lobe tables (`hatbox run
+/// suites/stress.toml --only extremes`, 1e7 inputs a row: 288 s user on 2026-12-24;
+/// `suites/ci.toml`'s 1e5: 2.9 s).
+pub const NS_PRECISION_SWEEP: f64 = 29_000.0;
 /// One timed sample plus its share of the two baselines timed beside it, ns.
 pub const NS_TIMING: f64 = 40.0;
 /// One direction of each of a compare unit's two streams through the two-sample family, ns.
@@ -101,7 +104,11 @@ pub fn unit_seconds(unit: &PlannedUnit, threads: usize) -> f64 {
             }
             (ns, 0.0)
         }
-        Kind::Precision => (n * NS_PRECISION * unit.tests.len() as f64, 0.0),
+        // The unit that makes the sweep; the plan charges the units that only read it nothing.
+        Kind::Precision => {
+            let (inputs, _) = super::kinds::precision::sweep_of(unit);
+            (inputs as f64 * NS_PRECISION_SWEEP, 0.0)
+        }
         Kind::Timing => (0.0, n * NS_TIMING * unit.tests.len() as f64),
         Kind::Envmap => envmap_ns(unit),
         // Two streams summarised side by side (two threads at most), then the marginals sorted.

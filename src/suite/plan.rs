@@ -220,6 +220,18 @@ pub fn plan(suite: &Suite, opts: &PlanOptions) -> Result<Plan, HatboxError> {
         }
         units = kept;
     }
+    // A run makes each precision sweep once, in the first unit that reads it: only that unit
+    // carries its cost.
+    let mut swept = Vec::new();
+    for u in units.iter_mut().filter(|u| u.kind == Kind::Precision) {
+        let (inputs, theta_max) = super::kinds::precision::sweep_of(u);
+        let sweep = (inputs, theta_max.to_bits());
+        if swept.contains(&sweep) {
+            u.estimate_seconds = 0.0;
+        } else {
+            swept.push(sweep);
+        }
+    }
     let needs = needs_of(&units);
     Ok(Plan {
         suite: suite.clone(),

@@ -4,7 +4,7 @@ pub(crate) mod compare;
 mod density;
 pub(crate) mod envmap;
 mod jacobian;
-mod precision;
+pub(crate) mod precision;
 mod timing;
 mod uniformity;
 

@@ -21,6 +21,15 @@ use std::time::Instant;
 /// The precision kind.
 pub struct PrecisionKind;
 
+/// The sweep a unit reads: the random inputs of each of its rows, and the `theta_max` it gives
+/// the samplers that need one. A run makes each sweep once, in the first unit that reads it.
+pub(crate) fn sweep_of(unit: &PlannedUnit) -> (usize, f64) {
+    let inputs = unit
+        .samples
+        .clamp(16, crate::checks::precision::MAX_SWEEP_INPUTS as u64) as usize;
+    (inputs, unit.params.theta_max.unwrap_or(0.5))
+}
+
 fn outcome(passed: bool) -> Outcome {
     if passed {
         Outcome::Accept
@@ -36,10 +45,7 @@ impl CheckKind for PrecisionKind {
 
     fn run(&self, unit: &PlannedUnit, ctx: &RunContext) -> Result<UnitOutput, HatboxError> {
         let start = Instant::now();
-        let inputs =
-            unit.samples
-                .clamp(16, crate::checks::precision::MAX_SWEEP_INPUTS as u64) as usize;
-        let sweep_theta_max = unit.params.theta_max.unwrap_or(0.5);
+        let (inputs, sweep_theta_max) = sweep_of(unit);
         let key = format!("precision-sweep:{}:{inputs}:{sweep_theta_max}", ctx.seed());
         // The sweep is made once a run, by the first of its units, whose bar shows its rows
         // done. They end in any order, on any thread; `fetch_max` makes the samples advanced
