@@ -29,18 +29,19 @@ use crate::rng::{chunk_rng, stream_id, uniform_f32, uniform_f64, HatRng};
 use crate::samplers::{self, Param, Sampler, SamplerFacts, SweepRole};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod cone;
 mod inputs;
 mod lobe;
 mod measure;
+mod parallel_rows;
 
 use cone::cone_row;
 pub use cone::ConeRow;
 use inputs::{grid_step, special_directions, special_tuples, widen_into};
 pub use lobe::{lobe_entries, sweep_values, LobeRow};
 pub use measure::{AngleStats, VectorStats};
+use parallel_rows::{rows_holding_outputs, RowProgress};
 
 /// What to sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,22 +231,6 @@ pub fn precision_sweep(config: &PrecisionConfig) -> Result<PrecisionReport, Hatb
     precision_sweep_reporting(config, &|_, _| {})
 }
 
-/// The rows of a sweep done so far, out of its total, told to the caller as each ends.
-pub(crate) struct RowProgress<'a> {
-    done: AtomicUsize,
-    total: usize,
-    report: &'a (dyn Fn(usize, usize) + Sync),
-}
-
-impl RowProgress<'_> {
-    /// Counts `row` as done, and passes it on.
-    fn row_done<T>(&self, row: T) -> T {
-        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        (self.report)(done, self.total);
-        row
-    }
-}
-
 /// [`precision_sweep`], calling `progress(rows done, rows in all)` as each row ends (from
 /// any thread).
 pub fn precision_sweep_reporting(
@@ -292,11 +277,10 @@ pub fn precision_sweep_reporting(
         .collect();
     let lobe_entries = lobe_entries();
     let lobe_jobs = lobe::lobe_jobs(&lobe_entries);
-    let rows = RowProgress {
-        done: AtomicUsize::new(0),
-        total: 2 * maps.len() + 2 * built.len() + cone_jobs.len() + lobe_jobs.len(),
-        report: progress,
-    };
+    let rows = RowProgress::new(
+        2 * maps.len() + 2 * built.len() + cone_jobs.len() + lobe_jobs.len(),
+        progress,
+    );
     // Each row draws its own stream (named by its id), so the rows run in parallel (a map's
     // or a sampler's two float types one after the other, in one task) and come out in
     // catalog order, with the same values for any thread count.
@@ -375,34 +359,6 @@ pub fn precision_sweep_reporting(
         passed: failures.is_empty(),
         failures,
     })
-}
-
-/// The memory that the cone and lobe rows running at once may hold between them: each holds
-/// 16 bytes an output (its `w` and its polar angle) until its KS test.
-const HELD_OUTPUTS_BUDGET: usize = 512 << 20;
-
-/// `row` of each of `jobs`, in order, each row holding `samples` outputs: in parallel, but at
-/// most as many rows at once as [`HELD_OUTPUTS_BUDGET`] allows (at least one; a multiple of
-/// the threads where it allows that many), so that the sweep's memory does not grow with the
-/// thread count. The first error in order, as a serial loop would give.
-fn rows_holding_outputs<J: Sync, R: Send>(
-    jobs: &[J],
-    samples: usize,
-    row: impl Fn(&J) -> Result<R, HatboxError> + Sync,
-) -> Result<Vec<R>, HatboxError> {
-    let threads = rayon::current_num_threads().max(1);
-    let mut at_once = (HELD_OUTPUTS_BUDGET / (16 * samples.max(1))).max(1);
-    if at_once >= threads {
-        at_once -= at_once % threads;
-    }
-    let mut rows = Vec::with_capacity(jobs.len());
-    for batch in jobs.chunks(at_once) {
-        let made: Vec<Result<R, HatboxError>> = batch.par_iter().map(&row).collect();
-        for r in made {
-            rows.push(r?);
-        }
-    }
-    Ok(rows)
 }
 
 /// The float type a row runs in: its uniforms, chosen values, and the dispatch to the
