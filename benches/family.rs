@@ -96,8 +96,8 @@ fn run(s: &EqualAreaCylindricalFast, family: Option<&UniformityFamily>) -> f64 {
         None => f64::from(generate(s)),
         Some(f) => {
             let data = f.run_sampler(s, Precision::F32, N, SEED, STREAM, &|_| {});
-            let result = f.evaluate(&data);
-            result.tests.len() as f64 + data.vectors.n as f64
+            let result = f.evaluate(data);
+            result.tests.len() as f64 + result.n as f64
         }
     }
 }

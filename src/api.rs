@@ -124,7 +124,7 @@ impl UniformityCheck {
     fn finish(
         &self,
         family: &UniformityFamily,
-        data: &crate::checks::uniformity::FamilyData,
+        data: crate::checks::uniformity::FamilyData,
     ) -> CheckReport {
         let result = family.evaluate(data);
         let verdict = result.verdict(self.alpha);
@@ -142,7 +142,7 @@ impl UniformityCheck {
         let data = with_threads(self.threads, || {
             family.run_sampler(sampler, precision, self.samples, self.seed, stream, &|_| {})
         })?;
-        Ok(self.finish(&family, &data))
+        Ok(self.finish(&family, data))
     }
 
     /// Checks an f64 sampler closure; it gets a seeded generator per chunk (the
@@ -196,7 +196,7 @@ impl UniformityCheck {
         if data.vectors.n == 0 {
             return Err(HatboxError::Invalid("no directions".into()));
         }
-        Ok(self.finish(&family, &data))
+        Ok(self.finish(&family, data))
     }
 }
 

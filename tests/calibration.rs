@@ -139,7 +139,7 @@ fn assert_family_calibrated(target: Target, sampler: &dyn Sampler) {
             let stream = stream_id("calibration") ^ r.wrapping_mul(0x9E37_79B9_7F4A_7C15);
             let data = family.run_sampler(sampler, Precision::F64, N, 1, stream, &|_| {});
             family
-                .evaluate(&data)
+                .evaluate(data)
                 .tests
                 .into_iter()
                 .map(|t| {

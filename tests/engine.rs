@@ -22,7 +22,7 @@ fn results_are_bit_identical_for_1_2_and_8_threads() {
             family.run_sampler(sampler.as_ref(), Precision::F32, n, 3, 11, &|_| {})
         })
         .unwrap();
-        serde_json::to_string(&family.evaluate(&data)).unwrap()
+        serde_json::to_string(&family.evaluate(data)).unwrap()
     };
     let one = run(1);
     assert_eq!(one, run(2));

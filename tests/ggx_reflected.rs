@@ -29,7 +29,7 @@ fn reflected_directions_follow_their_pdf_and_normals_do_not() {
             assert_eq!(s.info().claims.name(), target.name());
             let run = |s: &dyn Sampler| {
                 let data = family.run_sampler(s, precision, n, 1, stream_id("r"), &|_| {});
-                family.evaluate(&data)
+                family.evaluate(data)
             };
             let result = run(s.as_ref());
             let i = result.pdf_integral.unwrap();

@@ -43,7 +43,7 @@ fn both_samplers_pass_in_f32_and_f64_and_the_mutant_is_rejected() {
                 assert_eq!(s.info().claims.name(), target.name());
                 let data =
                     family.run_sampler(s.as_ref(), precision, n, 1, stream_id(name), &|_| {});
-                let result = family.evaluate(&data);
+                let result = family.evaluate(data);
                 let v = result.verdict(1e-3);
                 let names: Vec<&str> = v.rows.iter().map(|r| r.name.as_str()).collect();
                 assert!(

@@ -35,7 +35,7 @@ fn verdicts(defects: bool) -> Vec<(String, Precision, bool, String)> {
                 UniformityFamily::new(FamilySpec::default_for(target, n, precision)).unwrap();
             let stream = stream_id(&format!("power-test/{}", entry.name));
             let data = family.run_sampler(sampler.as_ref(), precision, n, 7, stream, &|_| {});
-            let v = family.evaluate(&data).verdict(ALPHA);
+            let v = family.evaluate(data).verdict(ALPHA);
             out.push((entry.name.to_string(), precision, v.passed, v.one_line()));
         }
     }

@@ -59,7 +59,7 @@ pub fn samples_to_reject(
         let n = 1u64 << k;
         let stream = stream_id(&format!("power/{}/{}", row.sampler, k));
         let data = family.run_sampler(sampler, precision, n, seed, stream, &|_| {});
-        let verdict = family.evaluate(&data).verdict(alpha);
+        let verdict = family.evaluate(data).verdict(alpha);
         if !verdict.vector_failures.is_empty() && row.vectors.is_none() {
             row.vectors = Some(n);
         }

@@ -171,7 +171,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Outcome> {
     if data.vectors.n == 0 {
         return Err(HatboxError::input(&args.samples, "end of file", "no directions").into());
     }
-    let result = family.evaluate(&data);
+    let result = family.evaluate(data);
     let verdict = result.verdict(args.alpha);
     if let Some(e) = nothing_tested(&verdict, result.n, &args.samples) {
         return Err(e.into());

@@ -26,7 +26,9 @@ fn from_total_order_key(k: i64) -> f64 {
 }
 
 /// `values`, sorted ascending by [`f64::total_cmp`]: the same sequence as collecting them and
-/// calling `sort_unstable_by(f64::total_cmp)` (the order is total, so it is unique).
+/// calling `sort_unstable_by(f64::total_cmp)` (the order is total, so it is unique). When
+/// `values` is a `Vec`'s `into_iter`, mapped or not, the sort runs in that vector's allocation:
+/// the standard library collects such an iterator in place.
 pub(crate) fn sorted_by_total_order(values: impl Iterator<Item = f64>) -> Vec<f64> {
     let mut keys: Vec<i64> = values.map(total_order_key).collect();
     keys.sort_unstable();

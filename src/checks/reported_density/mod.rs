@@ -371,7 +371,7 @@ pub fn run_reported_density(
     let mut tap = ReportedDensityTap::new(reader, spec, source);
     let data = family.run_reader(&mut tap, progress)?;
     let found = tap.finish();
-    let mut result = family.evaluate(&data);
+    let mut result = family.evaluate(data);
     result.target = format!("the pdf each record reports, on {}", found.support);
     result.tests.push(found.test.clone());
     Ok((result, found))

@@ -17,8 +17,9 @@ use crate::stats::{
 };
 
 impl UniformityFamily {
-    /// Turns accumulated data into test statistics (no correction yet).
-    pub fn evaluate(&self, data: &FamilyData) -> FamilyResult {
+    /// Turns accumulated data into test statistics (no correction yet). The data is consumed:
+    /// the marginal tests sort the kept marginal values where they lie.
+    pub fn evaluate(&self, mut data: FamilyData) -> FamilyResult {
         let n_tested = data.vectors.n - data.vectors.non_finite;
         let mut tests = Vec::new();
         let mut max_err: f64 = 0.0;
@@ -40,18 +41,22 @@ impl UniformityFamily {
             self.shifted_tests(b, counts, p, &mut tests);
         }
         if self.spec.sobolev {
-            sobolev_tests(data, n_tested, &mut tests);
+            sobolev_tests(&data, n_tested, &mut tests);
         }
         if let Some(sp) = &self.serial_pairs {
-            serial_tests(sp, data, &mut tests);
+            serial_tests(sp, &data, &mut tests);
         }
         if self.spec.marginals {
-            marginal_tests(data, &mut tests);
+            marginal_tests(
+                std::mem::take(&mut data.marginal_w),
+                std::mem::take(&mut data.marginal_phi),
+                &mut tests,
+            );
         }
         FamilyResult {
             target: self.spec.target.name(),
             n: data.vectors.n,
-            vectors: data.vectors.clone(),
+            vectors: data.vectors,
             tests,
             max_cell_probability_error: max_err,
             pdf_integral: self.pdf_integral,
@@ -190,16 +195,17 @@ fn serial_tests(sp: &SerialPairs, data: &FamilyData, tests: &mut Vec<FamilyTest>
 }
 
 /// KS and Anderson-Darling on the marginals `w` and `phi / 2 pi` of the kept directions.
-fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
-    let m = data.marginal_w.len() as u64;
+fn marginal_tests(marginal_w: Vec<f64>, marginal_phi: Vec<f64>, tests: &mut Vec<FamilyTest>) {
+    let m = marginal_w.len() as u64;
     // Each marginal is sorted once for both of its tests, and the two marginals go side by
     // side, one thread each: at 2^22 values on 2 cores the sorts took 200-210 ms against
     // 220-255 ms for two parallel sorts in turn (measured with the comparison sort; the first
     // partition of the whole slice runs on one thread), and the tests' sums, each in its own
-    // order, overlap too.
-    let tested = |label: &str, values: &[f64]| -> [FamilyTest; 2] {
+    // order, overlap too. Each is sorted in its own buffer: 2^22 values a marginal are 32 MiB
+    // of fresh pages otherwise, whose faults took a fifth of `hatbox check`'s system time.
+    let tested = |label: &str, values: Vec<f64>| -> [FamilyTest; 2] {
         let sorted = (m >= MARGINAL_MIN_SAMPLES)
-            .then(|| sorted_by_total_order(values.iter().map(|x| x.clamp(0.0, 1.0))));
+            .then(|| sorted_by_total_order(values.into_iter().map(|x| x.clamp(0.0, 1.0))));
         let test = |test: &str| {
             let name = format!("{test}-{label}");
             let result = match &sorted {
@@ -221,10 +227,7 @@ fn marginal_tests(data: &FamilyData, tests: &mut Vec<FamilyTest>) {
         let (ks, ad) = rayon::join(|| test("ks"), || test("ad"));
         [ks, ad]
     };
-    let (w, phi) = rayon::join(
-        || tested("w", &data.marginal_w),
-        || tested("phi", &data.marginal_phi),
-    );
+    let (w, phi) = rayon::join(|| tested("w", marginal_w), || tested("phi", marginal_phi));
     tests.extend(w);
     tests.extend(phi);
 }

@@ -160,10 +160,15 @@ impl CheckKind for UniformityKind {
             unit.stream,
             &progress,
         );
-        let result = family.evaluate(&data);
+        // The maps and the cap's histogram read the counts and the marginal values that the
+        // evaluation consumes.
+        let mut artifacts = residual_maps(unit, &family, &data)?;
+        artifacts.extend(cap_histogram(unit, &target, &data.marginal_w));
+        let result = family.evaluate(data);
         let seconds = start.elapsed().as_secs_f64();
         let mut out = UnitOutput {
             results: test_rows(unit, &result, &wanted, seconds),
+            artifacts,
             ..UnitOutput::default()
         };
         if !dropped.is_empty() {
@@ -177,9 +182,6 @@ impl CheckKind for UniformityKind {
             out.results.push(row);
         }
         vectors_row(unit, ctx, sampler.as_ref(), &result, seconds, &mut out)?;
-        out.artifacts = residual_maps(unit, &family, &data)?;
-        out.artifacts
-            .extend(cap_histogram(unit, &target, &data.marginal_w));
         Ok(out)
     }
 }
