@@ -332,6 +332,34 @@ fn a_short_precision_sweep_holds() {
     assert_eq!(code, 0, "{out}{err}");
 }
 
+/// `hatbox precision --threads` is refused outside 1..=1024 and does not change the report.
+#[test]
+fn the_precision_sweep_takes_a_thread_count() {
+    let short = [
+        "precision",
+        "--cone-samples",
+        "1000",
+        "--random-inputs",
+        "2000",
+    ];
+    for (threads, fragment) in [("0", "at least 1"), ("100000", "at most 1024")] {
+        let mut argv = short.to_vec();
+        argv.extend(["--threads", threads]);
+        let (code, _, err) = run(&argv);
+        assert_eq!(code, 2, "--threads {threads}: {err}");
+        assert!(err.contains(fragment), "--threads {threads}: {err}");
+    }
+    let report = |threads: Option<&str>| {
+        let mut argv = short.to_vec();
+        argv.push("--json");
+        argv.extend(threads.map(|t| ["--threads", t]).into_iter().flatten());
+        let (code, out, err) = run(&argv);
+        assert_eq!(code, 0, "{threads:?}: {err}");
+        out
+    };
+    assert_eq!(report(Some("1")), report(None));
+}
+
 /// A suite that is not UTF-8 names the byte; a byte-order mark is accepted.
 #[test]
 fn suite_encodings() {

@@ -4,6 +4,7 @@ use super::stdout::{say, say_raw};
 use hatbox::checks::precision::{
     precision_sweep, AngleStats, ConeRow, MapRow, PrecisionConfig, PrecisionReport, SamplerRow,
 };
+use hatbox::checks::uniformity::with_threads;
 use std::fmt::Write;
 
 #[derive(clap::Args, Debug)]
@@ -20,6 +21,10 @@ pub struct PrecisionArgs {
     /// Outputs per row of the cone table.
     #[arg(long, default_value_t = 100_000)]
     pub cone_samples: usize,
+    /// Worker threads (default: all cores). The rows run in parallel; the report does not
+    /// depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// Runs the sweep and prints it; `Fail` when a correct map or sampler breaks a bound.
@@ -43,7 +48,7 @@ pub fn run(args: &PrecisionArgs) -> anyhow::Result<super::Outcome> {
         cone_samples: args.cone_samples,
         ..PrecisionConfig::default()
     };
-    let report = precision_sweep(&config)?;
+    let report = with_threads(args.threads, || precision_sweep(&config))??;
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -324,6 +329,7 @@ mod tests {
             seed: 3,
             random_inputs: 2000,
             cone_samples: 20_000,
+            threads: Some(1),
         };
         assert_eq!(run(&args).unwrap(), super::super::Outcome::Pass);
         let report = precision_sweep(&PrecisionConfig {
