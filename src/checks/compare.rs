@@ -186,10 +186,22 @@ impl ComparisonFamily {
             || rayon::join(|| sorted(&a.marginal_w), || sorted(&b.marginal_w)),
             || rayon::join(|| sorted(&a.marginal_phi), || sorted(&b.marginal_phi)),
         );
-        tests.push(ks_two_sample("ks-w", &aw, &bw));
-        tests.push(ad_two_sample("ad-w", &aw, &bw));
-        tests.push(ks_two_sample("ks-phi", &ap, &bp));
-        tests.push(ad_two_sample("ad-phi", &ap, &bp));
+        // The four tests, each a pass over two sorted samples, two at a time, one a core.
+        let ((ks_w, ad_w), (ks_phi, ad_phi)) = rayon::join(
+            || {
+                rayon::join(
+                    || ks_two_sample("ks-w", &aw, &bw),
+                    || ad_two_sample("ad-w", &aw, &bw),
+                )
+            },
+            || {
+                rayon::join(
+                    || ks_two_sample("ks-phi", &ap, &bp),
+                    || ad_two_sample("ad-phi", &ap, &bp),
+                )
+            },
+        );
+        tests.extend([ks_w, ad_w, ks_phi, ad_phi]);
         if self.spec.serial {
             tests.extend(serial_tests("a", &a.serial));
             tests.extend(serial_tests("b", &b.serial));

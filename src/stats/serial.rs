@@ -99,17 +99,17 @@ pub struct SerialMoments {
 }
 
 /// Four neighbouring sums (or features), which the block passes add as one vector.
-type Lanes = [f64; 4];
+pub(crate) type Lanes = [f64; 4];
 
 /// `x[at..at + 4]`.
 #[inline(always)]
-fn lanes(x: &[f64; DIM], at: usize) -> Lanes {
+pub(crate) fn lanes<const N: usize>(x: &[f64; N], at: usize) -> Lanes {
     std::array::from_fn(|k| x[at + k])
 }
 
-/// `sum += s x`, lane by lane.
+/// `sum += s x`, lane by lane: a product and a sum, each rounded, as the scalar `+= s * x`.
 #[inline(always)]
-fn add_product(sum: &mut Lanes, s: f64, x: &Lanes) {
+pub(crate) fn add_product(sum: &mut Lanes, s: f64, x: &Lanes) {
     for (t, &xk) in sum.iter_mut().zip(x) {
         *t += s * xk;
     }

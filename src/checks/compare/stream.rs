@@ -4,20 +4,28 @@
 //!
 //! Directions go through the counting engine of [`crate::checks::binning`], as the uniformity
 //! family's do: chunks of [`CHUNK`] (a sampler's chunk `k` drawn from `chunk_rng(seed, stream,
-//! k)`), processed in parallel a wave at a time. Counts and vector checks are integers and
+//! k)`), processed in parallel a wave at a time, and within a chunk [`BLOCK`] directions at a
+//! time in passes: the vector checks, each partition's look-ups
+//! ([`Partition::count_into`](crate::stats::Partition::count_into)), and the harmonic
+//! polynomials with their moments, in AVX2 lanes where the CPU has them (the same bits as one
+//! direction at a time). Counts and vector checks are integers and
 //! merge in any order; each chunk's floating-point sums (harmonic and serial moments) and
 //! marginal values are kept apart and merged in chunk order. So a summary is bit-identical for
 //! any number of threads. As in the uniformity family, the serial tests pair successive
 //! directions within a chunk only (a chunk join forms no pair).
 
 use super::ComparisonFamily;
-use crate::checks::binning::{self, add_counts, ChunkSource, Generated, SamplerDraw, Tally};
+use crate::checks::binning::{
+    self, add_counts, add_narrow_counts, ChunkSource, Generated, SamplerDraw, Tally,
+};
 use crate::checks::uniformity::{for_each_wave, DirectionReader, DirectionsOnly, CHUNK};
 use crate::error::HatboxError;
+use crate::fastmath::with_widest_vectors;
 use crate::geometry::{dot, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::serial::SerialMoments;
+use crate::stats::spherical_harmonics::{polynomials_of_block_into, COUNT};
 use crate::stats::two_sample::HarmonicMoments;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::targets::{azimuth_about_z, Target};
@@ -26,6 +34,17 @@ use std::f64::consts::TAU;
 /// Chunks processed per parallel wave: bounds the memory of read-ahead file chunks (16 x 1.5 MB)
 /// and of the per-chunk sums waiting to be merged in order.
 const WAVE: u64 = 16;
+const _: () = assert!(
+    WAVE * CHUNK as u64 <= u32::MAX as u64,
+    "a wave's counts fit in u32"
+);
+
+/// Directions a pass takes at a time within a chunk: their unit vectors (48 KB) stay in the
+/// core's L2 cache beside the count tables from pass to pass.
+const BLOCK: usize = 2048;
+
+/// Rows of harmonic polynomials the harmonic pass holds at a time: 24 KB, in L1.
+const HARMONIC_BLOCK: usize = 128;
 
 /// What the family keeps of one sample.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,8 +88,12 @@ struct Partial<'f> {
     family: &'f ComparisonFamily,
     precision: Precision,
     vectors: VectorStats,
-    counts: Vec<Vec<u64>>,
+    /// Cell counts in u32, as [`Partition::count_into`](crate::stats::Partition::count_into)
+    /// makes them: a wave holds fewer than 2^32 directions.
+    counts: Vec<Vec<u32>>,
     chunks: Vec<ChunkSums>,
+    /// Scratch, reused from block to block: the testable unit vectors of a block.
+    units: Vec<Vec3<f64>>,
 }
 
 impl Tally for Partial<'_> {
@@ -90,8 +113,10 @@ impl Tally for Partial<'_> {
 }
 
 impl ComparisonFamily {
-    fn empty_counts(&self) -> Vec<Vec<u64>> {
-        self.all_partitions().map(|p| vec![0u64; p.len()]).collect()
+    fn empty_counts<T: Clone + Default>(&self) -> Vec<Vec<T>> {
+        self.all_partitions()
+            .map(|p| vec![T::default(); p.len()])
+            .collect()
     }
 
     fn empty_summary(&self, precision: Precision) -> StreamSummary {
@@ -108,10 +133,10 @@ impl ComparisonFamily {
     }
 
     /// Chunk `k` (directions `k CHUNK ..`): counts and vector checks into `acc`; returns the
-    /// chunk's moments and, for the directions below the marginal cap, their marginals.
+    /// chunk's moments and, for the directions below the marginal cap, their marginals. The
+    /// chunk goes through [`BLOCK`] directions at a time, each block in passes (module doc).
     fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
-        let tol = norm_tolerance(acc.precision);
         let keep = (self.spec.marginal_cap as u64)
             .saturating_sub(first)
             .min(dirs.len() as u64) as usize;
@@ -122,28 +147,95 @@ impl ComparisonFamily {
             marginal_w: Vec::with_capacity(keep),
             marginal_phi: Vec::with_capacity(keep),
         };
-        for (i, &d) in dirs.iter().enumerate() {
+        let mut units = std::mem::take(&mut acc.units);
+        for (b, block) in dirs.chunks(BLOCK).enumerate() {
+            let start = b * BLOCK;
+            let keep = keep.saturating_sub(start).min(block.len());
+            self.testable_units(
+                first + start as u64,
+                block,
+                keep,
+                acc,
+                &mut units,
+                &mut sums,
+            );
+            for (p, counts) in self.all_partitions().zip(acc.counts.iter_mut()) {
+                p.count_into(&units, counts);
+            }
+            self.harmonic_pass(&units, &mut sums);
+        }
+        acc.units = units;
+        sums
+    }
+
+    /// The vector-check pass of a block whose first direction has stream index `first`:
+    /// records every direction in `acc.vectors` and puts the unit vector of each testable one
+    /// in `units`; the marginal values of the testable ones among the block's first `keep` go
+    /// into `sums`.
+    fn testable_units<F: Real>(
+        &self,
+        first: u64,
+        block: &[Vec3<F>],
+        keep: usize,
+        acc: &mut Partial,
+        units: &mut Vec<Vec3<f64>>,
+        sums: &mut ChunkSums,
+    ) {
+        let tol = norm_tolerance(acc.precision);
+        let vectors = &mut acc.vectors;
+        // The usual block, every direction finite and unit: in vector lanes, with the same
+        // unit vectors as one at a time (the uniform sphere is every direction's support).
+        let usual = with_widest_vectors(
+            #[inline(always)]
+            || vectors.record_unit_block(block, tol, units),
+        );
+        if usual {
+            for &unit in &units[..keep] {
+                self.push_marginals(unit, sums);
+            }
+            return;
+        }
+        units.clear();
+        for (i, &d) in block.iter().enumerate() {
             let Some(unit) =
-                acc.vectors
-                    .record(first + i as u64, to_f64(d), tol, &Target::UniformSphere)
+                vectors.record(first + i as u64, to_f64(d), tol, &Target::UniformSphere)
             else {
                 continue;
             };
-            for (p, counts) in self.all_partitions().zip(acc.counts.iter_mut()) {
-                counts[p.cell(unit)] += 1;
-            }
-            sums.harmonics.push(unit);
-            if self.spec.serial {
-                sums.serial.push(unit);
-            }
+            units.push(unit);
             if i < keep {
-                let local = to_frame(&self.frame, unit);
-                sums.marginal_w
-                    .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
-                sums.marginal_phi.push(azimuth_about_z(local) / TAU);
+                self.push_marginals(unit, sums);
             }
         }
-        sums
+    }
+
+    /// `w = cos theta` and `phi / 2 pi` of `unit` about the family's axis.
+    #[inline(always)]
+    fn push_marginals(&self, unit: Vec3<f64>, sums: &mut ChunkSums) {
+        let local = to_frame(&self.frame, unit);
+        sums.marginal_w
+            .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
+        sums.marginal_phi.push(azimuth_about_z(local) / TAU);
+    }
+
+    /// The harmonic pass over a block's unit vectors, [`HARMONIC_BLOCK`] at a time: their
+    /// polynomials, then the harmonic and serial moments from them, each sum in stream order.
+    fn harmonic_pass(&self, units: &[Vec3<f64>], sums: &mut ChunkSums) {
+        let serial = self.spec.serial;
+        with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut polys = [[0.0; COUNT]; HARMONIC_BLOCK];
+                for block in units.chunks(HARMONIC_BLOCK) {
+                    let polys = &mut polys[..block.len()];
+                    polynomials_of_block_into::<COUNT, false>(block, polys, &mut [0.0; COUNT]);
+                    sums.harmonics.push_block(polys);
+                    if serial {
+                        sums.serial.push_block(polys);
+                    }
+                }
+            },
+        )
     }
 
     /// Chunks `range` of `source` in parallel, merged into `s` (chunk sums in chunk order).
@@ -160,10 +252,11 @@ impl ComparisonFamily {
             vectors: VectorStats::default(),
             counts: self.empty_counts(),
             chunks: Vec::new(),
+            units: Vec::with_capacity(BLOCK),
         });
         s.vectors.merge(&merged.vectors);
         for (c, m) in s.counts.iter_mut().zip(&merged.counts) {
-            add_counts(c, m);
+            add_narrow_counts(c, m);
         }
         let mut chunks = merged.chunks;
         chunks.sort_by_key(|c| c.k);

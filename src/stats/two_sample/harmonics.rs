@@ -30,7 +30,7 @@
 //! tests are ([`crate::stats::serial`]), never run on a noise-dominated inverse.
 
 use crate::stats::chi_square::{chi_square_limit_stat, ln_chi_square_sf};
-use crate::stats::serial::{cholesky, forward_substitute};
+use crate::stats::serial::{add_product, cholesky, forward_substitute, lanes, Lanes};
 use crate::stats::spherical_harmonics::{self as sh, COUNT, DEGREE_RANGES};
 use crate::stats::{PValue, TestOutcome};
 use serde_json::json;
@@ -105,6 +105,88 @@ impl HarmonicMoments {
             let row = &mut self.products[a];
             for b in a..COUNT {
                 row[b] += f[a] * f[b];
+            }
+        }
+    }
+
+    /// [`HarmonicMoments::push`] for each of a block of consecutive directions, in order,
+    /// given their [`sh::polynomials`]: the same sums, bit for bit. Each sum still adds its
+    /// terms in stream order; the block goes through passes, the feature sums and then a few
+    /// rows of the products at a time, each holding its sums in vector registers through the
+    /// whole block, as [`crate::stats::serial::SerialMoments::push_block`] does (one direction
+    /// at a time loads and stores all 324 sums, each a chain of additions through memory).
+    #[inline(always)]
+    pub(crate) fn push_block(&mut self, block: &[[f64; COUNT]]) {
+        const ROWS: usize = 128;
+        let Some(first) = block.first() else {
+            return;
+        };
+        let shift = *self.shift.get_or_insert(*first);
+        let mut features = [[0.0; COUNT]; ROWS];
+        for rows in block.chunks(ROWS) {
+            let f = &mut features[..rows.len()];
+            for (f, p) in f.iter_mut().zip(rows) {
+                *f = std::array::from_fn(|i| p[i] - shift[i]);
+            }
+            self.push_sums(f);
+            // Row `a` needs the columns `b >= a`: from 4 floor(a / 4), in `V` vectors. At most
+            // 12 vectors of sums a pass.
+            self.push_rows::<0, 2, 6>(f);
+            self.push_rows::<2, 2, 6>(f);
+            self.push_rows::<4, 2, 5>(f);
+            self.push_rows::<6, 2, 5>(f);
+            self.push_rows::<8, 2, 4>(f);
+            self.push_rows::<10, 2, 4>(f);
+            self.push_rows::<12, 4, 3>(f);
+            self.push_rows::<16, 4, 2>(f);
+            self.push_rows::<20, 4, 1>(f);
+        }
+        self.n += block.len() as u64;
+    }
+
+    /// The feature sums over `features` (about the shift).
+    #[inline(always)]
+    fn push_sums(&mut self, features: &[[f64; COUNT]]) {
+        let mut sum: [Lanes; COUNT / 4] = std::array::from_fn(|v| lanes(&self.sum, 4 * v));
+        for f in features {
+            for (v, s) in sum.iter_mut().enumerate() {
+                for (t, &x) in s.iter_mut().zip(&lanes(f, 4 * v)) {
+                    *t += x;
+                }
+            }
+        }
+        for (v, s) in sum.iter().enumerate() {
+            self.sum[4 * v..4 * v + 4].copy_from_slice(s);
+        }
+    }
+
+    /// Rows `A .. A + R` of the products over `features`, in the `V` four-lane vectors from
+    /// column `4 (6 - V)`, which hold the rows' columns `b >= a`. Whole vectors are summed and
+    /// only the columns `b >= a` are kept: below the diagonal the products stay 0.
+    #[inline(always)]
+    fn push_rows<const A: usize, const R: usize, const V: usize>(
+        &mut self,
+        features: &[[f64; COUNT]],
+    ) {
+        let c = COUNT - 4 * V;
+        debug_assert!(c <= A && A + R <= COUNT);
+        let mut rows: [[Lanes; V]; R] = std::array::from_fn(|r| {
+            std::array::from_fn(|v| lanes(&self.products[A + r], c + 4 * v))
+        });
+        for f in features {
+            let columns: [Lanes; V] = std::array::from_fn(|v| lanes(f, c + 4 * v));
+            for (r, row) in rows.iter_mut().enumerate() {
+                for (s, x) in row.iter_mut().zip(&columns) {
+                    add_product(s, f[A + r], x);
+                }
+            }
+        }
+        for (r, row) in rows.iter().enumerate() {
+            let out = &mut self.products[A + r];
+            for (j, s) in row.iter().flatten().enumerate() {
+                if c + j >= A + r {
+                    out[c + j] = *s;
+                }
             }
         }
     }
@@ -246,6 +328,42 @@ mod tests {
         let mut m = HarmonicMoments::new();
         dirs.for_each(|d| m.push(d));
         m
+    }
+
+    /// The block form keeps every sum in stream order: the same bits as one direction at a
+    /// time, for blocks shorter and longer than its inner rows, after single pushes, and for a
+    /// concentrated law whose sums about the shift are small.
+    #[test]
+    fn push_block_is_push_one_at_a_time_bit_for_bit() {
+        let mut rng = chunk_rng(23, 0, 0);
+        let spread: Vec<Vec3<f64>> = (0..1200).map(|_| uniform(&mut rng)).collect();
+        let narrow: Vec<Vec3<f64>> = (0..700)
+            .map(|_| {
+                let u = uniform(&mut rng);
+                normalize([1e-3 * u[0], 1e-3 * u[1], 1.0])
+            })
+            .collect();
+        for (dirs, what) in [(&spread, "spread"), (&narrow, "narrow")] {
+            let polys: Vec<[f64; COUNT]> = dirs.iter().map(|&d| sh::polynomials(d)).collect();
+            let one = moments(dirs.iter().copied());
+            for size in [1, 5, 127, 128, 129, 300, 1200] {
+                let mut blocks = HarmonicMoments::new();
+                // The first three one at a time, so that the shift comes from `push`.
+                dirs[..3].iter().for_each(|&d| blocks.push(d));
+                for block in polys[3..].chunks(size) {
+                    // As the engine calls it: compiled for AVX2 where the CPU has it.
+                    crate::fastmath::with_widest_vectors(
+                        #[inline(always)]
+                        || blocks.push_block(block),
+                    );
+                }
+                blocks.push_block(&[]);
+                assert!(blocks == one, "{what}, blocks of {size}");
+            }
+            let mut from_empty = HarmonicMoments::new();
+            from_empty.push_block(&polys);
+            assert!(from_empty == one, "{what}, one block from empty");
+        }
     }
 
     #[test]
