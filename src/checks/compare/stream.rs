@@ -190,9 +190,23 @@ impl ComparisonFamily {
             || vectors.record_unit_block(block, tol, units),
         );
         if usual {
-            for &unit in &units[..keep] {
-                self.push_marginals(unit, sums);
-            }
+            // The kept marginals are a pass of their own, where they vectorize.
+            let (w, phi) = (&mut sums.marginal_w, &mut sums.marginal_phi);
+            let start = w.len();
+            w.resize(start + keep, 0.0);
+            phi.resize(start + keep, 0.0);
+            with_widest_vectors(
+                #[inline(always)]
+                || {
+                    for ((w, phi), &unit) in w[start..]
+                        .iter_mut()
+                        .zip(&mut phi[start..])
+                        .zip(&units[..keep])
+                    {
+                        (*w, *phi) = self.marginals(unit);
+                    }
+                },
+            );
             return;
         }
         units.clear();
@@ -204,18 +218,21 @@ impl ComparisonFamily {
             };
             units.push(unit);
             if i < keep {
-                self.push_marginals(unit, sums);
+                let (w, phi) = self.marginals(unit);
+                sums.marginal_w.push(w);
+                sums.marginal_phi.push(phi);
             }
         }
     }
 
-    /// `w = cos theta` and `phi / 2 pi` of `unit` about the family's axis.
+    /// `(w, phi / 2 pi)` of `unit` about the family's axis, `w = cos theta`.
     #[inline(always)]
-    fn push_marginals(&self, unit: Vec3<f64>, sums: &mut ChunkSums) {
+    fn marginals(&self, unit: Vec3<f64>) -> (f64, f64) {
         let local = to_frame(&self.frame, unit);
-        sums.marginal_w
-            .push(dot(self.frame[2], unit).clamp(-1.0, 1.0));
-        sums.marginal_phi.push(azimuth_about_z(local) / TAU);
+        (
+            dot(self.frame[2], unit).clamp(-1.0, 1.0),
+            azimuth_about_z(local) / TAU,
+        )
     }
 
     /// The harmonic pass over a block's unit vectors, [`HARMONIC_BLOCK`] at a time: their
