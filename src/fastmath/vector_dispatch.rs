@@ -1,4 +1,4 @@
-//! Run-time dispatch of the engine's pass loops to AVX2, and of fused multiply-adds to the
+//! Run-time dispatch of the engine's pass loops to AVX-512 or AVX2, and of fused multiply-adds to the
 //! FMA instruction.
 //!
 //! The crate is built for baseline x86-64 (SSE2: two f64 lanes). [`with_widest_vectors`]
@@ -6,7 +6,8 @@
 //! which LLVM inlines the closure and everything it calls inline (a callee's features are a
 //! subset of the caller's), so the loops in it vectorize four f64 lanes wide. The CPU is asked
 //! once (`is_x86_feature_detected!` caches CPUID in an atomic), a few ns against a loop of
-//! thousands of directions. AVX-512 machines have AVX2 and take the same path.
+//! thousands of directions. On a CPU with AVX-512 the closure is compiled for that instead,
+//! eight f64 lanes wide.
 //!
 //! The two compilations give the same bits: Rust never contracts `a * b + c` into a fused
 //! multiply-add by itself and never reassociates float sums, so a vectorized loop computes
@@ -35,11 +36,16 @@ pub(crate) fn realign_frame() {
     std::hint::black_box(&frame);
 }
 
-/// Runs `f`, compiled for AVX2 when the running CPU has it and for the baseline otherwise.
+/// Runs `f`, compiled for AVX-512 when the running CPU has it, else for AVX2 when it has
+/// that, and for the baseline otherwise.
 #[inline(always)]
 pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
+        if avx512_detected() {
+            // SAFETY: the CPU has the features `avx512` is compiled for.
+            return unsafe { avx512(f) };
+        }
         #[target_feature(enable = "avx2")]
         unsafe fn avx2<R>(f: impl FnOnce() -> R) -> R {
             // The pass loops inlined here hold more vectors than there are registers.
@@ -51,6 +57,44 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
             return unsafe { avx2(f) };
         }
     }
+    f()
+}
+
+/// Whether the CPU has the AVX-512 subsets [`avx512`] is compiled for. The `avx512*` target
+/// features need Rust 1.89; older compilers build only the AVX2 and baseline paths.
+#[cfg(target_arch = "x86_64")]
+#[rustversion::since(1.89)]
+#[inline(always)]
+fn avx512_detected() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512dq")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+        && std::arch::is_x86_feature_detected!("avx512bw")
+        && std::arch::is_x86_feature_detected!("fma")
+}
+
+#[cfg(target_arch = "x86_64")]
+#[rustversion::before(1.89)]
+#[inline(always)]
+fn avx512_detected() -> bool {
+    false
+}
+
+/// `f` compiled for AVX-512: 32 vector registers of eight f64 lanes, and packed conversions
+/// between f64 and 64-bit integers. Fused multiply-adds come with it, so a `mul_add` inlined
+/// here is one instruction; it rounds once, as the C library's `fma` does on the other paths.
+#[cfg(target_arch = "x86_64")]
+#[rustversion::since(1.89)]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma")]
+unsafe fn avx512<R>(f: impl FnOnce() -> R) -> R {
+    // 64-byte spill slots, one cache line each.
+    realign_frame();
+    f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[rustversion::before(1.89)]
+unsafe fn avx512<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
