@@ -60,12 +60,13 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
-/// Whether the CPU has the AVX-512 subsets [`avx512`] is compiled for. The `avx512*` target
-/// features need Rust 1.89; older compilers build only the AVX2 and baseline paths.
+/// Whether the CPU has the AVX-512 subsets [`avx512`] is compiled for (the engine's
+/// hand-written AVX-512 passes need no more). The `avx512*` target features need Rust 1.89;
+/// older compilers build only the AVX2 and baseline paths.
 #[cfg(target_arch = "x86_64")]
 #[rustversion::since(1.89)]
 #[inline(always)]
-fn avx512_detected() -> bool {
+pub(crate) fn avx512_detected() -> bool {
     std::arch::is_x86_feature_detected!("avx512f")
         && std::arch::is_x86_feature_detected!("avx512dq")
         && std::arch::is_x86_feature_detected!("avx512vl")
@@ -76,7 +77,7 @@ fn avx512_detected() -> bool {
 #[cfg(target_arch = "x86_64")]
 #[rustversion::before(1.89)]
 #[inline(always)]
-fn avx512_detected() -> bool {
+pub(crate) fn avx512_detected() -> bool {
     false
 }
 

@@ -23,6 +23,8 @@ pub mod sobolev;
 pub mod spherical_harmonics;
 #[cfg(target_arch = "x86_64")]
 mod spherical_harmonics_avx2;
+#[cfg(target_arch = "x86_64")]
+mod spherical_harmonics_avx512;
 pub mod two_sample;
 pub mod vectors;
 

@@ -33,7 +33,8 @@ pub const fn index(l: usize, m: isize) -> usize {
 /// polynomials(dirs[i])[..STORED]` (`out` as long as `dirs` unless `STORED` is 0; the rest of
 /// each row is left as it was); with `SUM`, each direction's polynomials added to `sums` in
 /// stream order, `sums[k] += polynomials(dirs[i])[k]` for `i = 0, 1, ...`. The same bits as
-/// that scalar loop, four directions a step in AVX2 lanes where the CPU has AVX2
+/// that scalar loop, eight directions a step in AVX-512 lanes where the CPU has AVX-512
+/// (`spherical_harmonics_avx512`), else four in AVX2 lanes where it has AVX2
 /// (`spherical_harmonics_avx2`).
 #[inline]
 pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
@@ -47,6 +48,10 @@ pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
         "one row a direction"
     );
     #[cfg(target_arch = "x86_64")]
+    if polynomials_of_block_avx512::<STORED, SUM>(dirs, out, sums) {
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
         return unsafe {
@@ -56,6 +61,40 @@ pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
         };
     }
     polynomials_of_block_one_by_one::<STORED, SUM>(dirs, out, sums);
+}
+
+/// [`polynomials_of_block_into`] in AVX-512 lanes if the CPU has them; false if it did not
+/// run.
+#[cfg(target_arch = "x86_64")]
+#[rustversion::since(1.89)]
+#[inline(always)]
+fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
+    dirs: &[Vec3<f64>],
+    out: &mut [[f64; COUNT]],
+    sums: &mut [f64; COUNT],
+) -> bool {
+    let has = crate::fastmath::avx512_detected();
+    if has {
+        // SAFETY: the CPU has AVX-512 Foundation, the one feature the function is compiled
+        // for.
+        unsafe {
+            super::spherical_harmonics_avx512::polynomials_of_block_avx512::<STORED, SUM>(
+                dirs, out, sums,
+            )
+        };
+    }
+    has
+}
+
+#[cfg(target_arch = "x86_64")]
+#[rustversion::before(1.89)]
+#[inline(always)]
+fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
+    _: &[Vec3<f64>],
+    _: &mut [[f64; COUNT]],
+    _: &mut [f64; COUNT],
+) -> bool {
+    false
 }
 
 /// [`polynomials_of_block_into`] one direction at a time: the definition, the baseline
@@ -275,5 +314,91 @@ mod tests {
         // Y_10 is sqrt(3 / 4pi) z.
         let y = real_sh([0.0, 0.0, 1.0]);
         assert!((y[index(1, 0)] - (3.0 / (4.0 * PI)).sqrt()).abs() < 1e-16);
+    }
+
+    /// Each vector form the CPU can run gives the rows and sums of the one-by-one loop, bit
+    /// for bit, for every stored width and block lengths around their four- and eight-lane
+    /// steps: the dispatcher picks only the widest, so the narrower ones are tested here.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn every_vector_form_is_the_scalar_loop_bit_for_bit() {
+        fn compare<const STORED: usize, const SUM: bool>(
+            dirs: &[Vec3<f64>],
+            form: &str,
+            run: impl Fn(&[Vec3<f64>], &mut [[f64; COUNT]], &mut [f64; COUNT]),
+        ) {
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for len in (0..=20).chain([63, 64, 65, dirs.len()]) {
+                let block = &dirs[..len];
+                let rows = if STORED > 0 { len } else { 0 };
+                let (mut want, mut got) =
+                    (vec![[f64::NAN; COUNT]; rows], vec![[f64::NAN; COUNT]; rows]);
+                let start: [f64; COUNT] = std::array::from_fn(|k| 0.25 * k as f64 - 1.0);
+                let (mut want_sums, mut got_sums) = (start, start);
+                polynomials_of_block_one_by_one::<STORED, SUM>(block, &mut want, &mut want_sums);
+                run(block, &mut got, &mut got_sums);
+                let at = format!("{form}, STORED {STORED}, SUM {SUM}, {len} directions");
+                assert_eq!(bits(&got_sums), bits(&want_sums), "sums: {at}");
+                for (g, w) in got.iter().zip(&want) {
+                    // Columns past STORED keep their NaN in both.
+                    assert_eq!(bits(g), bits(w), "rows: {at}");
+                }
+            }
+        }
+        fn every_width(dirs: &[Vec3<f64>]) {
+            macro_rules! forms {
+                ($stored:literal, $sum:literal) => {
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        compare::<$stored, $sum>(dirs, "AVX2", |d, o, s| unsafe {
+                            // SAFETY: the CPU has AVX2.
+                            super::super::spherical_harmonics_avx2::polynomials_of_block_avx2::<
+                                $stored,
+                                $sum,
+                            >(d, o, s)
+                        });
+                    }
+                    compare::<$stored, $sum>(dirs, "widest", |d, o, s| {
+                        polynomials_of_block_into::<$stored, $sum>(d, o, s)
+                    });
+                };
+            }
+            forms!(0, true);
+            forms!(4, false);
+            forms!(8, true);
+            forms!(8, false);
+            forms!(12, true);
+            forms!(20, false);
+            forms!(24, true);
+            forms!(24, false);
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = move || {
+            // SplitMix64 (Steele, Lea and Flood 2014), enough for test directions.
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut dirs: Vec<Vec3<f64>> = (0..300)
+            .map(|_| {
+                let z = 2.0 * uniform() - 1.0;
+                let phi = 2.0 * PI * uniform();
+                let r = (1.0 - z * z).sqrt();
+                [r * phi.cos(), r * phi.sin(), z]
+            })
+            .collect();
+        // Signed zeros and the axes early, so that the short blocks hold them too.
+        let axes: [Vec3<f64>; 5] = [
+            [0.0, 0.0, 1.0],
+            [-0.0, 0.0, -1.0],
+            [0.0, -0.0, 1.0],
+            [1.0, -0.0, 0.0],
+            [-0.0, -1.0, -0.0],
+        ];
+        for (k, a) in axes.into_iter().enumerate() {
+            dirs.insert(3 * k + 1, a);
+        }
+        every_width(&dirs);
     }
 }
