@@ -160,16 +160,29 @@ impl SerialMoments {
 
     /// [`SerialMoments::push_polynomials`] for each of a block of consecutive directions, in
     /// order, with the same sums bit for bit; only the first [`FEATURES`] entries of each row
-    /// are read. Each sum still adds its terms in stream order;
-    /// only the order in which different sums are worked on changes. The block goes through
-    /// five passes: the feature sums, then the products two rows at a time. A pass holds its
+    /// are read. Each sum still adds its terms in stream order; only the order in which
+    /// different sums are worked on changes. With AVX2 or less the block goes through five
+    /// passes ([`SerialMoments::push_block_in_passes`]): the feature sums, then the products
+    /// two rows at a time. A pass holds its
     /// sums in vector registers through the whole block, where one direction at a time loads
     /// and stores all 124 of them: every sum is a chain of dependent additions, and a chain
     /// through memory waits for store-to-load forwarding at each step, a chain in a register
     /// only for the addition. Two rows a pass is about as many chains as there are registers
     /// for, and enough that the two adders of a core, not an addition's latency, set the pace.
+    ///
+    /// With AVX-512's 32 registers of eight lanes, all 124 sums fit at once (19 registers:
+    /// the three feature sums, and each row of the square and of the lag-1 products in one),
+    /// so the block goes through in one pass ([`SerialMoments::push_block_in_one_pass`]).
     #[inline(always)]
     pub(crate) fn push_block(&mut self, block: &[[f64; sh::COUNT]]) {
+        if !self.push_block_in_one_pass(block) {
+            self.push_block_in_passes(block);
+        }
+    }
+
+    /// [`SerialMoments::push_block`] in five passes, two rows of products each.
+    #[inline(always)]
+    pub(crate) fn push_block_in_passes(&mut self, block: &[[f64; sh::COUNT]]) {
         let Some(last) = block.last() else {
             return;
         };
@@ -184,6 +197,20 @@ impl SerialMoments {
         self.n += block.len() as u64;
         self.pairs += block.len() as u64 - 1 + first_pair.is_some() as u64;
         self.previous = Some(*features(last));
+    }
+
+    /// [`SerialMoments::push_block`] in one pass, in AVX-512 registers, if the CPU has them;
+    /// false if it did not run.
+    #[inline(always)]
+    pub(crate) fn push_block_in_one_pass(&mut self, block: &[[f64; sh::COUNT]]) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if crate::fastmath::avx512_detected() {
+            // SAFETY: the CPU has AVX-512 Foundation, the one feature it is compiled for.
+            unsafe { moments_avx512::push_block_avx512(self, block) };
+            return true;
+        }
+        let _ = block;
+        false
     }
 
     /// The feature sums over `block`: `sum` over its directions, `sum_first` and `sum_second`
@@ -544,5 +571,7 @@ pub fn default_pair_cube(n: u64) -> u32 {
         .unwrap_or(1)
 }
 
+#[cfg(target_arch = "x86_64")]
+mod moments_avx512;
 #[cfg(test)]
 mod tests;

@@ -225,7 +225,9 @@ fn the_pair_partition_grows_with_n() {
 }
 
 /// The block form keeps every sum in stream order: the same bits as one direction at a time,
-/// across block boundaries (the pair that straddles two blocks included).
+/// across block boundaries (the pair that straddles two blocks included), in each of its
+/// forms: the five passes (compiled for the baseline and for the widest vectors) and, where
+/// the CPU has AVX-512, the one pass.
 #[test]
 fn push_block_is_push_one_at_a_time_bit_for_bit() {
     let mut rng = chunk_rng(5, 0, 0);
@@ -235,10 +237,38 @@ fn push_block_is_push_one_at_a_time_bit_for_bit() {
     for p in &polys {
         one.push_polynomials(p);
     }
-    let mut blocks = SerialMoments::new();
-    for block in polys.chunks(333) {
-        blocks.push_block(block);
+    let bits = |m: &SerialMoments| {
+        format!(
+            "{:?}",
+            (
+                m.n,
+                m.pairs,
+                m.previous.map(|p| p.map(f64::to_bits)),
+                [m.sum, m.sum_first, m.sum_second].map(|v| v.map(f64::to_bits)),
+                m.square.map(|r| r.map(f64::to_bits)),
+                m.cross.map(|r| r.map(f64::to_bits))
+            )
+        )
+    };
+    let want = bits(&one);
+    for block_len in [1, 2, 7, 333, 1000] {
+        let mut forms = [
+            ("dispatched", SerialMoments::new()),
+            ("five passes", SerialMoments::new()),
+            ("five passes, widest vectors", SerialMoments::new()),
+            ("one pass", SerialMoments::new()),
+        ];
+        let mut one_pass_ran = true;
+        for block in polys.chunks(block_len).chain([&[][..]]) {
+            forms[0].1.push_block(block);
+            forms[1].1.push_block_in_passes(block);
+            let widest = &mut forms[2].1;
+            crate::fastmath::with_widest_vectors(|| widest.push_block_in_passes(block));
+            one_pass_ran &= forms[3].1.push_block_in_one_pass(block);
+        }
+        let checked = if one_pass_ran { 4 } else { 3 };
+        for (form, m) in &forms[..checked] {
+            assert_eq!(bits(m), want, "{form}, blocks of {block_len}");
+        }
     }
-    blocks.push_block(&[]);
-    assert_eq!(blocks, one);
 }
