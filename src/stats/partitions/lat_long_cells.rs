@@ -167,21 +167,29 @@ impl Partition for LatLongCells {
                     if uncrowded {
                         // No branch and no bounds check (the compiler keeps the table reads
                         // scalar: AVX2 gathers cost as much on Zen 3); a NaN key gives some
-                        // cell here, replaced below by the exact one.
+                        // cell in range here, whose count is moved below to the exact one.
+                        let cells = &mut cells[..block.len()];
+                        let mut any_nan = false;
                         for ((c, &(nz, diamond)), &(row, column)) in
-                            cells[..block.len()].iter_mut().zip(&keys).zip(&buckets)
+                            cells.iter_mut().zip(&keys).zip(&buckets)
                         {
                             let j = rows.count_in_uncrowded_bucket(row, nz).min(last_row);
                             let i = columns.count_in_uncrowded_bucket(column, diamond);
                             *c = j * nphi + i.min(last_column);
+                            any_nan |= nz.is_nan();
                         }
-                        for ((&c, &(nz, _)), &omega) in cells.iter().zip(&keys).zip(block) {
-                            let c = if nz.is_nan() {
-                                self.cell(omega)
-                            } else {
-                                c as usize
-                            };
-                            counts[c] += 1;
+                        // The counts without reading the directions again, then the rare
+                        // vectors whose squared length is outside [1e-200, 1e200] (or NaN).
+                        for &c in cells.iter() {
+                            counts[c as usize] += 1;
+                        }
+                        if any_nan {
+                            for ((&c, &(nz, _)), &omega) in cells.iter().zip(&keys).zip(block) {
+                                if nz.is_nan() {
+                                    counts[c as usize] -= 1;
+                                    counts[self.cell(omega)] += 1;
+                                }
+                            }
                         }
                         continue;
                     }
