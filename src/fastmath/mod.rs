@@ -28,6 +28,8 @@ pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 pub(crate) use select::{select_f64, select_u32, truncate_clamped, truncate_clamped_u32};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use vector_dispatch::avx512_detected;
+#[cfg(test)]
+pub(crate) use vector_dispatch::without_avx512;
 pub(crate) use vector_dispatch::{realign_frame, with_fused_multiply_add, with_widest_vectors};
 
 pub(crate) use coefficients::{COS_F32, COS_F64, SIN_F32, SIN_F64};

@@ -67,6 +67,10 @@ pub(crate) fn with_widest_vectors<R>(f: impl FnOnce() -> R) -> R {
 #[rustversion::since(1.89)]
 #[inline(always)]
 pub(crate) fn avx512_detected() -> bool {
+    #[cfg(test)]
+    if AVX512_SET_ASIDE.with(std::cell::Cell::get) {
+        return false;
+    }
     std::arch::is_x86_feature_detected!("avx512f")
         && std::arch::is_x86_feature_detected!("avx512dq")
         && std::arch::is_x86_feature_detected!("avx512vl")
@@ -79,6 +83,22 @@ pub(crate) fn avx512_detected() -> bool {
 #[inline(always)]
 pub(crate) fn avx512_detected() -> bool {
     false
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Set by [`without_avx512`]: this thread's passes take the AVX2 path.
+    static AVX512_SET_ASIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with this thread's passes and hand-written AVX-512 forms set aside, as on a CPU
+/// with AVX2 and no AVX-512, so that the tests check both paths on a machine that has both.
+#[cfg(test)]
+pub(crate) fn without_avx512<R>(f: impl FnOnce() -> R) -> R {
+    let before = AVX512_SET_ASIDE.with(|c| c.replace(true));
+    let r = f();
+    AVX512_SET_ASIDE.with(|c| c.set(before));
+    r
 }
 
 /// `f` compiled for AVX-512: 32 vector registers of eight f64 lanes, and packed conversions
@@ -120,4 +140,24 @@ pub(crate) fn with_fused_multiply_add<R>(f: impl FnOnce() -> R) -> R {
         }
     }
     f()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The switch the tests use to reach the AVX2 path on an AVX-512 CPU turns detection off
+    /// for its closure only, nested or not, and on this thread only.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn without_avx512_sets_it_aside_for_its_closure_only() {
+        let cpu = avx512_detected();
+        assert!(!without_avx512(avx512_detected));
+        assert!(!without_avx512(
+            || without_avx512(avx512_detected) || avx512_detected()
+        ));
+        assert_eq!(avx512_detected(), cpu);
+        let elsewhere = without_avx512(|| std::thread::spawn(avx512_detected).join());
+        assert_eq!(elsewhere.expect("the thread ran"), cpu);
+    }
 }

@@ -360,6 +360,11 @@ mod tests {
                     compare::<$stored, $sum>(dirs, "widest", |d, o, s| {
                         polynomials_of_block_into::<$stored, $sum>(d, o, s)
                     });
+                    compare::<$stored, $sum>(dirs, "AVX-512 set aside", |d, o, s| {
+                        crate::fastmath::without_avx512(|| {
+                            polynomials_of_block_into::<$stored, $sum>(d, o, s)
+                        })
+                    });
                 };
             }
             forms!(0, true);

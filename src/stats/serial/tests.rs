@@ -256,6 +256,7 @@ fn push_block_is_push_one_at_a_time_bit_for_bit() {
             ("dispatched", SerialMoments::new()),
             ("five passes", SerialMoments::new()),
             ("five passes, widest vectors", SerialMoments::new()),
+            ("five passes, AVX-512 set aside", SerialMoments::new()),
             ("one pass", SerialMoments::new()),
         ];
         let mut one_pass_ran = true;
@@ -264,9 +265,13 @@ fn push_block_is_push_one_at_a_time_bit_for_bit() {
             forms[1].1.push_block_in_passes(block);
             let widest = &mut forms[2].1;
             crate::fastmath::with_widest_vectors(|| widest.push_block_in_passes(block));
-            one_pass_ran &= forms[3].1.push_block_in_one_pass(block);
+            let avx2 = &mut forms[3].1;
+            crate::fastmath::without_avx512(|| {
+                crate::fastmath::with_widest_vectors(|| avx2.push_block(block))
+            });
+            one_pass_ran &= forms[4].1.push_block_in_one_pass(block);
         }
-        let checked = if one_pass_ran { 4 } else { 3 };
+        let checked = if one_pass_ran { 5 } else { 4 };
         for (form, m) in &forms[..checked] {
             assert_eq!(bits(m), want, "{form}, blocks of {block_len}");
         }

@@ -346,19 +346,33 @@ mod tests {
         for (dirs, what) in [(&spread, "spread"), (&narrow, "narrow")] {
             let polys: Vec<[f64; COUNT]> = dirs.iter().map(|&d| sh::polynomials(d)).collect();
             let one = moments(dirs.iter().copied());
-            for size in [1, 5, 127, 128, 129, 300, 1200] {
+            for (size, avx512) in [1, 5, 127, 128, 129, 300, 1200]
+                .into_iter()
+                .flat_map(|size| [(size, true), (size, false)])
+            {
                 let mut blocks = HarmonicMoments::new();
                 // The first three one at a time, so that the shift comes from `push`.
                 dirs[..3].iter().for_each(|&d| blocks.push(d));
                 for block in polys[3..].chunks(size) {
-                    // As the engine calls it: compiled for AVX2 where the CPU has it.
-                    crate::fastmath::with_widest_vectors(
-                        #[inline(always)]
-                        || blocks.push_block(block),
-                    );
+                    // As the engine calls it: compiled for the widest vectors the CPU has,
+                    // or for AVX2 with AVX-512 set aside.
+                    let mut push = || {
+                        crate::fastmath::with_widest_vectors(
+                            #[inline(always)]
+                            || blocks.push_block(block),
+                        )
+                    };
+                    if avx512 {
+                        push()
+                    } else {
+                        crate::fastmath::without_avx512(push)
+                    }
                 }
                 blocks.push_block(&[]);
-                assert!(blocks == one, "{what}, blocks of {size}");
+                assert!(
+                    blocks == one,
+                    "{what}, blocks of {size}, AVX-512 allowed: {avx512}"
+                );
             }
             let mut from_empty = HarmonicMoments::new();
             from_empty.push_block(&polys);

@@ -345,7 +345,8 @@ fn probability_timing() {
 /// `count_into` goes through blocks, vector lanes and (for HEALPix) a certified fast path:
 /// it must count exactly the cells `cell` gives one direction at a time, for every partition,
 /// on axes, ties between components, cell edges and vectors of any length, with a length that
-/// is not a multiple of the block.
+/// is not a multiple of the block; on the widest vector path the CPU has and, on an AVX-512
+/// CPU, on the AVX2 path too.
 #[test]
 fn count_into_counts_exactly_the_cells_of_cell() {
     let mut rng = chunk_rng(11, 0, 0);
@@ -397,9 +398,16 @@ fn count_into_counts_exactly_the_cells_of_cell() {
         for &d in &dirs {
             one_at_a_time[p.cell(d)] += 1;
         }
-        let mut counted = vec![0u32; p.len()];
-        p.count_into(&dirs, &mut counted);
-        let counted: Vec<u64> = counted.into_iter().map(u64::from).collect();
-        assert_eq!(counted, one_at_a_time, "{spec}");
+        // The widest vector path this CPU has, then (where that is AVX-512) the AVX2 path.
+        for avx512 in [true, false] {
+            let mut counted = vec![0u32; p.len()];
+            if avx512 {
+                p.count_into(&dirs, &mut counted);
+            } else {
+                crate::fastmath::without_avx512(|| p.count_into(&dirs, &mut counted));
+            }
+            let counted: Vec<u64> = counted.into_iter().map(u64::from).collect();
+            assert_eq!(counted, one_at_a_time, "{spec}, AVX-512 allowed: {avx512}");
+        }
     }
 }
