@@ -1,5 +1,5 @@
-//! Run-time dispatch of the engine's pass loops to AVX-512 or AVX2, and of fused multiply-adds to the
-//! FMA instruction.
+//! Run-time dispatch of the engine's pass loops to AVX-512 or AVX2, and of fused multiply-adds
+//! to the FMA instruction.
 //!
 //! The crate is built for baseline x86-64 (SSE2: two f64 lanes). [`with_widest_vectors`]
 //! runs a closure inside a function compiled with `#[target_feature(enable = "avx2")]`, into
@@ -9,7 +9,7 @@
 //! thousands of directions. On a CPU with AVX-512 the closure is compiled for that instead,
 //! eight f64 lanes wide.
 //!
-//! The two compilations give the same bits: Rust never contracts `a * b + c` into a fused
+//! The three compilations give the same bits: Rust never contracts `a * b + c` into a fused
 //! multiply-add by itself and never reassociates float sums, so a vectorized loop computes
 //! each lane exactly as the scalar loop would (the same reasoning as the samplers' dispatch,
 //! [`crate::samplers`]' `dispatch` module).

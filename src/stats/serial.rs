@@ -163,12 +163,12 @@ impl SerialMoments {
     /// are read. Each sum still adds its terms in stream order; only the order in which
     /// different sums are worked on changes. With AVX2 or less the block goes through five
     /// passes ([`SerialMoments::push_block_in_passes`]): the feature sums, then the products
-    /// two rows at a time. A pass holds its
-    /// sums in vector registers through the whole block, where one direction at a time loads
-    /// and stores all 124 of them: every sum is a chain of dependent additions, and a chain
-    /// through memory waits for store-to-load forwarding at each step, a chain in a register
-    /// only for the addition. Two rows a pass is about as many chains as there are registers
-    /// for, and enough that the two adders of a core, not an addition's latency, set the pace.
+    /// two rows at a time. A pass holds its sums in vector registers through the whole block,
+    /// where one direction at a time loads and stores all 124 of them: every sum is a chain of
+    /// dependent additions, and a chain through memory waits for store-to-load forwarding at
+    /// each step, a chain in a register only for the addition. Two rows a pass is about as
+    /// many chains as AVX2's 16 registers hold, and enough that the two adders of a core, not
+    /// an addition's latency, set the pace.
     ///
     /// With AVX-512's 32 registers of eight lanes, all 124 sums fit at once (19 registers:
     /// the three feature sums, and each row of the square and of the lag-1 products in one),
