@@ -25,6 +25,8 @@ pub mod spherical_harmonics;
 mod spherical_harmonics_avx2;
 #[cfg(target_arch = "x86_64")]
 mod spherical_harmonics_avx512;
+#[cfg(target_arch = "x86_64")]
+mod spherical_harmonics_lanes;
 pub mod two_sample;
 pub mod vectors;
 

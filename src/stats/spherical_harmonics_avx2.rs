@@ -5,14 +5,16 @@
 //! operations in the same order (no fused multiply-adds: the module enables AVX2 alone), so
 //! the polynomials, and every sum over them, are the same bits as the scalar loop's. What
 //! changes is the layout work: the scalar loop evaluates one direction at a time, and the
-//! compiler's code for it stores many of the 24 values one f64 at a time. Here four directions are
-//! de-interleaved into lanes (six shuffles), evaluated in 24 vector expressions, and
+//! compiler's code for it stores many of the 24 values one f64 at a time. Here four directions
+//! are de-interleaved into lanes (six shuffles), evaluated in 24 vector expressions
+//! ([`super::spherical_harmonics_lanes`], shared with the AVX-512 form), and
 //! transposed back, four harmonics at a time, into rows of one direction (eight shuffles per
 //! four harmonics). The rows go to the caller's buffer, when it wants them, and into the
 //! sums, which stay in six registers through the block, when it wants those: the Sobolev
 //! tests then never store or reload the polynomials.
 
 use super::spherical_harmonics::{polynomials_of_block_one_by_one, COUNT};
+use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
 use std::arch::x86_64::*;
@@ -66,7 +68,7 @@ pub(super) unsafe fn polynomials_of_block_avx2<const STORED: usize, const SUM: b
             }
             if SUM {
                 // Direction by direction, as the scalar loop adds them.
-                acc[g] = add(add(add(add(acc[g], t[0]), t[1]), t[2]), t[3]);
+                acc[g] = acc[g].add(t[0]).add(t[1]).add(t[2]).add(t[3]);
             }
         }
     }
@@ -114,67 +116,21 @@ unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m2
     ]
 }
 
-#[inline(always)]
-unsafe fn mul(a: __m256d, b: __m256d) -> __m256d {
-    _mm256_mul_pd(a, b)
-}
-
-#[inline(always)]
-unsafe fn add(a: __m256d, b: __m256d) -> __m256d {
-    _mm256_add_pd(a, b)
-}
-
-#[inline(always)]
-unsafe fn sub(a: __m256d, b: __m256d) -> __m256d {
-    _mm256_sub_pd(a, b)
-}
-
-/// [`super::spherical_harmonics::polynomials`] in lanes: each expression as written there,
-/// operation for operation.
-#[inline(always)]
-unsafe fn polynomial_lanes(x: __m256d, y: __m256d, z: __m256d) -> [__m256d; COUNT] {
-    let (one, three, five) = (
-        _mm256_set1_pd(1.0),
-        _mm256_set1_pd(3.0),
-        _mm256_set1_pd(5.0),
-    );
-    let (seven, thirty) = (_mm256_set1_pd(7.0), _mm256_set1_pd(30.0));
-    let thirty_five = _mm256_set1_pd(35.0);
-    let (x2, y2, z2) = (mul(x, x), mul(y, y), mul(z, z));
-    let (xy, yz, xz) = (mul(x, y), mul(y, z), mul(x, z));
-    let d = sub(x2, y2);
-    let a = sub(mul(three, x2), y2);
-    let b = sub(x2, mul(three, y2));
-    let z5 = mul(five, z2);
-    let z7 = mul(seven, z2);
-    [
-        // l = 1
-        y,
-        z,
-        x,
-        // l = 2
-        xy,
-        yz,
-        sub(mul(three, z2), one),
-        xz,
-        d,
-        // l = 3
-        mul(y, a),
-        mul(xy, z),
-        mul(y, sub(z5, one)),
-        mul(z, sub(z5, three)),
-        mul(x, sub(z5, one)),
-        mul(z, d),
-        mul(x, b),
-        // l = 4
-        mul(xy, d),
-        mul(yz, a),
-        mul(xy, sub(z7, one)),
-        mul(yz, sub(z7, three)),
-        add(mul(z2, sub(mul(thirty_five, z2), thirty)), three),
-        mul(xz, sub(z7, three)),
-        mul(d, sub(z7, one)),
-        mul(xz, b),
-        sub(mul(x2, b), mul(y2, a)),
-    ]
+impl F64Lanes for __m256d {
+    #[inline(always)]
+    unsafe fn splat(v: f64) -> Self {
+        _mm256_set1_pd(v)
+    }
+    #[inline(always)]
+    unsafe fn mul(self, b: Self) -> Self {
+        _mm256_mul_pd(self, b)
+    }
+    #[inline(always)]
+    unsafe fn add(self, b: Self) -> Self {
+        _mm256_add_pd(self, b)
+    }
+    #[inline(always)]
+    unsafe fn sub(self, b: Self) -> Self {
+        _mm256_sub_pd(self, b)
+    }
 }

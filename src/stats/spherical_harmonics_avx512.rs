@@ -5,8 +5,8 @@
 //! computes [`super::spherical_harmonics::polynomials`] with the same IEEE operations in the
 //! same order (the module enables AVX-512 Foundation alone, and Rust never fuses a product
 //! into a sum by itself), so the rows and every sum over them are the scalar loop's bits.
-//! Eight directions are de-interleaved into lanes by six two-source permutes, evaluated in 24
-//! vector expressions, and transposed back eight harmonics at a time (24 shuffles per eight
+//! Eight directions are de-interleaved into lanes by six two-source permutes, evaluated in the
+//! same 24 vector expressions ([`super::spherical_harmonics_lanes`]), and transposed back eight harmonics at a time (24 shuffles per eight
 //! harmonics, against 32 for the same 64 values in four-lane blocks); the three groups of sums
 //! stay in three registers through the block and add the directions in stream order.
 //!
@@ -14,6 +14,7 @@
 //! the AVX2 and baseline paths.
 
 use super::spherical_harmonics::{polynomials_of_block_one_by_one, COUNT};
+use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
 use std::arch::x86_64::*;
@@ -81,7 +82,7 @@ pub(super) unsafe fn polynomials_of_block_avx512<const STORED: usize, const SUM:
             if SUM {
                 // Direction by direction, as the scalar loop adds them.
                 for v in t {
-                    acc[g] = add(acc[g], v);
+                    acc[g] = acc[g].add(v);
                 }
             }
         }
@@ -169,70 +170,21 @@ unsafe fn transpose(r: [__m512d; 8]) -> [__m512d; 8] {
 }
 
 #[rustversion::since(1.89)]
-#[inline(always)]
-unsafe fn mul(a: __m512d, b: __m512d) -> __m512d {
-    _mm512_mul_pd(a, b)
-}
-
-#[rustversion::since(1.89)]
-#[inline(always)]
-unsafe fn add(a: __m512d, b: __m512d) -> __m512d {
-    _mm512_add_pd(a, b)
-}
-
-#[rustversion::since(1.89)]
-#[inline(always)]
-unsafe fn sub(a: __m512d, b: __m512d) -> __m512d {
-    _mm512_sub_pd(a, b)
-}
-
-/// [`super::spherical_harmonics::polynomials`] in lanes: each expression as written there,
-/// operation for operation.
-#[rustversion::since(1.89)]
-#[inline(always)]
-unsafe fn polynomial_lanes(x: __m512d, y: __m512d, z: __m512d) -> [__m512d; COUNT] {
-    let (one, three, five) = (
-        _mm512_set1_pd(1.0),
-        _mm512_set1_pd(3.0),
-        _mm512_set1_pd(5.0),
-    );
-    let (seven, thirty) = (_mm512_set1_pd(7.0), _mm512_set1_pd(30.0));
-    let thirty_five = _mm512_set1_pd(35.0);
-    let (x2, y2, z2) = (mul(x, x), mul(y, y), mul(z, z));
-    let (xy, yz, xz) = (mul(x, y), mul(y, z), mul(x, z));
-    let d = sub(x2, y2);
-    let a = sub(mul(three, x2), y2);
-    let b = sub(x2, mul(three, y2));
-    let z5 = mul(five, z2);
-    let z7 = mul(seven, z2);
-    [
-        // l = 1
-        y,
-        z,
-        x,
-        // l = 2
-        xy,
-        yz,
-        sub(mul(three, z2), one),
-        xz,
-        d,
-        // l = 3
-        mul(y, a),
-        mul(xy, z),
-        mul(y, sub(z5, one)),
-        mul(z, sub(z5, three)),
-        mul(x, sub(z5, one)),
-        mul(z, d),
-        mul(x, b),
-        // l = 4
-        mul(xy, d),
-        mul(yz, a),
-        mul(xy, sub(z7, one)),
-        mul(yz, sub(z7, three)),
-        add(mul(z2, sub(mul(thirty_five, z2), thirty)), three),
-        mul(xz, sub(z7, three)),
-        mul(d, sub(z7, one)),
-        mul(xz, b),
-        sub(mul(x2, b), mul(y2, a)),
-    ]
+impl F64Lanes for __m512d {
+    #[inline(always)]
+    unsafe fn splat(v: f64) -> Self {
+        _mm512_set1_pd(v)
+    }
+    #[inline(always)]
+    unsafe fn mul(self, b: Self) -> Self {
+        _mm512_mul_pd(self, b)
+    }
+    #[inline(always)]
+    unsafe fn add(self, b: Self) -> Self {
+        _mm512_add_pd(self, b)
+    }
+    #[inline(always)]
+    unsafe fn sub(self, b: Self) -> Self {
+        _mm512_sub_pd(self, b)
+    }
 }

@@ -7,10 +7,10 @@
 //! k)`), processed in parallel a wave at a time, and within a chunk [`BLOCK`] directions at a
 //! time in passes: the vector checks, each partition's look-ups
 //! ([`Partition::count_into`](crate::stats::Partition::count_into)), and the harmonic
-//! polynomials with their moments, in AVX2 lanes where the CPU has them (the same bits as one
-//! direction at a time). Counts and vector checks are integers and
-//! merge in any order; each chunk's floating-point sums (harmonic and serial moments) and
-//! marginal values are kept apart and merged in chunk order. So a summary is bit-identical for
+//! polynomials with their moments, in AVX-512 or AVX2 lanes where the CPU has them (the same
+//! bits as one direction at a time). Counts and vector checks are integers and merge in any
+//! order; each chunk's floating-point sums (harmonic and serial moments) and marginal values
+//! are kept apart and merged in chunk order. So a summary is bit-identical for
 //! any number of threads. As in the uniformity family, the serial tests pair successive
 //! directions within a chunk only (a chunk join forms no pair).
 

@@ -31,9 +31,9 @@ impl UniformityFamily {
     /// test at a time: first the vector checks (and the frame and transform), then each
     /// partition's cell look-ups (one dynamic call a block, the look-up inlined into its
     /// loop), the harmonic sums, and the serial pairs. The loops of the passes are
-    /// branch-free where the data is random and run in AVX2 lanes where the CPU has them
-    /// ([`with_widest_vectors`]), with the same bits as the baseline build. The sums still
-    /// add the directions in stream order, and the serial pairs run on across blocks as
+    /// branch-free where the data is random and run in AVX-512 or AVX2 lanes where the CPU
+    /// has them ([`with_widest_vectors`]), with the same bits as the baseline build. The sums
+    /// still add the directions in stream order, and the serial pairs run on across blocks as
     /// they did across the whole chunk.
     fn process_chunk<F: Real>(&self, k: u64, dirs: &[Vec3<F>], acc: &mut Partial) -> ChunkSums {
         let first = k * CHUNK as u64;
@@ -106,7 +106,8 @@ impl UniformityFamily {
 
     /// The harmonic pass, a few hundred directions at a time: their polynomials, with the
     /// Sobolev sums added as they are made, then the serial sums over the stored features;
-    /// each sum in stream order (in AVX2 lanes where the CPU has them, with the same bits).
+    /// each sum in stream order (in AVX-512 or AVX2 lanes where the CPU has them, with the
+    /// same bits).
     fn harmonic_sums(&self, pit: &[Vec3<f64>], sums: &mut ChunkSums) {
         // 24 KB of rows, of which the serial tests' features are written and read: in L1.
         const HARMONIC_BLOCK: usize = 128;
