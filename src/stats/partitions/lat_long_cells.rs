@@ -161,22 +161,23 @@ impl Partition for LatLongCells {
                     for (k, &omega) in keys.iter_mut().zip(block) {
                         *k = look_up_keys(omega);
                     }
+                    let mut any_nan = false;
                     for (b, &(nz, diamond)) in buckets.iter_mut().zip(&keys) {
                         *b = (rows.bucket(nz) as u32, columns.bucket(diamond) as u32);
+                        any_nan |= nz.is_nan();
                     }
                     if uncrowded {
                         // No branch and no bounds check (the compiler keeps the table reads
                         // scalar: AVX2 gathers cost as much on Zen 3); a NaN key gives some
                         // cell in range here, whose count is moved below to the exact one.
                         let cells = &mut cells[..block.len()];
-                        let mut any_nan = false;
+                        let (row_table, column_table) = (rows.uncrowded(), columns.uncrowded());
                         for ((c, &(nz, diamond)), &(row, column)) in
                             cells.iter_mut().zip(&keys).zip(&buckets)
                         {
-                            let j = rows.count_in_uncrowded_bucket(row, nz).min(last_row);
-                            let i = columns.count_in_uncrowded_bucket(column, diamond);
+                            let j = row_table.count_in_bucket(row, nz).min(last_row);
+                            let i = column_table.count_in_bucket(column, diamond);
                             *c = j * nphi + i.min(last_column);
-                            any_nan |= nz.is_nan();
                         }
                         // The counts without reading the directions again, then the rare
                         // vectors whose squared length is outside [1e-200, 1e200] (or NaN).

@@ -123,16 +123,39 @@ impl SortedEdges {
         self.crowded
     }
 
-    /// [`SortedEdges::count_in_bucket`] for a table that is not [`SortedEdges::crowded`], as
-    /// u32, without a branch: the bucket is clamped into the table, so its bounds checks never
-    /// fail, and the loop of a block is branch-free but for them (the table reads stay
-    /// scalar).
+    /// The table's two arrays as slices, for a block's look-ups in a table that is not
+    /// [`SortedEdges::crowded`]: a loop over a block keeps the slices in registers instead
+    /// of reading them from `self` for every direction.
     #[inline(always)]
-    pub(crate) fn count_in_uncrowded_bucket(&self, b: u32, v: f64) -> u32 {
+    pub(crate) fn uncrowded(&self) -> UncrowdedEdges<'_> {
         debug_assert!(!self.crowded);
+        debug_assert_eq!(self.below.len(), self.next.len());
+        UncrowdedEdges {
+            below: &self.below,
+            next: &self.next,
+        }
+    }
+}
+
+/// The bucket arrays of a [`SortedEdges`] that holds at most two edges a bucket.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct UncrowdedEdges<'a> {
+    below: &'a [u32],
+    /// As long as `below` ([`SortedEdges::with_buckets`] makes one entry of each a bucket).
+    next: &'a [[f64; 2]],
+}
+
+impl UncrowdedEdges<'_> {
+    /// [`SortedEdges::count_in_bucket`] without a branch: the bucket is clamped into the
+    /// table, and both arrays are read unchecked at it.
+    #[inline(always)]
+    pub(crate) fn count_in_bucket(&self, b: u32, v: f64) -> u32 {
         let b = (b as usize).min(self.below.len() - 1);
-        let [e0, e1] = self.next[b];
-        self.below[b] + (e0 <= v) as u32 + (e1 <= v) as u32
+        // SAFETY: `b < below.len() == next.len()` (the clamp above; `with_buckets` builds
+        // both arrays with one entry a bucket and at least one bucket).
+        let (below, [e0, e1]) =
+            unsafe { (*self.below.get_unchecked(b), *self.next.get_unchecked(b)) };
+        below + (e0 <= v) as u32 + (e1 <= v) as u32
     }
 }
 
@@ -170,7 +193,7 @@ mod tests {
             assert_eq!(table.count_at_most(v), want, "v = {v}");
             let b = table.bucket(v) as u32;
             assert_eq!(
-                table.count_in_uncrowded_bucket(b, v) as usize,
+                table.uncrowded().count_in_bucket(b, v) as usize,
                 want,
                 "v = {v}"
             );
