@@ -367,6 +367,8 @@ impl Partition for Healpix {
                 let mut t = [0.0; LOOKUP_BLOCK];
                 let mut usable = [false; LOOKUP_BLOCK];
                 let mut tt = [0.0; LOOKUP_BLOCK];
+                let mut xs = [0.0; LOOKUP_BLOCK];
+                let mut ys = [0.0; LOOKUP_BLOCK];
                 let mut cells = [0u32; LOOKUP_BLOCK];
                 let mut certified = [false; LOOKUP_BLOCK];
                 for block in dirs.chunks(LOOKUP_BLOCK) {
@@ -374,17 +376,26 @@ impl Partition for Healpix {
                     // and two divisions; the azimuth's division and series; the integers), so
                     // that the core overlaps many directions of each; as one loop, a
                     // direction's chain is longer than the core's reorder window holds. The
-                    // keys go in one array each, so that each pass runs in vector lanes.
-                    for (((zn, t), usable), &omega) in
-                        zn.iter_mut().zip(&mut t).zip(&mut usable).zip(block)
+                    // keys go in one array each, so that each pass runs in vector lanes. The
+                    // first pass also copies x and y out for the second: a loop that reads
+                    // two of each three coordinates ends in a scalar tail (the vectorizer
+                    // must not read past the block's last direction), one that reads whole
+                    // arrays does not.
+                    for (((((zn, t), usable), x), y), &omega) in zn
+                        .iter_mut()
+                        .zip(&mut t)
+                        .zip(&mut usable)
+                        .zip(&mut xs)
+                        .zip(&mut ys)
+                        .zip(block)
                     {
                         let k = h.heights(omega);
-                        (*zn, *t, *usable) = (k.zn, k.t, k.usable);
-                    }
-                    for (tt, &[x, y, _]) in tt.iter_mut().zip(block) {
-                        *tt = quarter_turns(x, y);
+                        (*zn, *t, *usable, *x, *y) = (k.zn, k.t, k.usable, omega[0], omega[1]);
                     }
                     let n = block.len();
+                    for ((tt, &x), &y) in tt[..n].iter_mut().zip(&xs[..n]).zip(&ys[..n]) {
+                        *tt = quarter_turns(x, y);
+                    }
                     let mut all_certified = true;
                     for (i, (c, ok)) in cells[..n].iter_mut().zip(&mut certified).enumerate() {
                         let k = FastKeys {
