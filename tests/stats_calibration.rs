@@ -149,12 +149,14 @@ fn serial_calibration(pairs: u64, seed: u64) {
     let mut p: Vec<Vec<f64>> = vec![Vec::new(); 2];
     for r in 0..REPEATS {
         let mut rng = chunk_rng(seed, pairs, r);
-        let mut acc = SerialMoments::new();
+        let (mut acc, mut harmonics) = (SerialMoments::new(), SobolevAccumulator::new());
         for _ in 0..=pairs {
-            acc.push(gaussian_direction(&mut rng));
+            let d = gaussian_direction(&mut rng);
+            acc.push(d);
+            harmonics.push(d);
         }
         assert_eq!(acc.pairs(), pairs);
-        for (k, o) in acc.finish().into_iter().enumerate() {
+        for (k, o) in acc.finish(&harmonics).into_iter().enumerate() {
             p[k].push(p_of(o));
         }
     }

@@ -41,7 +41,6 @@ use crate::error::HatboxError;
 use crate::geometry::{frame_from_axis, normalize, Vec3};
 use crate::real::Precision;
 use crate::stats::partitions::parse_partition;
-use crate::stats::serial::SerialMoments;
 use crate::stats::total_order_sort::sorted_by_total_order;
 use crate::stats::two_sample::{
     ad_two_sample, chi_square_homogeneity, hotelling_harmonics, ks_two_sample, Equivalence,
@@ -203,8 +202,8 @@ impl ComparisonFamily {
         );
         tests.extend([ks_w, ad_w, ks_phi, ad_phi]);
         if self.spec.serial {
-            tests.extend(serial_tests("a", &a.serial));
-            tests.extend(serial_tests("b", &b.serial));
+            tests.extend(serial_tests("a", a));
+            tests.extend(serial_tests("b", b));
         }
         let last = self.partitions.len();
         let equivalence = Equivalence::from_counts(
@@ -256,8 +255,9 @@ fn pooled_rings_test(
     Ok(chi_square_homogeneity(&ca, &cb)?.renamed(name))
 }
 
-fn serial_tests(label: &str, s: &SerialMoments) -> Vec<TestOutcome> {
-    s.finish()
+fn serial_tests(label: &str, s: &StreamSummary) -> Vec<TestOutcome> {
+    s.serial
+        .finish(&s.serial_harmonics)
         .into_iter()
         .map(|t| {
             let name = format!("{label}:{}", t.name());

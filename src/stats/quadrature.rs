@@ -155,6 +155,19 @@ pub(crate) fn gauss_legendre_3(a: f64, b: f64) -> [(f64, f64); 3] {
     ]
 }
 
+/// The seven-point Gauss-Legendre rule on `[a, b]` as `(node, weight)` pairs: exact for
+/// polynomials of degree <= 13 (the Gauss nodes and weights of QUADPACK's `qk15`, above).
+pub(crate) fn gauss_legendre_7(a: f64, b: f64) -> [(f64, f64); 7] {
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let mut rule = [(c, h * WG[3]); 7];
+    for (i, k) in [1, 3, 5].into_iter().enumerate() {
+        rule[2 * i] = (c - h * XGK[k], h * WG[i]);
+        rule[2 * i + 1] = (c + h * XGK[k], h * WG[i]);
+    }
+    rule
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

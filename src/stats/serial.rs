@@ -54,6 +54,8 @@
 //! That loses one pair in `2^16`.
 
 use super::chi_square::{chi_square_limit_stat, pool_by_expected, Pooling};
+use super::quadrature::gauss_legendre_7;
+use super::sobolev::SobolevAccumulator;
 use super::spherical_harmonics::{self as sh};
 use super::TestOutcome;
 use crate::geometry::Vec3;
@@ -83,18 +85,36 @@ pub const MIN_PAIRS: u64 = 250;
 /// few points.
 const SINGULAR: f64 = 1e-10;
 
-/// Running sums for the moment tests over one stretch of consecutive directions: the features'
-/// sums and products (for `μ` and `C0`; `square` is symmetric and only `a <= b` is read), and the
-/// lag-1 products with the sums of the first and second members of the pairs (for `C1`).
+/// Running sums for the moment tests over one stretch of consecutive directions: the lag-1
+/// products of the features (for `C1`) and the features of the stretches' ends.
+///
+/// The rest of what `μ`, `C0` and `C1` need comes from the sums of the harmonic polynomials
+/// of the same directions, which the Sobolev tests keep too ([`SobolevAccumulator`]):
+///
+/// - `sum_i f_i` is the sum of the first [`DIM`] polynomials;
+/// - the first members of the pairs of a stretch `f_0 .. f_{m-1}` sum to `sum_i f_i - f_{m-1}`,
+///   the second members to `sum_i f_i - f_0`, so only each stretch's ends are kept;
+/// - `sum_i f_a(ω_i) f_b(ω_i)`: on the unit sphere a product of harmonics of degrees `l` and
+///   `l'` is a combination of harmonics of degrees `|l - l'| ..= l + l'` (the Clebsch-Gordan
+///   series; for real harmonics, e.g. Homeier and Steinborn, J. Mol. Struct. THEOCHEM 368,
+///   1996), so with degrees 1 and 2 every product is a constant plus a combination of the
+///   polynomials of degrees 1 to 4, and its sum is `n c_ab + sum_k c_abk S_k`
+///   ([`square_coefficients`]).
+///
+/// So a direction costs the 64 lag-1 products only, not the 124 running sums that summing the
+/// square and the feature sums too would take. The derived square is at least as accurate: its terms
+/// `S_k` are sums of mean-zero values for the uniform law, where the direct sums add positive
+/// terms into partial sums that grow with `n`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SerialMoments {
+    /// The features of this stretch's first and last directions.
+    first: Option<[f64; DIM]>,
     previous: Option<[f64; DIM]>,
     n: u64,
-    sum: [f64; DIM],
-    square: [[f64; DIM]; DIM],
     pairs: u64,
-    sum_first: [f64; DIM],
-    sum_second: [f64; DIM],
+    /// The features of the first and of the last directions of the stretches merged in.
+    merged_firsts: [f64; DIM],
+    merged_lasts: [f64; DIM],
     cross: [[f64; DIM]; DIM],
 }
 
@@ -121,13 +141,58 @@ fn features(p: &[f64; sh::COUNT]) -> &[f64; DIM] {
     p[..DIM].try_into().expect("DIM <= COUNT")
 }
 
+/// `(c_ab, c_abk)` with `P_a P_b = c_ab + sum_k c_abk P_k` on the unit sphere, for the
+/// features `a <= b < DIM` and all the harmonic polynomials `k` of degrees 1 to 4
+/// ([`sh::polynomials`]), from the projections `c_ab = (1 / 4 pi) int P_a P_b dω` and
+/// `c_abk = int P_a P_b P_k dω / int P_k^2 dω` (the harmonics are orthogonal, and the
+/// product has no component of degree above 4). The integrands are polynomials of degree at
+/// most 8 on the sphere: the seven-point Gauss-Legendre rule in `z` (exact to degree 13)
+/// times sixteen equal steps in `phi` (exact for trigonometric degree below 16) integrates
+/// them exactly, up to rounding.
+pub(crate) fn square_coefficients() -> [[(f64, [f64; sh::COUNT]); DIM]; DIM] {
+    let mut c = [[(0.0, [0.0; sh::COUNT]); DIM]; DIM];
+    let mut norm2 = [0.0; sh::COUNT];
+    const STEPS: usize = 16;
+    for (z, wz) in gauss_legendre_7(-1.0, 1.0) {
+        let r = ((1.0 - z) * (1.0 + z)).sqrt();
+        for j in 0..STEPS {
+            let phi = std::f64::consts::TAU * (j as f64 + 0.5) / STEPS as f64;
+            let w = wz * std::f64::consts::TAU / STEPS as f64;
+            let p = sh::polynomials([r * phi.cos(), r * phi.sin(), z]);
+            for (n2, pk) in norm2.iter_mut().zip(&p) {
+                *n2 += w * pk * pk;
+            }
+            for a in 0..DIM {
+                for b in a..DIM {
+                    let ab = w * p[a] * p[b];
+                    c[a][b].0 += ab;
+                    for (ck, pk) in c[a][b].1.iter_mut().zip(&p) {
+                        *ck += ab * pk;
+                    }
+                }
+            }
+        }
+    }
+    for row in c.iter_mut() {
+        for (constant, ks) in row.iter_mut() {
+            *constant /= 4.0 * std::f64::consts::PI;
+            for (ck, n2) in ks.iter_mut().zip(&norm2) {
+                *ck /= n2;
+            }
+        }
+    }
+    c
+}
+
 impl SerialMoments {
     /// No directions seen yet.
     pub fn new() -> SerialMoments {
         SerialMoments::default()
     }
 
-    /// The next direction of the stretch (unit length, in the uniform space).
+    /// The next direction of the stretch (unit length, in the uniform space). The same
+    /// direction must also go to the [`SobolevAccumulator`] that [`SerialMoments::finish`] is
+    /// given.
     #[inline]
     pub fn push(&mut self, omega: Vec3<f64>) {
         self.push_polynomials(&sh::polynomials(omega));
@@ -136,43 +201,34 @@ impl SerialMoments {
     /// [`SerialMoments::push`] for a direction whose [`sh::polynomials`] the caller has.
     #[inline]
     pub(crate) fn push_polynomials(&mut self, p: &[f64; sh::COUNT]) {
-        let f: [f64; DIM] = std::array::from_fn(|i| p[i]);
+        let f = *features(p);
         self.n += 1;
-        for a in 0..DIM {
-            self.sum[a] += f[a];
-            // Only `a <= b` is read (the square is symmetric); the rest stays 0.
-            for b in a..DIM {
-                self.square[a][b] += f[a] * f[b];
-            }
-        }
         if let Some(prev) = self.previous {
-            for (a, row) in self.cross.iter_mut().enumerate() {
-                self.sum_first[a] += prev[a];
-                self.sum_second[a] += f[a];
+            for (row, &pa) in self.cross.iter_mut().zip(&prev) {
                 for (c, &fb) in row.iter_mut().zip(&f) {
-                    *c += prev[a] * fb;
+                    *c += pa * fb;
                 }
             }
             self.pairs += 1;
         }
+        self.first.get_or_insert(f);
         self.previous = Some(f);
     }
 
     /// [`SerialMoments::push_polynomials`] for each of a block of consecutive directions, in
     /// order, with the same sums bit for bit; only the first [`FEATURES`] entries of each row
     /// are read. Each sum still adds its terms in stream order; only the order in which
-    /// different sums are worked on changes. With AVX2 or less the block goes through five
-    /// passes ([`SerialMoments::push_block_in_passes`]): the feature sums, then the products
-    /// two rows at a time. A pass holds its sums in vector registers through the whole block,
-    /// where one direction at a time loads and stores all 124 of them: every sum is a chain of
-    /// dependent additions, and a chain through memory waits for store-to-load forwarding at
-    /// each step, a chain in a register only for the addition. Two rows a pass is about as
-    /// many chains as AVX2's 16 registers hold, and enough that the two adders of a core, not
-    /// an addition's latency, set the pace.
+    /// different sums are worked on changes. With AVX2 or less the block goes through two
+    /// passes ([`SerialMoments::push_block_in_passes`]), four rows of the products each. A
+    /// pass holds its sums in vector registers through the whole block, where one direction
+    /// at a time loads and stores all 64 of them: every sum is a chain of dependent
+    /// additions, and a chain through memory waits for store-to-load forwarding at each step,
+    /// a chain in a register only for the addition. Four rows a pass are eight of AVX2's 16
+    /// registers, and enough chains that the core's adders, not an addition's latency, set
+    /// the pace.
     ///
-    /// With AVX-512's 32 registers of eight lanes, all 124 sums fit at once (19 registers:
-    /// the three feature sums, and each row of the square and of the lag-1 products in one),
-    /// so the block goes through in one pass ([`SerialMoments::push_block_in_one_pass`]).
+    /// With AVX-512's 32 registers of eight lanes, all 64 sums are eight registers, so the
+    /// block goes through in one pass ([`SerialMoments::push_block_in_one_pass`]).
     #[inline(always)]
     pub(crate) fn push_block(&mut self, block: &[[f64; sh::COUNT]]) {
         if !self.push_block_in_one_pass(block) {
@@ -180,22 +236,25 @@ impl SerialMoments {
         }
     }
 
-    /// [`SerialMoments::push_block`] in five passes, two rows of products each.
+    /// [`SerialMoments::push_block`] in two passes, four rows of products each.
     #[inline(always)]
     pub(crate) fn push_block_in_passes(&mut self, block: &[[f64; sh::COUNT]]) {
-        let Some(last) = block.last() else {
+        let (Some(head), Some(last)) = (block.first(), block.last()) else {
             return;
         };
-        let previous = self.previous;
-        let first_pair = previous.as_ref();
-        self.push_sums(first_pair, block);
-        // The square's columns `b >= a` of rows 0..4 lie in 0..8, of rows 4..8 in 4..8.
-        self.push_rows::<0, 2>(first_pair, block);
-        self.push_rows::<2, 2>(first_pair, block);
-        self.push_rows::<4, 1>(first_pair, block);
-        self.push_rows::<6, 1>(first_pair, block);
-        self.n += block.len() as u64;
-        self.pairs += block.len() as u64 - 1 + first_pair.is_some() as u64;
+        let first_pair = self.previous;
+        self.push_rows::<0>(first_pair.as_ref(), block);
+        self.push_rows::<4>(first_pair.as_ref(), block);
+        self.end_block(head, last, block.len());
+    }
+
+    /// The counts and the stretch's ends after a block of `len` directions from `head` to
+    /// `last` whose products have been added.
+    #[inline(always)]
+    fn end_block(&mut self, head: &[f64; sh::COUNT], last: &[f64; sh::COUNT], len: usize) {
+        self.n += len as u64;
+        self.pairs += len as u64 - 1 + self.previous.is_some() as u64;
+        self.first.get_or_insert(*features(head));
         self.previous = Some(*features(last));
     }
 
@@ -213,75 +272,35 @@ impl SerialMoments {
         false
     }
 
-    /// The feature sums over `block`: `sum` over its directions, `sum_first` and `sum_second`
-    /// over its pairs, the pair opened by `previous` first.
+    /// Rows `A .. A + 4` of the lag-1 products over `block`, the pair opened by `previous`
+    /// first.
     #[inline(always)]
-    fn push_sums(&mut self, previous: Option<&[f64; DIM]>, block: &[[f64; sh::COUNT]]) {
-        let (mut sum, mut first, mut second) = (self.sum, self.sum_first, self.sum_second);
-        let f0 = features(&block[0]);
-        for a in 0..DIM {
-            sum[a] += f0[a];
-        }
-        if let Some(prev) = previous {
-            for a in 0..DIM {
-                first[a] += prev[a];
-                second[a] += f0[a];
-            }
-        }
-        for pair in block.windows(2) {
-            let (prev, f) = (features(&pair[0]), features(&pair[1]));
-            for a in 0..DIM {
-                sum[a] += f[a];
-                first[a] += prev[a];
-                second[a] += f[a];
-            }
-        }
-        (self.sum, self.sum_first, self.sum_second) = (sum, first, second);
-    }
-
-    /// Rows `A` and `A + 1` of the products over `block`, the pair opened by `previous` first:
-    /// `cross` in all 8 columns, `square` in the `V` four-lane vectors from column `4 (2 - V)`,
-    /// which hold the rows' columns `b >= a`. The square's rows are summed in whole vectors and
-    /// only the columns `b >= a` are kept: below the diagonal the square stays 0.
-    #[inline(always)]
-    fn push_rows<const A: usize, const V: usize>(
+    fn push_rows<const A: usize>(
         &mut self,
         previous: Option<&[f64; DIM]>,
         block: &[[f64; sh::COUNT]],
     ) {
-        const R: usize = 2;
-        let c = DIM - 4 * V;
-        debug_assert!(c <= A && A + R <= DIM);
-        let mut square: [[Lanes; V]; R] =
-            std::array::from_fn(|r| std::array::from_fn(|v| lanes(&self.square[A + r], c + 4 * v)));
+        const R: usize = 4;
+        debug_assert!(A + R <= DIM);
         let mut cross: [[Lanes; 2]; R] =
             std::array::from_fn(|r| [lanes(&self.cross[A + r], 0), lanes(&self.cross[A + r], 4)]);
-        let mut add = |prev: Option<&[f64; DIM]>, f: &[f64; DIM]| {
+        let mut add = |prev: &[f64; DIM], f: &[f64; DIM]| {
             let fv = [lanes(f, 0), lanes(f, 4)];
-            for r in 0..R {
-                for (s, x) in square[r].iter_mut().zip(&fv[2 - V..]) {
-                    add_product(s, f[A + r], x);
-                }
-                if let Some(prev) = prev {
-                    for (s, x) in cross[r].iter_mut().zip(&fv) {
-                        add_product(s, prev[A + r], x);
-                    }
+            for (r, row) in cross.iter_mut().enumerate() {
+                for (s, x) in row.iter_mut().zip(&fv) {
+                    add_product(s, prev[A + r], x);
                 }
             }
         };
-        add(previous, features(&block[0]));
-        for pair in block.windows(2) {
-            add(Some(features(&pair[0])), features(&pair[1]));
+        if let Some(prev) = previous {
+            add(prev, features(&block[0]));
         }
-        for r in 0..R {
-            let (sq, cr) = (&mut self.square[A + r], &mut self.cross[A + r]);
-            for (j, s) in square[r].iter().flatten().enumerate() {
-                if c + j >= A + r {
-                    sq[c + j] = *s;
-                }
-            }
-            for (j, x) in cross[r].iter().flatten().enumerate() {
-                cr[j] = *x;
+        for pair in block.windows(2) {
+            add(features(&pair[0]), features(&pair[1]));
+        }
+        for (r, row) in cross.iter().enumerate() {
+            for (j, x) in row.iter().flatten().enumerate() {
+                self.cross[A + r][j] = *x;
             }
         }
     }
@@ -294,12 +313,14 @@ impl SerialMoments {
         }
         self.n += other.n;
         self.pairs += other.pairs;
-        add(&mut self.sum, &other.sum);
-        add(&mut self.sum_first, &other.sum_first);
-        add(&mut self.sum_second, &other.sum_second);
-        for a in 0..DIM {
-            add(&mut self.square[a], &other.square[a]);
-            add(&mut self.cross[a], &other.cross[a]);
+        add(&mut self.merged_firsts, &other.merged_firsts);
+        add(&mut self.merged_lasts, &other.merged_lasts);
+        if let (Some(first), Some(last)) = (&other.first, &other.previous) {
+            add(&mut self.merged_firsts, first);
+            add(&mut self.merged_lasts, last);
+        }
+        for (a, b) in self.cross.iter_mut().zip(&other.cross) {
+            add(a, b);
         }
     }
 
@@ -308,15 +329,44 @@ impl SerialMoments {
         self.pairs
     }
 
-    /// `(C0, C1)` over the first `k` features.
-    fn moments(&self, k: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    /// The sums of the features, of the pairs' first and second members, and of the
+    /// features' products, from the harmonic sums of the same directions (the type doc).
+    fn feature_sums(&self, harmonics: &SobolevAccumulator) -> FeatureSums {
+        let s = harmonics.polynomial_sums();
         let n = self.n as f64;
+        let sum: [f64; DIM] = std::array::from_fn(|a| s[a]);
+        let ends = |merged: &[f64; DIM], open: &Option<[f64; DIM]>| -> [f64; DIM] {
+            std::array::from_fn(|a| merged[a] + open.map_or(0.0, |f| f[a]))
+        };
+        let (firsts, lasts) = (
+            ends(&self.merged_firsts, &self.first),
+            ends(&self.merged_lasts, &self.previous),
+        );
+        let mut square = [[0.0; DIM]; DIM];
+        for (a, row) in square_coefficients().iter().enumerate() {
+            for (b, (constant, ks)) in row.iter().enumerate().skip(a) {
+                let v = n * constant + ks.iter().zip(s).map(|(c, sk)| c * sk).sum::<f64>();
+                (square[a][b], square[b][a]) = (v, v);
+            }
+        }
+        FeatureSums {
+            n,
+            sum,
+            sum_first: std::array::from_fn(|a| sum[a] - lasts[a]),
+            sum_second: std::array::from_fn(|a| sum[a] - firsts[a]),
+            square,
+        }
+    }
+
+    /// `(C0, C1)` over the first `k` features.
+    fn moments(&self, k: usize, sums: &FeatureSums) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let n = sums.n;
         let np = self.pairs as f64;
-        let mu: Vec<f64> = (0..k).map(|a| self.sum[a] / n).collect();
+        let mu: Vec<f64> = (0..k).map(|a| sums.sum[a] / n).collect();
         let c0 = (0..k)
             .map(|a| {
                 (0..k)
-                    .map(|b| self.square[a.min(b)][a.max(b)] / n - mu[a] * mu[b])
+                    .map(|b| sums.square[a][b] / n - mu[a] * mu[b])
                     .collect()
             })
             .collect();
@@ -325,7 +375,7 @@ impl SerialMoments {
             .map(|a| {
                 (0..k)
                     .map(|b| {
-                        (self.cross[a][b] - self.sum_first[a] * mu[b] - mu[a] * self.sum_second[b])
+                        (self.cross[a][b] - sums.sum_first[a] * mu[b] - mu[a] * sums.sum_second[b])
                             / np
                             + mu[a] * mu[b]
                     })
@@ -336,11 +386,11 @@ impl SerialMoments {
     }
 
     /// The portmanteau statistic over the first `k` features, or `None` when `C0` is singular.
-    fn portmanteau(&self, k: usize) -> Option<f64> {
-        let (c0, c1) = self.moments(k);
+    fn portmanteau(&self, k: usize, sums: &FeatureSums) -> Option<f64> {
+        let (c0, c1) = self.moments(k, sums);
         // Pivots are judged against the raw second moments: a constant feature has a variance
         // that is pure cancellation noise, tiny against its raw moment but not against itself.
-        let raw: Vec<f64> = (0..k).map(|a| self.square[a][a] / self.n as f64).collect();
+        let raw: Vec<f64> = (0..k).map(|a| sums.square[a][a] / sums.n).collect();
         let l = cholesky(&c0, &raw)?;
         // Q / n_p = tr(C1^T C0^-1 C1 C0^-1) = |L^-1 C1 L^-T|_F^2 with C0 = L L^T.
         let x: Vec<Vec<f64>> = (0..k)
@@ -363,11 +413,11 @@ impl SerialMoments {
     /// features (`ω` itself, centred by its mean): the figure to read when `serial-sh-1`
     /// rejects; near 0 for iid directions of any law, -1 for `ω, -ω, ...`, near 1 for a slow
     /// random walk.
-    pub(crate) fn successive_correlation(&self) -> f64 {
+    fn successive_correlation(&self, sums: &FeatureSums) -> f64 {
         if self.pairs == 0 || self.n == 0 {
             return 0.0;
         }
-        let (c0, c1) = self.moments(DIM_1);
+        let (c0, c1) = self.moments(DIM_1, sums);
         let t0: f64 = (0..DIM_1).map(|a| c0[a][a]).sum();
         let t1: f64 = (0..DIM_1).map(|a| c1[a][a]).sum();
         if t0 > 0.0 {
@@ -377,42 +427,49 @@ impl SerialMoments {
         }
     }
 
-    /// The two tests, or both skipped below [`MIN_PAIRS`] pairs or when the directions are too
-    /// degenerate for the features' covariance to be inverted.
+    /// The two tests, from these lag-1 sums and `harmonics`, the harmonic sums of the same
+    /// directions; both skipped below [`MIN_PAIRS`] pairs, when the directions are too
+    /// degenerate for the features' covariance to be inverted, or when `harmonics` is not of
+    /// the same number of directions.
     ///
     /// Metrics: `pairs`; `successive_correlation` on `serial-sh-1`; `log10_p` where the p-value
     /// underflows.
-    pub fn finish(&self) -> Vec<TestOutcome> {
-        let finite = self
-            .sum
+    pub fn finish(&self, harmonics: &SobolevAccumulator) -> Vec<TestOutcome> {
+        let skipped = |reason: String| {
+            NAMES
+                .iter()
+                .map(|n| TestOutcome::skipped(*n, reason.clone()))
+                .collect()
+        };
+        if harmonics.n() != self.n {
+            return skipped(format!(
+                "the harmonic sums are of {} directions and the lag-1 sums of {}: they must be                  of the same directions",
+                harmonics.n(),
+                self.n
+            ));
+        }
+        let finite = harmonics
+            .polynomial_sums()
             .iter()
             .chain(self.cross.iter().flatten())
             .all(|v| v.is_finite());
         if !finite {
-            return NAMES
-                .iter()
-                .map(|n| TestOutcome::skipped(*n, "non-finite directions were pushed"))
-                .collect();
+            return skipped("non-finite directions were pushed".into());
         }
         if self.pairs < MIN_PAIRS {
-            let reason = format!(
-                "{} successive pairs; the chi-square limit of the serial moment tests needs at \
-                 least {MIN_PAIRS}",
+            return skipped(format!(
+                "{} successive pairs; the chi-square limit of the serial moment tests needs at                  least {MIN_PAIRS}",
                 self.pairs
-            );
-            return NAMES
-                .iter()
-                .map(|n| TestOutcome::skipped(*n, reason.clone()))
-                .collect();
+            ));
         }
+        let sums = self.feature_sums(harmonics);
         [DIM_1, DIM]
             .into_iter()
             .zip(NAMES)
-            .map(|(k, name)| match self.portmanteau(k) {
+            .map(|(k, name)| match self.portmanteau(k, &sums) {
                 None => TestOutcome::skipped(
                     name,
-                    "the directions are degenerate (on a curve or a few points): the harmonic \
-                     features' covariance is singular",
+                    "the directions are degenerate (on a curve or a few points): the harmonic                      features' covariance is singular",
                 ),
                 Some(q) => {
                     let mut s = chi_square_limit_stat(name, q, (k * k) as f64);
@@ -420,7 +477,7 @@ impl SerialMoments {
                     if k == DIM_1 {
                         s.metrics.insert(
                             "successive_correlation".into(),
-                            json!(self.successive_correlation()),
+                            json!(self.successive_correlation(&sums)),
                         );
                     }
                     TestOutcome::Ran(s)
@@ -428,6 +485,16 @@ impl SerialMoments {
             })
             .collect()
     }
+}
+
+/// What the moments need besides the lag-1 products ([`SerialMoments::feature_sums`]).
+struct FeatureSums {
+    n: f64,
+    sum: [f64; DIM],
+    sum_first: [f64; DIM],
+    sum_second: [f64; DIM],
+    /// Symmetric.
+    square: [[f64; DIM]; DIM],
 }
 
 /// The lower Cholesky factor of a symmetric positive definite matrix, or `None` when a pivot

@@ -137,6 +137,12 @@ impl SobolevAccumulator {
         self.n
     }
 
+    /// `sum_i P_lm(ω_i)`, the unnormalised sums, in the index order of
+    /// [`super::spherical_harmonics`] (the serial tests derive their moments from them).
+    pub(crate) fn polynomial_sums(&self) -> &[f64; COUNT] {
+        &self.sums
+    }
+
     /// `sum_i Y_lm(ω_i)`, normalised, in the index order of [`super::spherical_harmonics`].
     pub(crate) fn harmonic_sums(&self) -> [f64; COUNT] {
         let c = sh::normalization();

@@ -25,6 +25,7 @@ use crate::geometry::{dot, to_f64, to_frame, Vec3};
 use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::serial::SerialMoments;
+use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::spherical_harmonics::{polynomials_of_block_into, COUNT};
 use crate::stats::two_sample::HarmonicMoments;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
@@ -59,6 +60,9 @@ pub struct StreamSummary {
     pub harmonics: HarmonicMoments,
     /// Lag-1 cross moments (the serial tests).
     pub serial: SerialMoments,
+    /// The plain sums of the harmonic polynomials, from which the serial tests take the rest
+    /// of their moments (empty when they are off).
+    pub serial_harmonics: SobolevAccumulator,
     /// `w = cos theta` about the axis, for the first directions up to the cap.
     pub marginal_w: Vec<f64>,
     /// `phi / 2 pi` about the axis, in [0, 1).
@@ -79,6 +83,7 @@ struct ChunkSums {
     k: u64,
     harmonics: HarmonicMoments,
     serial: SerialMoments,
+    serial_harmonics: SobolevAccumulator,
     marginal_w: Vec<f64>,
     marginal_phi: Vec<f64>,
 }
@@ -126,6 +131,7 @@ impl ComparisonFamily {
             counts: self.empty_counts(),
             harmonics: HarmonicMoments::new(),
             serial: SerialMoments::new(),
+            serial_harmonics: SobolevAccumulator::new(),
             marginal_w: Vec::new(),
             marginal_phi: Vec::new(),
             columns: 3,
@@ -144,6 +150,7 @@ impl ComparisonFamily {
             k,
             harmonics: HarmonicMoments::new(),
             serial: SerialMoments::new(),
+            serial_harmonics: SobolevAccumulator::new(),
             marginal_w: Vec::with_capacity(keep),
             marginal_phi: Vec::with_capacity(keep),
         };
@@ -245,7 +252,11 @@ impl ComparisonFamily {
                 let mut polys = [[0.0; COUNT]; HARMONIC_BLOCK];
                 for block in units.chunks(HARMONIC_BLOCK) {
                     let polys = &mut polys[..block.len()];
-                    polynomials_of_block_into::<COUNT, false>(block, polys, &mut [0.0; COUNT]);
+                    if serial {
+                        sums.serial_harmonics.push_block::<COUNT>(block, polys);
+                    } else {
+                        polynomials_of_block_into::<COUNT, false>(block, polys, &mut [0.0; COUNT]);
+                    }
                     sums.harmonics.push_block(polys);
                     if serial {
                         sums.serial.push_block(polys);
@@ -280,6 +291,7 @@ impl ComparisonFamily {
         for c in chunks {
             s.harmonics.merge(&c.harmonics);
             s.serial.merge(&c.serial);
+            s.serial_harmonics.merge(&c.serial_harmonics);
             s.marginal_w.extend(c.marginal_w);
             s.marginal_phi.extend(c.marginal_phi);
         }

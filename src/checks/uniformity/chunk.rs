@@ -9,7 +9,6 @@ use crate::geometry::{to_f64, to_frame, Vec3};
 use crate::real::Real;
 use crate::stats::serial::{SerialMoments, FEATURES};
 use crate::stats::sobolev::SobolevAccumulator;
-use crate::stats::spherical_harmonics::polynomials_of_block_into;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::targets::{
     azimuth_about_z, uniform_with_azimuth_of, uniform_with_azimuth_of_block, Target,
@@ -120,14 +119,11 @@ impl UniformityFamily {
                     let polys = &mut polys[..block.len()];
                     // The Sobolev sums are made as the polynomials are; only the serial
                     // tests' features are stored, for them to read back.
-                    match (sobolev, serial) {
-                        (true, true) => sums.sobolev.push_block::<FEATURES>(block, polys),
-                        (true, false) => sums.sobolev.push_block::<0>(block, &mut []),
-                        (false, _) => polynomials_of_block_into::<FEATURES, false>(
-                            block,
-                            polys,
-                            &mut [0.0; HARMONICS],
-                        ),
+                    // (The serial tests take the rest of their moments from the same sums.)
+                    if serial {
+                        sums.sobolev.push_block::<FEATURES>(block, polys);
+                    } else if sobolev {
+                        sums.sobolev.push_block::<0>(block, &mut []);
                     }
                     if serial {
                         sums.serial.push_block(polys);

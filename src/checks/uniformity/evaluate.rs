@@ -187,7 +187,7 @@ fn push_outcomes(outcomes: Vec<TestOutcome>, tests: &mut Vec<FamilyTest>) {
 
 /// The lag-1 portmanteau statistics and the chi-square of independence of successive pairs.
 fn serial_tests(sp: &SerialPairs, data: &FamilyData, tests: &mut Vec<FamilyTest>) {
-    push_outcomes(data.serial.finish(), tests);
+    push_outcomes(data.serial.finish(&data.sobolev), tests);
     let name = format!("serial-cube-{}-chi2", sp.m);
     let pairs = independence_chi_square(&name, &data.serial_counts, sp.partition.len());
     let result = as_result(Ok(pairs), &name);
