@@ -345,7 +345,7 @@ impl SerialMoments {
         let mut square = [[0.0; DIM]; DIM];
         for (a, row) in square_coefficients().iter().enumerate() {
             for (b, (constant, ks)) in row.iter().enumerate().skip(a) {
-                let v = n * constant + ks.iter().zip(s).map(|(c, sk)| c * sk).sum::<f64>();
+                let v = n * constant + ks.iter().zip(&s).map(|(c, sk)| c * sk).sum::<f64>();
                 (square[a][b], square[b][a]) = (v, v);
             }
         }
@@ -450,9 +450,9 @@ impl SerialMoments {
         }
         let finite = harmonics
             .polynomial_sums()
-            .iter()
-            .chain(self.cross.iter().flatten())
-            .all(|v| v.is_finite());
+            .into_iter()
+            .chain(self.cross.iter().flatten().copied())
+            .all(f64::is_finite);
         if !finite {
             return skipped("non-finite directions were pushed".into());
         }

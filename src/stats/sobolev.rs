@@ -55,11 +55,12 @@ pub const NAMES: [&str; 5] = [
 /// n = 20 1.5 times. `tests/stats_calibration.rs` checks calibration at n = 100.
 pub const MIN_SAMPLES: u64 = 100;
 
-/// Running sums of the 24 harmonic polynomials over the directions seen.
+/// Running sums of the 24 harmonic polynomials over the directions seen, each as eight
+/// interleaved partial sums ([`sh::LaneSums`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SobolevAccumulator {
     n: u64,
-    sums: [f64; COUNT],
+    sums: sh::LaneSums,
 }
 
 impl SobolevAccumulator {
@@ -80,8 +81,9 @@ impl SobolevAccumulator {
     /// (the family shares them with the serial tests).
     #[inline(always)]
     pub(crate) fn push_polynomials(&mut self, p: &[f64; COUNT]) {
+        let lane = (self.n % sh::SUM_LANES as u64) as usize;
         for (s, v) in self.sums.iter_mut().zip(p) {
-            *s += v;
+            s[lane] += v;
         }
         self.n += 1;
     }
@@ -97,37 +99,24 @@ impl SobolevAccumulator {
         dirs: &[Vec3<f64>],
         polys: &mut [[f64; COUNT]],
     ) {
-        sh::polynomials_of_block_into::<STORED, true>(dirs, polys, &mut self.sums);
+        let first = (self.n % sh::SUM_LANES as u64) as usize;
+        sh::polynomials_of_block_into::<STORED, true>(dirs, polys, &mut self.sums, first);
         self.n += dirs.len() as u64;
     }
 
-    /// Adds many unit directions; the same sums as pushing them one by one up to rounding
-    /// order, about twice as fast (four independent partial sums let the compiler vectorise).
+    /// Adds many unit directions: the same sums as pushing them one by one, bit for bit, in
+    /// vector lanes where the CPU has them.
     pub fn push_all(&mut self, omegas: &[Vec3<f64>]) {
-        let mut lanes = [[0.0f64; COUNT]; 4];
-        let mut chunks = omegas.chunks_exact(4);
-        for c in &mut chunks {
-            for (lane, &omega) in lanes.iter_mut().zip(c) {
-                let p = sh::polynomials(omega);
-                for (s, v) in lane.iter_mut().zip(p) {
-                    *s += v;
-                }
-            }
-        }
-        for (i, s) in self.sums.iter_mut().enumerate() {
-            *s += (lanes[0][i] + lanes[1][i]) + (lanes[2][i] + lanes[3][i]);
-        }
-        self.n += (omegas.len() - chunks.remainder().len()) as u64;
-        for &omega in chunks.remainder() {
-            self.push(omega);
-        }
+        self.push_block::<0>(omegas, &mut []);
     }
 
     /// Adds another accumulator's directions. Merge chunks in a fixed order for
     /// bit-identical results.
     pub fn merge(&mut self, other: &SobolevAccumulator) {
         for (s, v) in self.sums.iter_mut().zip(&other.sums) {
-            *s += v;
+            for (a, b) in s.iter_mut().zip(v) {
+                *a += b;
+            }
         }
         self.n += other.n;
     }
@@ -139,14 +128,15 @@ impl SobolevAccumulator {
 
     /// `sum_i P_lm(ω_i)`, the unnormalised sums, in the index order of
     /// [`super::spherical_harmonics`] (the serial tests derive their moments from them).
-    pub(crate) fn polynomial_sums(&self) -> &[f64; COUNT] {
-        &self.sums
+    pub(crate) fn polynomial_sums(&self) -> [f64; COUNT] {
+        self.sums.map(|lanes| sh::combined(&lanes))
     }
 
     /// `sum_i Y_lm(ω_i)`, normalised, in the index order of [`super::spherical_harmonics`].
     pub(crate) fn harmonic_sums(&self) -> [f64; COUNT] {
         let c = sh::normalization();
-        std::array::from_fn(|i| c[i] * self.sums[i])
+        let s = self.polynomial_sums();
+        std::array::from_fn(|i| c[i] * s[i])
     }
 
     /// `S_1 .. S_4` (see the module documentation); zeros when empty.
@@ -231,8 +221,10 @@ mod tests {
     }
 
     /// The block form, storing all the rows, the first eight columns or nothing, gives the
-    /// sums of `push` one at a time and the rows of `polynomials`, bit for bit, for blocks of every length around the
-    /// four-direction steps (the vector path where the CPU has AVX2, the scalar loop otherwise).
+    /// sums of `push` one at a time and the rows of `polynomials`, bit for bit, for blocks of
+    /// every length around the four- and eight-direction steps, blocks that start in any of
+    /// the eight sum lanes among them (the vector path the CPU has, the scalar loop
+    /// otherwise).
     #[test]
     fn push_block_is_push_one_at_a_time_bit_for_bit() {
         let mut rng = chunk_rng(8, 0, 0);
@@ -271,14 +263,18 @@ mod tests {
                 }
             }
             assert_eq!(
-                bits(&low_sums.sums),
-                bits(&one.sums),
+                bits(low_sums.sums.as_flattened()),
+                bits(one.sums.as_flattened()),
                 "blocks of {block_len}"
             );
-            assert_eq!(bits(&rows.sums), bits(&one.sums), "blocks of {block_len}");
             assert_eq!(
-                bits(&sums_only.sums),
-                bits(&one.sums),
+                bits(rows.sums.as_flattened()),
+                bits(one.sums.as_flattened()),
+                "blocks of {block_len}"
+            );
+            assert_eq!(
+                bits(sums_only.sums.as_flattened()),
+                bits(one.sums.as_flattened()),
                 "blocks of {block_len}"
             );
             assert_eq!((rows.n, sums_only.n), (one.n, one.n));
@@ -366,14 +362,11 @@ mod tests {
                 sum[i] = t;
             }
         }
+        let got = acc.polynomial_sums();
         for i in 0..COUNT {
             let exact = sum[i] + comp[i];
             // Null standard deviation of a sum is about sqrt(n) = 1e3; demand 1e-9 of it.
-            assert!(
-                (acc.sums[i] - exact).abs() < 1e-6,
-                "{i}: {} vs {exact}",
-                acc.sums[i]
-            );
+            assert!((got[i] - exact).abs() < 1e-6, "{i}: {} vs {exact}", got[i]);
         }
     }
 

@@ -28,19 +28,38 @@ pub const fn index(l: usize, m: isize) -> usize {
     (l * l - 1 + l).wrapping_add_signed(m)
 }
 
+/// Partial sums of each of the [`COUNT`] polynomials over a stream: `sums[k][j]` adds, in
+/// stream order, the values `P_k(ω_i)` of the directions with `i = j (mod SUM_LANES)`. Eight
+/// interleaved sums, not one, so that eight directions in AVX-512 lanes add into them lane by
+/// lane, without transposing them into rows and without a chain of dependent additions; the
+/// stream's sum is [`combined`] of them.
+pub(crate) type LaneSums = [[f64; SUM_LANES]; COUNT];
+
+/// The number of interleaved partial sums of [`LaneSums`].
+pub(crate) const SUM_LANES: usize = 8;
+
+/// The stream's sum from its [`SUM_LANES`] partial sums, in a fixed pairwise order.
+#[inline]
+pub(crate) fn combined(lanes: &[f64; SUM_LANES]) -> f64 {
+    let [a, b, c, d, e, f, g, h] = *lanes;
+    ((a + b) + (c + d)) + ((e + f) + (g + h))
+}
+
 /// The polynomials of a block of directions: the first `STORED` (0, or a multiple of 4 up to
 /// [`COUNT`]) of each go to its row of `out`, `out[i][..STORED] =
 /// polynomials(dirs[i])[..STORED]` (`out` as long as `dirs` unless `STORED` is 0; the rest of
-/// each row is left as it was); with `SUM`, each direction's polynomials added to `sums` in
-/// stream order, `sums[k] += polynomials(dirs[i])[k]` for `i = 0, 1, ...`. The same bits as
-/// that scalar loop, eight directions a step in AVX-512 lanes where the CPU has AVX-512
-/// (`spherical_harmonics_avx512`), else four in AVX2 lanes where it has AVX2
-/// (`spherical_harmonics_avx2`).
+/// each row is left as it was); with `SUM`, each direction's polynomials added to the partial
+/// sums of its lane, `sums[k][(first + i) % SUM_LANES] += polynomials(dirs[i])[k]` for `i =
+/// 0, 1, ...` (`first`, the lane of the block's first direction, is the number of directions
+/// summed before it, modulo [`SUM_LANES`]). The same bits as that scalar loop, eight
+/// directions a step in AVX-512 lanes where the CPU has AVX-512 (`spherical_harmonics_avx512`),
+/// else four in AVX2 lanes where it has AVX2 (`spherical_harmonics_avx2`).
 #[inline]
 pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
     dirs: &[Vec3<f64>],
     out: &mut [[f64; COUNT]],
-    sums: &mut [f64; COUNT],
+    sums: &mut LaneSums,
+    first: usize,
 ) {
     const { assert!(STORED % 4 == 0 && STORED <= COUNT) };
     assert!(
@@ -48,7 +67,7 @@ pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
         "one row a direction"
     );
     #[cfg(target_arch = "x86_64")]
-    if polynomials_of_block_avx512::<STORED, SUM>(dirs, out, sums) {
+    if polynomials_of_block_avx512::<STORED, SUM>(dirs, out, sums, first) {
         return;
     }
     #[cfg(target_arch = "x86_64")]
@@ -56,11 +75,11 @@ pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
         // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
         return unsafe {
             super::spherical_harmonics_avx2::polynomials_of_block_avx2::<STORED, SUM>(
-                dirs, out, sums,
+                dirs, out, sums, first,
             )
         };
     }
-    polynomials_of_block_one_by_one::<STORED, SUM>(dirs, out, sums);
+    polynomials_of_block_one_by_one::<STORED, SUM>(dirs, out, sums, first);
 }
 
 /// [`polynomials_of_block_into`] in AVX-512 lanes if the CPU has them; false if it did not
@@ -71,7 +90,8 @@ pub(crate) fn polynomials_of_block_into<const STORED: usize, const SUM: bool>(
 fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
     dirs: &[Vec3<f64>],
     out: &mut [[f64; COUNT]],
-    sums: &mut [f64; COUNT],
+    sums: &mut LaneSums,
+    first: usize,
 ) -> bool {
     let has = crate::fastmath::avx512_detected();
     if has {
@@ -79,7 +99,7 @@ fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
         // for.
         unsafe {
             super::spherical_harmonics_avx512::polynomials_of_block_avx512::<STORED, SUM>(
-                dirs, out, sums,
+                dirs, out, sums, first,
             )
         };
     }
@@ -92,24 +112,27 @@ fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
 fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
     _: &[Vec3<f64>],
     _: &mut [[f64; COUNT]],
-    _: &mut [f64; COUNT],
+    _: &mut LaneSums,
+    _: usize,
 ) -> bool {
     false
 }
 
 /// [`polynomials_of_block_into`] one direction at a time: the definition, the baseline
-/// path, and the vector path's last one to three directions.
+/// path, and the vector paths' directions before and after their whole steps.
 #[inline(always)]
 pub(super) fn polynomials_of_block_one_by_one<const STORED: usize, const SUM: bool>(
     dirs: &[Vec3<f64>],
     out: &mut [[f64; COUNT]],
-    sums: &mut [f64; COUNT],
+    sums: &mut LaneSums,
+    first: usize,
 ) {
     for (i, &d) in dirs.iter().enumerate() {
         let p = polynomials(d);
         if SUM {
+            let lane = (first + i) % SUM_LANES;
             for (s, v) in sums.iter_mut().zip(&p) {
-                *s += v;
+                s[lane] += v;
             }
         }
         if STORED > 0 {
@@ -325,20 +348,36 @@ mod tests {
         fn compare<const STORED: usize, const SUM: bool>(
             dirs: &[Vec3<f64>],
             form: &str,
-            run: impl Fn(&[Vec3<f64>], &mut [[f64; COUNT]], &mut [f64; COUNT]),
+            run: impl Fn(&[Vec3<f64>], &mut [[f64; COUNT]], &mut LaneSums, usize),
         ) {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            for len in (0..=20).chain([63, 64, 65, dirs.len()]) {
+            for (len, first) in (0..=20)
+                .chain([63, 64, 65, dirs.len()])
+                .flat_map(|len| [(len, 0), (len, 3), (len, 7)])
+            {
                 let block = &dirs[..len];
                 let rows = if STORED > 0 { len } else { 0 };
                 let (mut want, mut got) =
                     (vec![[f64::NAN; COUNT]; rows], vec![[f64::NAN; COUNT]; rows]);
-                let start: [f64; COUNT] = std::array::from_fn(|k| 0.25 * k as f64 - 1.0);
+                let start: LaneSums = std::array::from_fn(|k| {
+                    std::array::from_fn(|j| 0.25 * k as f64 - 1.0 + 0.125 * j as f64)
+                });
                 let (mut want_sums, mut got_sums) = (start, start);
-                polynomials_of_block_one_by_one::<STORED, SUM>(block, &mut want, &mut want_sums);
-                run(block, &mut got, &mut got_sums);
-                let at = format!("{form}, STORED {STORED}, SUM {SUM}, {len} directions");
-                assert_eq!(bits(&got_sums), bits(&want_sums), "sums: {at}");
+                polynomials_of_block_one_by_one::<STORED, SUM>(
+                    block,
+                    &mut want,
+                    &mut want_sums,
+                    first,
+                );
+                run(block, &mut got, &mut got_sums, first);
+                let at = format!(
+                    "{form}, STORED {STORED}, SUM {SUM}, {len} directions from lane {first}"
+                );
+                assert_eq!(
+                    bits(got_sums.as_flattened()),
+                    bits(want_sums.as_flattened()),
+                    "sums: {at}"
+                );
                 for (g, w) in got.iter().zip(&want) {
                     // Columns past STORED keep their NaN in both.
                     assert_eq!(bits(g), bits(w), "rows: {at}");
@@ -349,20 +388,20 @@ mod tests {
             macro_rules! forms {
                 ($stored:literal, $sum:literal) => {
                     if std::arch::is_x86_feature_detected!("avx2") {
-                        compare::<$stored, $sum>(dirs, "AVX2", |d, o, s| unsafe {
+                        compare::<$stored, $sum>(dirs, "AVX2", |d, o, s, f| unsafe {
                             // SAFETY: the CPU has AVX2.
                             super::super::spherical_harmonics_avx2::polynomials_of_block_avx2::<
                                 $stored,
                                 $sum,
-                            >(d, o, s)
+                            >(d, o, s, f)
                         });
                     }
-                    compare::<$stored, $sum>(dirs, "widest", |d, o, s| {
-                        polynomials_of_block_into::<$stored, $sum>(d, o, s)
+                    compare::<$stored, $sum>(dirs, "widest", |d, o, s, f| {
+                        polynomials_of_block_into::<$stored, $sum>(d, o, s, f)
                     });
-                    compare::<$stored, $sum>(dirs, "AVX-512 set aside", |d, o, s| {
+                    compare::<$stored, $sum>(dirs, "AVX-512 set aside", |d, o, s, f| {
                         crate::fastmath::without_avx512(|| {
-                            polynomials_of_block_into::<$stored, $sum>(d, o, s)
+                            polynomials_of_block_into::<$stored, $sum>(d, o, s, f)
                         })
                     });
                 };

@@ -8,19 +8,22 @@
 //! compiler's code for it stores many of the 24 values one f64 at a time. Here four directions
 //! are de-interleaved into lanes (six shuffles), evaluated in 24 vector expressions
 //! ([`super::spherical_harmonics_lanes`], shared with the AVX-512 form), and
-//! transposed back, four harmonics at a time, into rows of one direction (eight shuffles per
-//! four harmonics). The rows go to the caller's buffer, when it wants them, and into the
-//! sums, which stay in six registers through the block, when it wants those: the Sobolev
-//! tests then never store or reload the polynomials.
+//! added, lane by lane, into the partial sums of their lanes
+//! ([`super::spherical_harmonics::LaneSums`]; four directions are half of the eight lanes, so
+//! successive steps take turns). Only the rows the caller stores are transposed back, four
+//! harmonics at a time, into rows of one direction (eight shuffles per four harmonics).
 
-use super::spherical_harmonics::{polynomials_of_block_one_by_one, COUNT};
+use super::spherical_harmonics::{polynomials_of_block_one_by_one, LaneSums, COUNT, SUM_LANES};
 use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
 use std::arch::x86_64::*;
 
-/// `out[i][..STORED] = polynomials(dirs[i])[..STORED]` for each `i`, and each direction's
-/// polynomials added to `sums` in stream order (with `SUM`), as
+/// Directions a step: the f64 lanes of a 256-bit register, half of the partial sums.
+const STEP: usize = 4;
+
+/// `out[i][..STORED] = polynomials(dirs[i])[..STORED]` for each `i`, and (with `SUM`) each
+/// direction's polynomials added to the partial sums of its lane, as
 /// [`super::spherical_harmonics::polynomials_of_block_into`] says.
 ///
 /// # Safety
@@ -30,24 +33,41 @@ use std::arch::x86_64::*;
 pub(super) unsafe fn polynomials_of_block_avx2<const STORED: usize, const SUM: bool>(
     dirs: &[Vec3<f64>],
     out: &mut [[f64; COUNT]],
-    sums: &mut [f64; COUNT],
+    sums: &mut LaneSums,
+    first: usize,
 ) {
     debug_assert!(STORED % 4 == 0 && STORED <= COUNT);
     debug_assert!(STORED == 0 || out.len() == dirs.len());
-    // The 24 polynomials and the six sums do not fit in 16 registers: some are spilled.
+    // The 24 polynomials and the 48 half sums do not fit in 16 registers: many are spilled.
     realign_frame();
-    let groups = COUNT / 4;
-    // The sums in six registers for the whole block; lane j of `acc[g]` is sum 4g + j.
-    let mut acc = [_mm256_setzero_pd(); COUNT / 4];
+    // One by one up to the first direction of lane 0: then step i's lane j is sum lane
+    // 4 (i mod 2) + j.
+    let head = if SUM {
+        (SUM_LANES - first % SUM_LANES) % SUM_LANES
+    } else {
+        0
+    }
+    .min(dirs.len());
+    let (head_rows, out) = if STORED > 0 {
+        out.split_at_mut(head)
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[..head], head_rows, sums, first);
+    let (dirs, first) = (&dirs[head..], first + head);
+    // `acc[k][h]`: the partial sums 4h..4h + 4 of polynomial k.
+    let mut acc = [[_mm256_setzero_pd(); 2]; COUNT];
     if SUM {
-        for (g, a) in acc.iter_mut().enumerate() {
-            // SAFETY: entries 4g..4g + 4 of COUNT = 24.
-            *a = unsafe { _mm256_loadu_pd(sums.as_ptr().add(4 * g)) };
+        for (a, s) in acc.iter_mut().zip(sums.iter()) {
+            for (h, half) in a.iter_mut().enumerate() {
+                // SAFETY: partial sums 4h..4h + 4 of eight.
+                *half = unsafe { _mm256_loadu_pd(s.as_ptr().add(STEP * h)) };
+            }
         }
     }
-    let steps = dirs.len() / 4;
+    let steps = dirs.len() / STEP;
     for i in 0..steps {
-        let f = dirs[4 * i..4 * i + 4].as_flattened();
+        let f = dirs[STEP * i..STEP * i + STEP].as_flattened();
         // SAFETY: `f` is twelve consecutive f64.
         let (a, b, c) = unsafe {
             (
@@ -58,33 +78,38 @@ pub(super) unsafe fn polynomials_of_block_avx2<const STORED: usize, const SUM: b
         };
         let [x, y, z] = lanes_of_triples(a, b, c);
         let p = polynomial_lanes(x, y, z);
-        for g in 0..groups {
-            let t = transpose(p[4 * g], p[4 * g + 1], p[4 * g + 2], p[4 * g + 3]);
-            if 4 * g < STORED {
-                for (row, v) in out[4 * i..4 * i + 4].iter_mut().zip(t) {
-                    // SAFETY: columns 4g..4g + 4 of a row of COUNT = 24.
-                    unsafe { _mm256_storeu_pd(row.as_mut_ptr().add(4 * g), v) };
-                }
+        for g in 0..COUNT / 4 {
+            if 4 * g >= STORED {
+                break;
             }
-            if SUM {
-                // Direction by direction, as the scalar loop adds them.
-                acc[g] = acc[g].add(t[0]).add(t[1]).add(t[2]).add(t[3]);
+            let t = transpose(p[4 * g], p[4 * g + 1], p[4 * g + 2], p[4 * g + 3]);
+            for (row, v) in out[STEP * i..STEP * i + STEP].iter_mut().zip(t) {
+                // SAFETY: columns 4g..4g + 4 of a row of COUNT = 24.
+                unsafe { _mm256_storeu_pd(row.as_mut_ptr().add(4 * g), v) };
+            }
+        }
+        if SUM {
+            for (a, v) in acc.iter_mut().zip(p) {
+                a[i % 2] = a[i % 2].add(v);
             }
         }
     }
     if SUM {
-        for (g, a) in acc.iter().enumerate() {
-            // SAFETY: entries 4g..4g + 4 of COUNT = 24.
-            unsafe { _mm256_storeu_pd(sums.as_mut_ptr().add(4 * g), *a) };
+        for (a, s) in acc.iter().zip(sums.iter_mut()) {
+            for (h, half) in a.iter().enumerate() {
+                // SAFETY: partial sums 4h..4h + 4 of eight.
+                unsafe { _mm256_storeu_pd(s.as_mut_ptr().add(STEP * h), *half) };
+            }
         }
     }
     // The one to three directions left over, after the sums are back in `sums`.
     let tail: &mut [[f64; COUNT]] = if STORED > 0 {
-        &mut out[4 * steps..]
+        &mut out[STEP * steps..]
     } else {
         &mut []
     };
-    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[4 * steps..], tail, sums);
+    let rest = &dirs[STEP * steps..];
+    polynomials_of_block_one_by_one::<STORED, SUM>(rest, tail, sums, first + STEP * steps);
 }
 
 /// `x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3` to `[x, y, z]`, four lanes each.

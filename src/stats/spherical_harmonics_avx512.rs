@@ -5,25 +5,29 @@
 //! computes [`super::spherical_harmonics::polynomials`] with the same IEEE operations in the
 //! same order (the module enables AVX-512 Foundation alone, and Rust never fuses a product
 //! into a sum by itself), so the rows and every sum over them are the scalar loop's bits.
-//! Eight directions are de-interleaved into lanes by six two-source permutes, evaluated in the
-//! same 24 vector expressions ([`super::spherical_harmonics_lanes`]), and transposed back eight harmonics at a time (24 shuffles per eight
-//! harmonics, against 32 for the same 64 values in four-lane blocks); the three groups of sums
-//! stay in three registers through the block and add the directions in stream order.
+//! Eight directions are de-interleaved into lanes by six two-source permutes and evaluated in
+//! the same 24 vector expressions ([`super::spherical_harmonics_lanes`]). Each register of a
+//! polynomial then adds, lane by lane, into the eight partial sums of that polynomial
+//! ([`super::spherical_harmonics::LaneSums`]: lane j sums the directions `i = j mod 8`), so
+//! the sums need no transposition; only the stored rows are transposed back, eight harmonics
+//! at a time (24 shuffles per eight harmonics, against 32 for the same 64 values in four-lane
+//! blocks).
 //!
 //! The `avx512*` target features and intrinsics need Rust 1.89; older compilers build only
 //! the AVX2 and baseline paths.
 
-use super::spherical_harmonics::{polynomials_of_block_one_by_one, COUNT};
+use super::spherical_harmonics::{polynomials_of_block_one_by_one, LaneSums, COUNT, SUM_LANES};
 use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
 use std::arch::x86_64::*;
 
-/// Directions a step: the f64 lanes of a 512-bit register.
+/// Directions a step: the f64 lanes of a 512-bit register, one a partial sum.
 const STEP: usize = 8;
+const _: () = assert!(STEP == SUM_LANES);
 
-/// `out[i][..STORED] = polynomials(dirs[i])[..STORED]` for each `i`, and each direction's
-/// polynomials added to `sums` in stream order (with `SUM`), as
+/// `out[i][..STORED] = polynomials(dirs[i])[..STORED]` for each `i`, and (with `SUM`) each
+/// direction's polynomials added to the partial sums of its lane, as
 /// [`super::spherical_harmonics::polynomials_of_block_into`] says.
 ///
 /// # Safety
@@ -34,19 +38,31 @@ const STEP: usize = 8;
 pub(super) unsafe fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
     dirs: &[Vec3<f64>],
     out: &mut [[f64; COUNT]],
-    sums: &mut [f64; COUNT],
+    sums: &mut LaneSums,
+    first: usize,
 ) {
     debug_assert!(STORED % 4 == 0 && STORED <= COUNT);
     debug_assert!(STORED == 0 || out.len() == dirs.len());
     // 64-byte spill slots, one cache line each.
     realign_frame();
-    const GROUPS: usize = COUNT / STEP;
-    // Lane j of `acc[g]` is sum 8g + j.
-    let mut acc = [_mm512_setzero_pd(); GROUPS];
+    // One by one up to the first direction of lane 0, so that each step's lane j is sum lane
+    // j.
+    let head = if SUM { (STEP - first % STEP) % STEP } else { 0 }.min(dirs.len());
+    let (head_rows, out) = if STORED > 0 {
+        out.split_at_mut(head)
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[..head], head_rows, sums, first);
+    let (dirs, first) = (&dirs[head..], first + head);
+    // The partial sums of polynomial k in `acc[k]`, lane j the sum of lane j: the directions
+    // of a step add into them lane by lane, with no transposition and no chain of additions
+    // through one register.
+    let mut acc = [_mm512_setzero_pd(); COUNT];
     if SUM {
-        for (g, a) in acc.iter_mut().enumerate() {
-            // SAFETY: entries 8g..8g + 8 of COUNT = 24.
-            *a = unsafe { _mm512_loadu_pd(sums.as_ptr().add(STEP * g)) };
+        for (a, s) in acc.iter_mut().zip(sums.iter()) {
+            // SAFETY: the eight partial sums of one polynomial.
+            *a = unsafe { _mm512_loadu_pd(s.as_ptr()) };
         }
     }
     let steps = dirs.len() / STEP;
@@ -62,35 +78,35 @@ pub(super) unsafe fn polynomials_of_block_avx512<const STORED: usize, const SUM:
         };
         let [x, y, z] = lanes_of_triples(a, b, c);
         let p = polynomial_lanes(x, y, z);
-        for g in 0..GROUPS {
+        for g in 0..COUNT / STEP {
+            if STEP * g >= STORED {
+                break;
+            }
             let h = &p[STEP * g..STEP * g + STEP];
             let t = transpose([h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7]]);
-            if STEP * g < STORED {
-                for (row, v) in out[STEP * i..STEP * i + STEP].iter_mut().zip(t) {
-                    let at = row.as_mut_ptr().wrapping_add(STEP * g);
-                    if STEP * g + STEP <= STORED {
-                        // SAFETY: columns 8g..8g + 8 of a row of COUNT = 24.
-                        unsafe { _mm512_storeu_pd(at, v) };
-                    } else {
-                        // STORED = 8g + 4: the group's first four columns only.
-                        // SAFETY: columns 8g..8g + 4 of a row of COUNT = 24; the masked-off
-                        // lanes are not written.
-                        unsafe { _mm512_mask_storeu_pd(at, 0x0f, v) };
-                    }
+            for (row, v) in out[STEP * i..STEP * i + STEP].iter_mut().zip(t) {
+                let at = row.as_mut_ptr().wrapping_add(STEP * g);
+                if STEP * g + STEP <= STORED {
+                    // SAFETY: columns 8g..8g + 8 of a row of COUNT = 24.
+                    unsafe { _mm512_storeu_pd(at, v) };
+                } else {
+                    // STORED = 8g + 4: the group's first four columns only.
+                    // SAFETY: columns 8g..8g + 4 of a row of COUNT = 24; the masked-off
+                    // lanes are not written.
+                    unsafe { _mm512_mask_storeu_pd(at, 0x0f, v) };
                 }
             }
-            if SUM {
-                // Direction by direction, as the scalar loop adds them.
-                for v in t {
-                    acc[g] = acc[g].add(v);
-                }
+        }
+        if SUM {
+            for (a, v) in acc.iter_mut().zip(p) {
+                *a = a.add(v);
             }
         }
     }
     if SUM {
-        for (g, a) in acc.iter().enumerate() {
-            // SAFETY: entries 8g..8g + 8 of COUNT = 24.
-            unsafe { _mm512_storeu_pd(sums.as_mut_ptr().add(STEP * g), *a) };
+        for (a, s) in acc.iter().zip(sums.iter_mut()) {
+            // SAFETY: the eight partial sums of one polynomial.
+            unsafe { _mm512_storeu_pd(s.as_mut_ptr(), *a) };
         }
     }
     // The one to seven directions left over, after the sums are back in `sums`.
@@ -99,7 +115,8 @@ pub(super) unsafe fn polynomials_of_block_avx512<const STORED: usize, const SUM:
     } else {
         &mut []
     };
-    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[STEP * steps..], tail, sums);
+    let rest = &dirs[STEP * steps..];
+    polynomials_of_block_one_by_one::<STORED, SUM>(rest, tail, sums, first + STEP * steps);
 }
 
 /// Eight triples `x0 y0 z0 x1 y1 z1 ...` in three registers to `[x, y, z]`, eight lanes

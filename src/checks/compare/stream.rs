@@ -26,7 +26,7 @@ use crate::real::{Precision, Real};
 use crate::samplers::Sampler;
 use crate::stats::serial::SerialMoments;
 use crate::stats::sobolev::SobolevAccumulator;
-use crate::stats::spherical_harmonics::{polynomials_of_block_into, COUNT};
+use crate::stats::spherical_harmonics::{polynomials_of_block_into, COUNT, SUM_LANES};
 use crate::stats::two_sample::HarmonicMoments;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::targets::{azimuth_about_z, Target};
@@ -255,7 +255,12 @@ impl ComparisonFamily {
                     if serial {
                         sums.serial_harmonics.push_block::<COUNT>(block, polys);
                     } else {
-                        polynomials_of_block_into::<COUNT, false>(block, polys, &mut [0.0; COUNT]);
+                        polynomials_of_block_into::<COUNT, false>(
+                            block,
+                            polys,
+                            &mut [[0.0; SUM_LANES]; COUNT],
+                            0,
+                        );
                     }
                     sums.harmonics.push_block(polys);
                     if serial {
