@@ -151,7 +151,6 @@ impl Partition for LatLongCells {
                 let mut buckets = [(0u32, 0u32); LOOKUP_BLOCK];
                 let mut cells = [0u32; LOOKUP_BLOCK];
                 let (rows, columns) = (&self.neg_cos_edges, &self.diamond_edges);
-                let uncrowded = !rows.crowded() && !columns.crowded();
                 let (nphi, last_row, last_column) = (
                     self.nphi as u32,
                     self.ntheta as u32 - 1,
@@ -166,12 +165,14 @@ impl Partition for LatLongCells {
                         *b = (rows.bucket(nz) as u32, columns.bucket(diamond) as u32);
                         any_nan |= nz.is_nan();
                     }
-                    if uncrowded {
-                        // No branch and no bounds check (the compiler keeps the table reads
-                        // scalar: AVX2 gathers cost as much on Zen 3); a NaN key gives some
-                        // cell in range here, whose count is moved below to the exact one.
+                    if let (Some(row_table), Some(column_table)) =
+                        (rows.sparse_view(), columns.sparse_view())
+                    {
+                        // No branch and no bounds check, one edge read a table (the AVX-512
+                        // build gathers; the AVX2 one reads one at a time: AVX2 gathers cost as
+                        // much on Zen 3); a NaN key gives some cell in range here, whose count
+                        // is moved below to the exact one.
                         let cells = &mut cells[..block.len()];
-                        let (row_table, column_table) = (rows.uncrowded(), columns.uncrowded());
                         for ((c, &(nz, diamond)), &(row, column)) in
                             cells.iter_mut().zip(&keys).zip(&buckets)
                         {

@@ -38,20 +38,24 @@ pub(crate) struct SortedEdges {
     next: Vec<[f64; 2]>,
     /// Whether some bucket holds more than two edges, so that a look-up may need to step on.
     crowded: bool,
+    /// `first[b] = next[b][0]`, when no bucket holds more than one edge (else empty): the one
+    /// edge a look-up then compares with.
+    first: Vec<f64>,
 }
 
 impl SortedEdges {
     /// `edges` increasing (not checked here; every caller builds them so), spanning
     /// `[lo, hi]`, with the fewest buckets (a power of two, at most `max_buckets`) that hold
-    /// no more than two edges each: a small table stays in the L1 cache beside the rest of a
-    /// look-up's data. If even `max_buckets` is too coarse for that, the table has
-    /// `max_buckets` and a look-up may step on.
+    /// no more than one edge each, so that a look-up reads one edge: a small table stays in
+    /// the L1 cache beside the rest of a look-up's data. If even `max_buckets` is too coarse
+    /// for that, the table has `max_buckets`, and a look-up compares two edges and may step
+    /// on.
     pub(crate) fn new(edges: Vec<f64>, lo: f64, hi: f64, max_buckets: usize) -> SortedEdges {
         let max_buckets = max_buckets.max(1);
         let mut buckets = (edges.len() + 1).next_power_of_two().min(max_buckets);
         loop {
             let table = SortedEdges::with_buckets(&edges, lo, hi, buckets);
-            if !table.crowded || buckets == max_buckets {
+            if table.sparse() || buckets == max_buckets {
                 return table;
             }
             buckets = (2 * buckets).min(max_buckets);
@@ -67,12 +71,14 @@ impl SortedEdges {
             below: vec![0; buckets],
             next: Vec::new(),
             crowded: false,
+            first: Vec::new(),
         };
         let mut in_bucket = vec![0u32; buckets];
         for &e in edges {
             in_bucket[table.bucket(e)] += 1;
         }
         table.crowded = in_bucket.iter().any(|&m| m > 2);
+        let sparse = in_bucket.iter().all(|&m| m <= 1);
         let mut below = 0;
         for (b, m) in table.below.iter_mut().zip(&in_bucket) {
             *b = below;
@@ -86,6 +92,9 @@ impl SortedEdges {
             .collect();
         // One sentinel stays: a step stops at it.
         table.edges.pop();
+        if sparse {
+            table.first = table.next.iter().map(|&[e0, _]| e0).collect();
+        }
         table
     }
 
@@ -116,46 +125,45 @@ impl SortedEdges {
         k
     }
 
-    /// Whether some bucket holds more than two edges, so that [`SortedEdges::count_in_bucket`]
-    /// may step on past them.
+    /// Whether no bucket holds more than one edge, so that [`SortedEdges::sparse_view`] can
+    /// look values up.
     #[inline(always)]
-    pub(crate) fn crowded(&self) -> bool {
-        self.crowded
+    pub(crate) fn sparse(&self) -> bool {
+        !self.first.is_empty()
     }
 
-    /// The table's two arrays as slices, for a block's look-ups in a table that is not
-    /// [`SortedEdges::crowded`]: a loop over a block keeps the slices in registers instead
-    /// of reading them from `self` for every direction.
+    /// The arrays a look-up in a [`SortedEdges::sparse`] table reads, as slices (`None` for
+    /// another table): a loop over a block keeps the slices in registers instead of reading
+    /// them from `self` for every direction.
     #[inline(always)]
-    pub(crate) fn uncrowded(&self) -> UncrowdedEdges<'_> {
-        debug_assert!(!self.crowded);
-        debug_assert_eq!(self.below.len(), self.next.len());
-        UncrowdedEdges {
+    pub(crate) fn sparse_view(&self) -> Option<SparseEdges<'_>> {
+        debug_assert!(self.first.is_empty() || self.first.len() == self.below.len());
+        self.sparse().then_some(SparseEdges {
             below: &self.below,
-            next: &self.next,
-        }
+            first: &self.first,
+        })
     }
 }
 
-/// The bucket arrays of a [`SortedEdges`] that holds at most two edges a bucket.
+/// The bucket arrays of a [`SortedEdges`] that holds at most one edge a bucket.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct UncrowdedEdges<'a> {
+pub(crate) struct SparseEdges<'a> {
     below: &'a [u32],
     /// As long as `below` ([`SortedEdges::with_buckets`] makes one entry of each a bucket).
-    next: &'a [[f64; 2]],
+    first: &'a [f64],
 }
 
-impl UncrowdedEdges<'_> {
+impl SparseEdges<'_> {
     /// [`SortedEdges::count_in_bucket`] without a branch: the bucket is clamped into the
-    /// table, and both arrays are read unchecked at it.
+    /// table, both arrays are read unchecked at it, and one edge is compared (the bucket's
+    /// own, if it has one; else the next one, which is above every value of the bucket).
     #[inline(always)]
     pub(crate) fn count_in_bucket(&self, b: u32, v: f64) -> u32 {
         let b = (b as usize).min(self.below.len() - 1);
-        // SAFETY: `b < below.len() == next.len()` (the clamp above; `with_buckets` builds
+        // SAFETY: `b < below.len() == first.len()` (the clamp above; `with_buckets` builds
         // both arrays with one entry a bucket and at least one bucket).
-        let (below, [e0, e1]) =
-            unsafe { (*self.below.get_unchecked(b), *self.next.get_unchecked(b)) };
-        below + (e0 <= v) as u32 + (e1 <= v) as u32
+        let (below, e0) = unsafe { (*self.below.get_unchecked(b), *self.first.get_unchecked(b)) };
+        below + (e0 <= v) as u32
     }
 }
 
@@ -193,16 +201,16 @@ mod tests {
             assert_eq!(table.count_at_most(v), want, "v = {v}");
             let b = table.bucket(v) as u32;
             assert_eq!(
-                table.uncrowded().count_in_bucket(b, v) as usize,
+                table.sparse_view().expect("sparse").count_in_bucket(b, v) as usize,
                 want,
                 "v = {v}"
             );
         }
-        // The fine table needs no steps past its two stored edges; a coarse table (many
+        // The fine table needs no steps past its one stored edge; a coarse table (many
         // edges a bucket) does, and is as exact.
-        assert!(!table.crowded);
+        assert!(table.sparse() && !table.crowded);
         let coarse = SortedEdges::new(neg_cos.clone(), -1.0, 1.0, 3);
-        assert!(coarse.crowded);
+        assert!(coarse.crowded && !coarse.sparse() && coarse.sparse_view().is_none());
         for &v in &values {
             assert_eq!(
                 coarse.count_at_most(v),
