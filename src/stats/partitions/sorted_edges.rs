@@ -1,5 +1,5 @@
 //! Cell edges along one coordinate, with a bucket index so that finding a value's interval
-//! takes two table reads and two comparisons, not a binary search.
+//! takes two table reads and one or two comparisons, not a binary search.
 //!
 //! A binary search over 64 or 128 edges makes six or seven data-dependent jumps, about half of
 //! them mispredicted for random directions, which costs more than the rest of a cell look-up.
@@ -14,9 +14,10 @@
 //! - the table is built by the same `bucket` as the look-up, so `below[b]`, the number of
 //!   edges whose bucket is before `b`, counts the edges `<= v` up to `v`'s bucket, and only
 //!   the edges in `v`'s own bucket remain to be compared with `v`;
-//! - where no bucket holds more than two edges (the grids the partitions build), the two
-//!   edges stored with the bucket are all there is to compare; a coarser grid steps on through
-//!   the edges after them.
+//! - where no bucket holds more than one edge (the grids the partitions build when they can,
+//!   [`SortedEdges::sparse`]), the one edge stored with the bucket is all there is to compare
+//!   ([`SparseEdges`]: two reads, one comparison); with two, the two stored edges; a coarser
+//!   grid steps on through the edges after them.
 //!
 //! The reads depend on the bucket only, not on one another, so a look-up is one load's latency
 //! after the bucket, where stepping through the edges from a table's start was a chain of
