@@ -118,6 +118,32 @@ fn polynomials_of_block_avx512<const STORED: usize, const SUM: bool>(
     false
 }
 
+/// The directions of a block before the first one of sum lane 0, one by one, so that a vector
+/// form's steps of eight (or of two times four) start at lane 0: the rest of the block, its
+/// rows and the lane of its first direction. Without `SUM` the lanes do not matter, and
+/// nothing is done.
+#[inline(always)]
+pub(super) fn one_by_one_to_lane_zero<'d, 'o, const STORED: usize, const SUM: bool>(
+    dirs: &'d [Vec3<f64>],
+    out: &'o mut [[f64; COUNT]],
+    sums: &mut LaneSums,
+    first: usize,
+) -> (&'d [Vec3<f64>], &'o mut [[f64; COUNT]], usize) {
+    let head = if SUM {
+        (SUM_LANES - first % SUM_LANES) % SUM_LANES
+    } else {
+        0
+    }
+    .min(dirs.len());
+    let (head_rows, out) = if STORED > 0 {
+        out.split_at_mut(head)
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[..head], head_rows, sums, first);
+    (&dirs[head..], out, first + head)
+}
+
 /// [`polynomials_of_block_into`] one direction at a time: the definition, the baseline
 /// path, and the vector paths' directions before and after their whole steps.
 #[inline(always)]

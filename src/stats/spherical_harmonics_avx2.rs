@@ -13,7 +13,9 @@
 //! successive steps take turns). Only the rows the caller stores are transposed back, four
 //! harmonics at a time, into rows of one direction (eight shuffles per four harmonics).
 
-use super::spherical_harmonics::{polynomials_of_block_one_by_one, LaneSums, COUNT, SUM_LANES};
+use super::spherical_harmonics::{
+    one_by_one_to_lane_zero, polynomials_of_block_one_by_one, LaneSums, COUNT,
+};
 use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
@@ -42,19 +44,7 @@ pub(super) unsafe fn polynomials_of_block_avx2<const STORED: usize, const SUM: b
     realign_frame();
     // One by one up to the first direction of lane 0: then step i's lane j is sum lane
     // 4 (i mod 2) + j.
-    let head = if SUM {
-        (SUM_LANES - first % SUM_LANES) % SUM_LANES
-    } else {
-        0
-    }
-    .min(dirs.len());
-    let (head_rows, out) = if STORED > 0 {
-        out.split_at_mut(head)
-    } else {
-        (&mut [][..], &mut [][..])
-    };
-    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[..head], head_rows, sums, first);
-    let (dirs, first) = (&dirs[head..], first + head);
+    let (dirs, out, first) = one_by_one_to_lane_zero::<STORED, SUM>(dirs, out, sums, first);
     // `acc[k][h]`: the partial sums 4h..4h + 4 of polynomial k.
     let mut acc = [[_mm256_setzero_pd(); 2]; COUNT];
     if SUM {

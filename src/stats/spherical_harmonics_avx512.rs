@@ -16,7 +16,9 @@
 //! The `avx512*` target features and intrinsics need Rust 1.89; older compilers build only
 //! the AVX2 and baseline paths.
 
-use super::spherical_harmonics::{polynomials_of_block_one_by_one, LaneSums, COUNT, SUM_LANES};
+use super::spherical_harmonics::{
+    one_by_one_to_lane_zero, polynomials_of_block_one_by_one, LaneSums, COUNT, SUM_LANES,
+};
 use super::spherical_harmonics_lanes::{polynomial_lanes, F64Lanes};
 use crate::fastmath::realign_frame;
 use crate::geometry::Vec3;
@@ -47,14 +49,7 @@ pub(super) unsafe fn polynomials_of_block_avx512<const STORED: usize, const SUM:
     realign_frame();
     // One by one up to the first direction of lane 0, so that each step's lane j is sum lane
     // j.
-    let head = if SUM { (STEP - first % STEP) % STEP } else { 0 }.min(dirs.len());
-    let (head_rows, out) = if STORED > 0 {
-        out.split_at_mut(head)
-    } else {
-        (&mut [][..], &mut [][..])
-    };
-    polynomials_of_block_one_by_one::<STORED, SUM>(&dirs[..head], head_rows, sums, first);
-    let (dirs, first) = (&dirs[head..], first + head);
+    let (dirs, out, first) = one_by_one_to_lane_zero::<STORED, SUM>(dirs, out, sums, first);
     // The partial sums of polynomial k in `acc[k]`, lane j the sum of lane j: the directions
     // of a step add into them lane by lane, with no transposition and no chain of additions
     // through one register.
