@@ -258,7 +258,9 @@ pub struct FamilyData {
     pub vectors: VectorStats,
     /// Counts per binning, in the family's binning order.
     pub counts: Vec<Vec<u64>>,
-    /// The running sums the Sobolev tests are computed from.
+    /// The sums of the harmonic polynomials: the Sobolev tests are computed from them, and
+    /// the serial tests take their moments besides the lag-1 products from them (kept when
+    /// either runs).
     pub sobolev: SobolevAccumulator,
     /// Lag-1 harmonic cross moments, stretch by stretch (one stretch a chunk).
     pub serial: SerialMoments,
