@@ -102,9 +102,9 @@ const SINGULAR: f64 = 1e-10;
 ///   ([`square_coefficients`]).
 ///
 /// So a direction costs the 64 lag-1 products only, not the 124 running sums that summing the
-/// square and the feature sums too would take. The derived square is at least as accurate: its terms
-/// `S_k` are sums of mean-zero values for the uniform law, where the direct sums add positive
-/// terms into partial sums that grow with `n`.
+/// square and the feature sums too would take. The derived square is at least as accurate:
+/// its terms `S_k` are sums of mean-zero values for the uniform law, where the direct sums add
+/// positive terms into partial sums that grow with `n`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SerialMoments {
     /// The features of this stretch's first and last directions.

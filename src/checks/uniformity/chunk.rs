@@ -103,30 +103,28 @@ impl UniformityFamily {
         sums
     }
 
-    /// The harmonic pass, a few hundred directions at a time: their polynomials, with the
-    /// Sobolev sums added as they are made, then the serial sums over the stored features;
-    /// each sum in stream order (in AVX-512 or AVX2 lanes where the CPU has them, with the
-    /// same bits).
+    /// The harmonic pass (for the Sobolev or the serial tests), a few hundred directions at a
+    /// time: their polynomials, with the harmonic sums added as they are made, then the
+    /// serial tests' lag-1 products over the stored features; each sum in a fixed order (in
+    /// AVX-512 or AVX2 lanes where the CPU has them, with the same bits).
     fn harmonic_sums(&self, pit: &[Vec3<f64>], sums: &mut ChunkSums) {
         // 24 KB of rows, of which the serial tests' features are written and read: in L1.
         const HARMONIC_BLOCK: usize = 128;
-        let (sobolev, serial) = (self.spec.sobolev, self.serial_pairs.is_some());
+        let serial = self.serial_pairs.is_some();
         with_widest_vectors(
             #[inline(always)]
             || {
                 let mut polys = [[0.0; HARMONICS]; HARMONIC_BLOCK];
                 for block in pit.chunks(HARMONIC_BLOCK) {
                     let polys = &mut polys[..block.len()];
-                    // The Sobolev sums are made as the polynomials are; only the serial
-                    // tests' features are stored, for them to read back.
-                    // (The serial tests take the rest of their moments from the same sums.)
+                    // The harmonic sums are made as the polynomials are (the serial tests
+                    // take the rest of their moments from them too); only the serial tests'
+                    // features are stored, for their lag-1 products to read back.
                     if serial {
                         sums.sobolev.push_block::<FEATURES>(block, polys);
-                    } else if sobolev {
-                        sums.sobolev.push_block::<0>(block, &mut []);
-                    }
-                    if serial {
                         sums.serial.push_block(polys);
+                    } else {
+                        sums.sobolev.push_block::<0>(block, &mut []);
                     }
                 }
             },
