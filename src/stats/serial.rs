@@ -54,11 +54,13 @@
 //! That loses one pair in `2^16`.
 
 use super::chi_square::{chi_square_limit_stat, pool_by_expected, Pooling};
-use super::quadrature::gauss_legendre_7;
 use super::sobolev::SobolevAccumulator;
 use super::spherical_harmonics::{self as sh};
 use super::TestOutcome;
 use crate::geometry::Vec3;
+#[cfg(test)]
+use feature_sums::square_coefficients;
+use feature_sums::FeatureSums;
 use serde_json::json;
 
 /// The harmonics of degrees 1 and 2: the first 8 of [`sh::polynomials`].
@@ -99,7 +101,7 @@ const SINGULAR: f64 = 1e-10;
 ///   series; for real harmonics, e.g. Homeier and Steinborn, J. Mol. Struct. THEOCHEM 368,
 ///   1996), so with degrees 1 and 2 every product is a constant plus a combination of the
 ///   polynomials of degrees 1 to 4, and its sum is `n c_ab + sum_k c_abk S_k`
-///   ([`square_coefficients`]).
+///   ([`feature_sums::square_coefficients`]).
 ///
 /// So a direction costs the 64 lag-1 products only, not the 124 running sums that summing the
 /// square and the feature sums too would take. The derived square is at least as accurate:
@@ -139,49 +141,6 @@ pub(crate) fn add_product(sum: &mut Lanes, s: f64, x: &Lanes) {
 #[inline(always)]
 fn features(p: &[f64; sh::COUNT]) -> &[f64; DIM] {
     p[..DIM].try_into().expect("DIM <= COUNT")
-}
-
-/// `(c_ab, c_abk)` with `P_a P_b = c_ab + sum_k c_abk P_k` on the unit sphere, for the
-/// features `a <= b < DIM` and all the harmonic polynomials `k` of degrees 1 to 4
-/// ([`sh::polynomials`]), from the projections `c_ab = (1 / 4 pi) int P_a P_b dω` and
-/// `c_abk = int P_a P_b P_k dω / int P_k^2 dω` (the harmonics are orthogonal, and the
-/// product has no component of degree above 4). The integrands are polynomials of degree at
-/// most 8 on the sphere: the seven-point Gauss-Legendre rule in `z` (exact to degree 13)
-/// times sixteen equal steps in `phi` (exact for trigonometric degree below 16) integrates
-/// them exactly, up to rounding.
-pub(crate) fn square_coefficients() -> [[(f64, [f64; sh::COUNT]); DIM]; DIM] {
-    let mut c = [[(0.0, [0.0; sh::COUNT]); DIM]; DIM];
-    let mut norm2 = [0.0; sh::COUNT];
-    const STEPS: usize = 16;
-    for (z, wz) in gauss_legendre_7(-1.0, 1.0) {
-        let r = ((1.0 - z) * (1.0 + z)).sqrt();
-        for j in 0..STEPS {
-            let phi = std::f64::consts::TAU * (j as f64 + 0.5) / STEPS as f64;
-            let w = wz * std::f64::consts::TAU / STEPS as f64;
-            let p = sh::polynomials([r * phi.cos(), r * phi.sin(), z]);
-            for (n2, pk) in norm2.iter_mut().zip(&p) {
-                *n2 += w * pk * pk;
-            }
-            for a in 0..DIM {
-                for b in a..DIM {
-                    let ab = w * p[a] * p[b];
-                    c[a][b].0 += ab;
-                    for (ck, pk) in c[a][b].1.iter_mut().zip(&p) {
-                        *ck += ab * pk;
-                    }
-                }
-            }
-        }
-    }
-    for row in c.iter_mut() {
-        for (constant, ks) in row.iter_mut() {
-            *constant /= 4.0 * std::f64::consts::PI;
-            for (ck, n2) in ks.iter_mut().zip(&norm2) {
-                *ck /= n2;
-            }
-        }
-    }
-    c
 }
 
 impl SerialMoments {
@@ -329,35 +288,6 @@ impl SerialMoments {
         self.pairs
     }
 
-    /// The sums of the features, of the pairs' first and second members, and of the
-    /// features' products, from the harmonic sums of the same directions (the type doc).
-    fn feature_sums(&self, harmonics: &SobolevAccumulator) -> FeatureSums {
-        let s = harmonics.polynomial_sums();
-        let n = self.n as f64;
-        let sum: [f64; DIM] = std::array::from_fn(|a| s[a]);
-        let ends = |merged: &[f64; DIM], open: &Option<[f64; DIM]>| -> [f64; DIM] {
-            std::array::from_fn(|a| merged[a] + open.map_or(0.0, |f| f[a]))
-        };
-        let (firsts, lasts) = (
-            ends(&self.merged_firsts, &self.first),
-            ends(&self.merged_lasts, &self.previous),
-        );
-        let mut square = [[0.0; DIM]; DIM];
-        for (a, row) in square_coefficients().iter().enumerate() {
-            for (b, (constant, ks)) in row.iter().enumerate().skip(a) {
-                let v = n * constant + ks.iter().zip(&s).map(|(c, sk)| c * sk).sum::<f64>();
-                (square[a][b], square[b][a]) = (v, v);
-            }
-        }
-        FeatureSums {
-            n,
-            sum,
-            sum_first: std::array::from_fn(|a| sum[a] - lasts[a]),
-            sum_second: std::array::from_fn(|a| sum[a] - firsts[a]),
-            square,
-        }
-    }
-
     /// `(C0, C1)` over the first `k` features.
     fn moments(&self, k: usize, sums: &FeatureSums) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let n = sums.n;
@@ -485,16 +415,6 @@ impl SerialMoments {
             })
             .collect()
     }
-}
-
-/// What the moments need besides the lag-1 products ([`SerialMoments::feature_sums`]).
-struct FeatureSums {
-    n: f64,
-    sum: [f64; DIM],
-    sum_first: [f64; DIM],
-    sum_second: [f64; DIM],
-    /// Symmetric.
-    square: [[f64; DIM]; DIM],
 }
 
 /// The lower Cholesky factor of a symmetric positive definite matrix, or `None` when a pivot
@@ -638,6 +558,7 @@ pub fn default_pair_cube(n: u64) -> u32 {
         .unwrap_or(1)
 }
 
+mod feature_sums;
 #[cfg(target_arch = "x86_64")]
 mod moments_avx512;
 #[cfg(test)]
