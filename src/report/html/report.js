@@ -242,107 +242,113 @@
 
   // ---- self-test ----
   if (location.hash !== "#selftest" && location.search.indexOf("selftest=1") < 0) return;
-  const out = { errors: [] };
-  function overlaps(rects) {
-    const bad = [];
-    for (let i = 0; i < rects.length; i++)
-      for (let j = i + 1; j < rects.length; j++) {
-        const a = rects[i].r, b = rects[j].r;
-        if (a.left < b.right - 0.5 && b.left < a.right - 0.5 && a.top < b.bottom - 0.5 && b.top < a.bottom - 0.5)
-          bad.push(rects[i].t + " | " + rects[j].t);
+  // After the load event, so that every image has loaded (or failed) before it is checked:
+  // the script runs while the page's pictures may still be arriving.
+  if (document.readyState === "complete") selftest();
+  else window.addEventListener("load", selftest);
+  function selftest() {
+    const out = { errors: [] };
+    function overlaps(rects) {
+      const bad = [];
+      for (let i = 0; i < rects.length; i++)
+        for (let j = i + 1; j < rects.length; j++) {
+          const a = rects[i].r, b = rects[j].r;
+          if (a.left < b.right - 0.5 && b.left < a.right - 0.5 && a.top < b.bottom - 0.5 && b.top < a.bottom - 0.5)
+            bad.push(rects[i].t + " | " + rects[j].t);
+        }
+      return bad;
+    }
+    try {
+      document.querySelectorAll("details").forEach((d) => {
+        d.open = true;
+        d.dispatchEvent(new Event("toggle"));
+      });
+      out.cards = document.querySelectorAll(".card").length;
+      out.card_pictures = document.querySelectorAll(".card .picture > *").length;
+      out.charts = document.querySelectorAll("figure.chart").length;
+      out.images = document.images.length;
+      out.overlaps = [];
+      // Each chart by id: how many text labels it shows (so a chart that lost its labels, or
+      // was drawn empty, is seen), then every pair of them that overlaps.
+      out.chart_labels = {};
+      document.querySelectorAll("figure.chart").forEach((fig) => {
+        const rects = Array.from(fig.querySelectorAll("text"))
+          .map((t) => ({ t: t.textContent, r: t.getBoundingClientRect() }))
+          .filter((x) => x.r.width > 0 && x.r.height > 0);
+        out.chart_labels[fig.id] = rects.length;
+        overlaps(rects).forEach((o) => out.overlaps.push(fig.id + ": " + o));
+      });
+      // The card pictures drawn as images: their files.
+      out.card_images = Array.from(document.querySelectorAll(".card .picture img")).map((i) => i.getAttribute("src"));
+      out.card_images_loaded = Array.from(document.querySelectorAll(".card .picture img")).every((i) => i.complete && i.naturalWidth > 0);
+      // Which units have an interactive sphere.
+      out.sphere_units = Array.from(document.querySelectorAll("canvas.sphere")).map((c) => {
+        const d = c.closest("details.unit");
+        return d ? d.id : "";
+      });
+      // Sort: the first unit table with two or more numbers in its samples column.
+      out.sorted = false;
+      const th = Array.from(document.querySelectorAll("table.sortable th.num")).find((h) => h.closest("table").tBodies[0].rows.length > 1);
+      if (th) {
+        const col = Array.prototype.indexOf.call(th.parentNode.children, th);
+        const vals = () => Array.from(th.closest("table").tBodies[0].rows).map((r) => parseFloat(r.cells[col].getAttribute("data-v"))).filter((x) => !isNaN(x));
+        th.click();
+        const a = vals();
+        th.click();
+        const b = vals();
+        const asc = a.every((x, i) => i === 0 || a[i - 1] <= x);
+        const desc = b.every((x, i) => i === 0 || b[i - 1] >= x);
+        out.sorted = a.length > 1 && asc && desc;
+        out.sort_column = th.textContent;
       }
-    return bad;
-  }
-  try {
-    document.querySelectorAll("details").forEach((d) => {
-      d.open = true;
-      d.dispatchEvent(new Event("toggle"));
-    });
-    out.cards = document.querySelectorAll(".card").length;
-    out.card_pictures = document.querySelectorAll(".card .picture > *").length;
-    out.charts = document.querySelectorAll("figure.chart").length;
-    out.images = document.images.length;
-    out.overlaps = [];
-    // Each chart by id: how many text labels it shows (so a chart that lost its labels, or
-    // was drawn empty, is seen), then every pair of them that overlaps.
-    out.chart_labels = {};
-    document.querySelectorAll("figure.chart").forEach((fig) => {
-      const rects = Array.from(fig.querySelectorAll("text"))
-        .map((t) => ({ t: t.textContent, r: t.getBoundingClientRect() }))
-        .filter((x) => x.r.width > 0 && x.r.height > 0);
-      out.chart_labels[fig.id] = rects.length;
-      overlaps(rects).forEach((o) => out.overlaps.push(fig.id + ": " + o));
-    });
-    // The card pictures drawn as images: their files.
-    out.card_images = Array.from(document.querySelectorAll(".card .picture img")).map((i) => i.getAttribute("src"));
-    out.card_images_loaded = Array.from(document.querySelectorAll(".card .picture img")).every((i) => i.complete && i.naturalWidth > 0);
-    // Which units have an interactive sphere.
-    out.sphere_units = Array.from(document.querySelectorAll("canvas.sphere")).map((c) => {
-      const d = c.closest("details.unit");
-      return d ? d.id : "";
-    });
-    // Sort: the first unit table with two or more numbers in its samples column.
-    out.sorted = false;
-    const th = Array.from(document.querySelectorAll("table.sortable th.num")).find((h) => h.closest("table").tBodies[0].rows.length > 1);
-    if (th) {
-      const col = Array.prototype.indexOf.call(th.parentNode.children, th);
-      const vals = () => Array.from(th.closest("table").tBodies[0].rows).map((r) => parseFloat(r.cells[col].getAttribute("data-v"))).filter((x) => !isNaN(x));
-      th.click();
-      const a = vals();
-      th.click();
-      const b = vals();
-      const asc = a.every((x, i) => i === 0 || a[i - 1] <= x);
-      const desc = b.every((x, i) => i === 0 || b[i - 1] >= x);
-      out.sorted = a.length > 1 && asc && desc;
-      out.sort_column = th.textContent;
-    }
-    // Filter: by the first kind, then every shown row is of it and some are hidden.
-    out.filtered = false;
-    if (fKind && fKind.options.length > 2) {
-      fKind.value = fKind.options[1].value;
-      fKind.dispatchEvent(new Event("change"));
-      const rows = Array.from(document.querySelectorAll("details.unit tbody tr"));
-      const shown = rows.filter((r) => !r.hidden && !r.closest("details").hidden);
-      out.filtered = shown.length > 0 && shown.length < rows.length && shown.every((r) => r.dataset.kind === fKind.value);
-      fKind.value = "";
-      fKind.dispatchEvent(new Event("change"));
-      out.unfiltered = rows.every((r) => !r.hidden);
-    }
-    // Drag the first sphere and hover over its centre.
-    out.spheres = document.querySelectorAll("canvas.sphere").length;
-    out.dragged = false;
-    out.hover = "";
-    const c = document.querySelector("canvas.sphere");
-    if (c && c.sphere) {
-      c.scrollIntoView();
-      const before = c.toDataURL();
-      const yaw = c.dataset.yaw;
-      const r = c.getBoundingClientRect();
-      const x = r.left + r.width / 2, y = r.top + r.height / 2;
-      c.dispatchEvent(new MouseEvent("mousedown", { clientX: x, clientY: y, bubbles: true }));
-      window.dispatchEvent(new MouseEvent("mousemove", { clientX: x + 80, clientY: y + 20, bubbles: true }));
-      window.dispatchEvent(new MouseEvent("mouseup", { clientX: x + 80, clientY: y + 20, bubbles: true }));
-      out.dragged = c.dataset.yaw !== yaw && c.toDataURL() !== before;
-      c.dispatchEvent(new MouseEvent("mousemove", { clientX: x, clientY: y, bubbles: true }));
-      const tip = document.getElementById(c.dataset.tip);
-      out.hover = tip ? tip.textContent : "";
-    }
-    // Nothing on the page points at the network.
-    out.network = [];
-    document.querySelectorAll("*").forEach((e) => {
-      for (const a of e.attributes) {
-        if (/^\s*(https?:)?\/\//i.test(a.value) && /^(src|href|xlink:href|action|data|poster|srcset)$/i.test(a.name))
-          out.network.push(e.tagName + " " + a.name + "=" + a.value);
+      // Filter: by the first kind, then every shown row is of it and some are hidden.
+      out.filtered = false;
+      if (fKind && fKind.options.length > 2) {
+        fKind.value = fKind.options[1].value;
+        fKind.dispatchEvent(new Event("change"));
+        const rows = Array.from(document.querySelectorAll("details.unit tbody tr"));
+        const shown = rows.filter((r) => !r.hidden && !r.closest("details").hidden);
+        out.filtered = shown.length > 0 && shown.length < rows.length && shown.every((r) => r.dataset.kind === fKind.value);
+        fKind.value = "";
+        fKind.dispatchEvent(new Event("change"));
+        out.unfiltered = rows.every((r) => !r.hidden);
       }
-    });
-    performance.getEntriesByType("resource").forEach((e) => {
-      if (!/^file:/.test(e.name)) out.network.push("request " + e.name);
-    });
-  } catch (e) {
-    out.errors.push(String(e && e.stack ? e.stack : e));
+      // Drag the first sphere and hover over its centre.
+      out.spheres = document.querySelectorAll("canvas.sphere").length;
+      out.dragged = false;
+      out.hover = "";
+      const c = document.querySelector("canvas.sphere");
+      if (c && c.sphere) {
+        c.scrollIntoView();
+        const before = c.toDataURL();
+        const yaw = c.dataset.yaw;
+        const r = c.getBoundingClientRect();
+        const x = r.left + r.width / 2, y = r.top + r.height / 2;
+        c.dispatchEvent(new MouseEvent("mousedown", { clientX: x, clientY: y, bubbles: true }));
+        window.dispatchEvent(new MouseEvent("mousemove", { clientX: x + 80, clientY: y + 20, bubbles: true }));
+        window.dispatchEvent(new MouseEvent("mouseup", { clientX: x + 80, clientY: y + 20, bubbles: true }));
+        out.dragged = c.dataset.yaw !== yaw && c.toDataURL() !== before;
+        c.dispatchEvent(new MouseEvent("mousemove", { clientX: x, clientY: y, bubbles: true }));
+        const tip = document.getElementById(c.dataset.tip);
+        out.hover = tip ? tip.textContent : "";
+      }
+      // Nothing on the page points at the network.
+      out.network = [];
+      document.querySelectorAll("*").forEach((e) => {
+        for (const a of e.attributes) {
+          if (/^\s*(https?:)?\/\//i.test(a.value) && /^(src|href|xlink:href|action|data|poster|srcset)$/i.test(a.name))
+            out.network.push(e.tagName + " " + a.name + "=" + a.value);
+        }
+      });
+      performance.getEntriesByType("resource").forEach((e) => {
+        if (!/^file:/.test(e.name)) out.network.push("request " + e.name);
+      });
+    } catch (e) {
+      out.errors.push(String(e && e.stack ? e.stack : e));
+    }
+    const pre = document.createElement("pre");
+    pre.id = "selftest-result";
+    pre.textContent = JSON.stringify(out);
+    document.body.appendChild(pre);
   }
-  const pre = document.createElement("pre");
-  pre.id = "selftest-result";
-  pre.textContent = JSON.stringify(out);
-  document.body.appendChild(pre);
 })();
