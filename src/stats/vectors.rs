@@ -40,6 +40,40 @@ pub struct VectorStats {
     pub first_out_of_support: Option<u64>,
 }
 
+/// The largest `| |omega|^2 - 1 |` for which [`unit_near_unit_length`] is used.
+const NEAR_UNIT: f64 = 1.0 / 4096.0;
+
+/// `1 / sqrt(1 + d) - 1` for `|d| <= 2^-12`, by the Taylor series of `(1 + d)^(-1/2)` to
+/// degree 4, `sum_k binom(-1/2, k) d^k = 1 - d/2 + 3d^2/8 - 5d^3/16 + 35d^4/128`, whose
+/// remainder is at most `63/256 |d|^5 < 2^-62`.
+///
+/// Why not `omega / |omega|`: a square root and three divisions a direction queue on the
+/// divider; on Zen 1, which splits each 4-lane one in two, they took most of the vector
+/// checks' time. Multiplications and additions, not fused (Rust never contracts them), give
+/// the same bits on every CPU and in every vector width.
+#[inline(always)]
+fn inverse_norm_minus_one(d: f64) -> f64 {
+    let p = 35.0 / 128.0;
+    let p = p * d - 5.0 / 16.0;
+    let p = p * d + 3.0 / 8.0;
+    let p = p * d - 0.5;
+    p * d
+}
+
+/// `omega / |omega|` for `| |omega|^2 - 1 | <= 2^-12`, from `d = |omega|^2 - 1` (exact there)
+/// as `x + x e` with `e = 1 / sqrt(1 + d) - 1`: the small product's rounding is a part in
+/// 10^4 of an ulp, so each component is within 0.501 ulp of the exact quotient, closer than a
+/// rounded norm and a division give.
+#[inline(always)]
+fn unit_near_unit_length(omega: Vec3<f64>, d: f64) -> Vec3<f64> {
+    let e = inverse_norm_minus_one(d);
+    [
+        omega[0] + omega[0] * e,
+        omega[1] + omega[1] * e,
+        omega[2] + omega[2] * e,
+    ]
+}
+
 fn min_index(a: Option<u64>, b: Option<u64>) -> Option<u64> {
     match (a, b) {
         (Some(x), Some(y)) => Some(x.min(y)),
@@ -63,10 +97,13 @@ impl VectorStats {
         let n2 = dot(omega, omega);
         let (unit, err) = if n2.is_finite() && n2 > 1e-200 {
             let len = n2.sqrt();
-            (
-                [omega[0] / len, omega[1] / len, omega[2] / len],
-                (len - 1.0).abs(),
-            )
+            let d = n2 - 1.0;
+            let unit = if d.abs() <= NEAR_UNIT {
+                unit_near_unit_length(omega, d)
+            } else {
+                [omega[0] / len, omega[1] / len, omega[2] / len]
+            };
+            (unit, (len - 1.0).abs())
         } else {
             // Finite but so long or so short that |omega|^2 overflows or underflows:
             // scaled by the largest component, so that a norm of 1e300 is a non-unit
@@ -116,25 +153,30 @@ impl VectorStats {
         // would write the whole block twice, a tenth of the base pipeline's time.
         units.truncate(dirs.len());
         units.resize(dirs.len(), [0.0; 3]);
-        let mut usual = true;
-        // The largest error by its bit pattern: for floats >= 0 the patterns order as the
-        // values do, and an integer maximum vectorizes where a float one (NaN rules) does not.
-        let mut max_err_bits = 0u64;
+        // The extremes of |omega|^2 by their bit patterns: for floats >= 0 (|omega|^2 is one,
+        // or NaN) the patterns order as the values do, and an integer maximum vectorizes
+        // where a float one (NaN rules) does not. A NaN's pattern is above infinity's, so it
+        // shows as a maximum that is not finite.
+        let (mut min_bits, mut max_bits) = (u64::MAX, 0u64);
         for (u, &d) in units.iter_mut().zip(dirs) {
             let omega = to_f64(d);
             let n2 = dot(omega, omega);
-            let len = n2.sqrt();
-            *u = [omega[0] / len, omega[1] / len, omega[2] / len];
-            let err = (len - 1.0).abs();
-            // `&`, not `&&`: no jumps, so the loop vectorizes.
-            usual &= n2.is_finite() & (n2 > 1e-200) & (err <= norm_tol);
-            max_err_bits = max_err_bits.max(err.to_bits());
+            *u = unit_near_unit_length(omega, n2 - 1.0);
+            min_bits = min_bits.min(n2.to_bits());
+            max_bits = max_bits.max(n2.to_bits());
         }
+        let (min_n2, max_n2) = (f64::from_bits(min_bits), f64::from_bits(max_bits));
+        // Correctly rounded square roots and `x - 1` are monotone, so the largest
+        // `| sqrt(n2) - 1 |` of the block is that of its smallest or its largest n2: the
+        // error `record` would give each direction, without a square root a direction.
+        let max_err = (max_n2.sqrt() - 1.0).abs().max((min_n2.sqrt() - 1.0).abs());
+        // A NaN fails the comparisons, and n2 near 1 is finite and of a usual length.
+        let usual = (max_n2 - 1.0).abs() <= NEAR_UNIT
+            && (min_n2 - 1.0).abs() <= NEAR_UNIT
+            && max_err <= norm_tol;
         if !usual {
             return false;
         }
-        // Every error is finite and >= 0 here, so this is the largest of them.
-        let max_err = f64::from_bits(max_err_bits);
         self.n += dirs.len() as u64;
         if max_err > self.max_norm_error {
             self.max_norm_error = max_err;
@@ -245,6 +287,55 @@ mod tests {
             assert_eq!(reused, units, "stale length {stale_len}");
             assert_eq!(stats, one);
         }
+    }
+
+    /// The unit vectors made without a square root or a division are within 0.501 ulp of
+    /// the exact `omega / |omega|` (a double-double reference) over the lengths the series
+    /// covers, and the block and `record` give the same bits.
+    #[test]
+    fn unit_vectors_near_unit_length_are_within_half_an_ulp() {
+        use crate::rng::{uniform_f64, HatRng};
+        use rand::SeedableRng;
+        use std::f64::consts::TAU;
+        let ulp = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+        // x / sqrt(n2) as an unevaluated sum `hi + lo`, to about 1e-30 relative: the norm
+        // and the quotient each with the remainder an exact fused multiply-add gives.
+        let exact = |x: f64, n2: f64| {
+            let len = n2.sqrt();
+            let len_lo = (-len).mul_add(len, n2) / (2.0 * len);
+            let q = x / len;
+            let rem = (-q).mul_add(len, x);
+            (q, (rem - q * len_lo) / len)
+        };
+        let mut rng = HatRng::seed_from_u64(11);
+        let mut worst: f64 = 0.0;
+        for spread in [1e-15, 1e-10, 1e-5, 1e-4] {
+            let dirs: Vec<Vec3<f64>> = (0..20_000)
+                .map(|_| {
+                    let z = 2.0 * uniform_f64(&mut rng) - 1.0;
+                    let phi = TAU * uniform_f64(&mut rng);
+                    let r = (1.0 - z * z).sqrt();
+                    let len = 1.0 + spread * (2.0 * uniform_f64(&mut rng) - 1.0);
+                    [r * phi.cos() * len, r * phi.sin() * len, z * len]
+                })
+                .collect();
+            let mut units = Vec::new();
+            let mut stats = VectorStats::default();
+            assert!(stats.record_unit_block(&dirs, 1e-3, &mut units), "{spread}");
+            let mut one = VectorStats::default();
+            for (i, (u, &omega)) in units.iter().zip(&dirs).enumerate() {
+                let t = Target::UniformSphere;
+                assert_eq!(one.record(i as u64, omega, 1e-3, &t), Some(*u));
+                let n2 = dot(omega, omega);
+                for (a, x) in u.iter().zip(omega) {
+                    let (hi, lo) = exact(x, n2);
+                    let w = ((a - hi) - lo).abs() / ulp(hi);
+                    worst = worst.max(w);
+                }
+            }
+            assert_eq!(stats, one);
+        }
+        assert!(worst <= 0.501, "{worst} ulp");
     }
 
     #[test]
