@@ -17,6 +17,7 @@
 mod atan2;
 mod coefficients;
 mod log;
+mod near_unit;
 mod quarter_turns;
 mod select;
 mod sincos_2pi;
@@ -24,6 +25,7 @@ mod vector_dispatch;
 
 pub(crate) use atan2::atan2;
 pub(crate) use log::{ln, ln_1p};
+pub(crate) use near_unit::{scaled_by_inverse_norm, NEAR_UNIT};
 pub(crate) use quarter_turns::{quarter_turns, QUARTER_TURNS_MAX_ABS_ERROR};
 pub(crate) use select::{select_f64, select_u32, truncate_clamped, truncate_clamped_u32};
 #[cfg(target_arch = "x86_64")]

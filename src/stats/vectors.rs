@@ -2,6 +2,7 @@
 //! the target's support? A NaN or a non-unit vector is a measured failure with a count and the
 //! first offending index, never a crash.
 
+use crate::fastmath::{scaled_by_inverse_norm, NEAR_UNIT};
 use crate::geometry::{dot, to_f64, Vec3};
 use crate::real::{Precision, Real};
 use crate::targets::Target;
@@ -40,38 +41,11 @@ pub struct VectorStats {
     pub first_out_of_support: Option<u64>,
 }
 
-/// The largest `| |omega|^2 - 1 |` for which [`unit_near_unit_length`] is used.
-const NEAR_UNIT: f64 = 1.0 / 4096.0;
-
-/// `1 / sqrt(1 + d) - 1` for `|d| <= 2^-12`, by the Taylor series of `(1 + d)^(-1/2)` to
-/// degree 4, `sum_k binom(-1/2, k) d^k = 1 - d/2 + 3d^2/8 - 5d^3/16 + 35d^4/128`, whose
-/// remainder is at most `63/256 |d|^5 < 2^-62`.
-///
-/// Why not `omega / |omega|`: a square root and three divisions a direction queue on the
-/// divider; on Zen 1, which splits each 4-lane one in two, they took most of the vector
-/// checks' time. Multiplications and additions, not fused (Rust never contracts them), give
-/// the same bits on every CPU and in every vector width.
+/// `omega / |omega|` for `| |omega|^2 - 1 | <= NEAR_UNIT`, each component within 0.501 ulp
+/// of the exact quotient ([`scaled_by_inverse_norm`]).
 #[inline(always)]
-fn inverse_norm_minus_one(d: f64) -> f64 {
-    let p = 35.0 / 128.0;
-    let p = p * d - 5.0 / 16.0;
-    let p = p * d + 3.0 / 8.0;
-    let p = p * d - 0.5;
-    p * d
-}
-
-/// `omega / |omega|` for `| |omega|^2 - 1 | <= 2^-12`, from `d = |omega|^2 - 1` (exact there)
-/// as `x + x e` with `e = 1 / sqrt(1 + d) - 1`: the small product's rounding is a part in
-/// 10^4 of an ulp, so each component is within 0.501 ulp of the exact quotient, closer than a
-/// rounded norm and a division give.
-#[inline(always)]
-fn unit_near_unit_length(omega: Vec3<f64>, d: f64) -> Vec3<f64> {
-    let e = inverse_norm_minus_one(d);
-    [
-        omega[0] + omega[0] * e,
-        omega[1] + omega[1] * e,
-        omega[2] + omega[2] * e,
-    ]
+fn unit_near_unit_length(omega: Vec3<f64>, n2: f64) -> Vec3<f64> {
+    omega.map(|x| scaled_by_inverse_norm(x, n2))
 }
 
 fn min_index(a: Option<u64>, b: Option<u64>) -> Option<u64> {
@@ -97,9 +71,8 @@ impl VectorStats {
         let n2 = dot(omega, omega);
         let (unit, err) = if n2.is_finite() && n2 > 1e-200 {
             let len = n2.sqrt();
-            let d = n2 - 1.0;
-            let unit = if d.abs() <= NEAR_UNIT {
-                unit_near_unit_length(omega, d)
+            let unit = if (n2 - 1.0).abs() <= NEAR_UNIT {
+                unit_near_unit_length(omega, n2)
             } else {
                 [omega[0] / len, omega[1] / len, omega[2] / len]
             };
@@ -161,7 +134,7 @@ impl VectorStats {
         for (u, &d) in units.iter_mut().zip(dirs) {
             let omega = to_f64(d);
             let n2 = dot(omega, omega);
-            *u = unit_near_unit_length(omega, n2 - 1.0);
+            *u = unit_near_unit_length(omega, n2);
             min_bits = min_bits.min(n2.to_bits());
             max_bits = max_bits.max(n2.to_bits());
         }
