@@ -168,10 +168,10 @@ impl Partition for LatLongCells {
                     if let (Some(row_table), Some(column_table)) =
                         (rows.sparse_view(), columns.sparse_view())
                     {
-                        // No branch and no bounds check, one edge read a table (the AVX-512
-                        // build gathers; the AVX2 one reads one at a time: AVX2 gathers cost as
-                        // much on Zen 3); a NaN key gives some cell in range here, whose count
-                        // is moved below to the exact one.
+                        // No branch and no bounds check, one edge read a table, one direction
+                        // at a time (the compiler does not gather these reads, in the AVX2 or
+                        // the AVX-512 build); a NaN key gives some cell in range here, whose
+                        // count is moved below to the exact one.
                         let cells = &mut cells[..block.len()];
                         for ((c, &(nz, diamond)), &(row, column)) in
                             cells.iter_mut().zip(&keys).zip(&buckets)
