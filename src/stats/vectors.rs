@@ -126,8 +126,8 @@ impl VectorStats {
         // would write the whole block twice, a tenth of the base pipeline's time.
         units.truncate(dirs.len());
         units.resize(dirs.len(), [0.0; 3]);
-        // The extremes of |omega|^2 by their bit patterns: for floats >= 0 (|omega|^2 is one,
-        // or NaN) the patterns order as the values do, and an integer maximum vectorizes
+        // The extremes of |omega|^2 by their bit patterns: for floats >= 0 (as |omega|^2 is,
+        // unless NaN) the patterns order as the values do, and an integer maximum vectorizes
         // where a float one (NaN rules) does not. A NaN's pattern is above infinity's, so it
         // shows as a maximum that is not finite.
         let (mut min_bits, mut max_bits) = (u64::MAX, 0u64);
