@@ -1,8 +1,7 @@
 //! Division by the length of a vector that is nearly unit, without a square root or a
-//! division: the directions the engine bins are unit to within the vector checks' tolerance,
-//! and a square root and a division a direction queue on the divider (on Zen 1, which splits
-//! each 4-lane one in two, they took most of the vector checks' time and a quarter of the
-//! lat-long binning's).
+//! division: the directions the vector checks normalize are unit to within their tolerance,
+//! and a square root and three divisions a direction queue on the divider (on Zen 1, which
+//! splits each 4-lane one in two, they bounded the vector checks).
 
 /// The largest `| |omega|^2 - 1 |` for which [`scaled_by_inverse_norm`] is used.
 pub(crate) const NEAR_UNIT: f64 = 1.0 / 4096.0;

@@ -270,7 +270,7 @@ mod tests {
         use crate::rng::{uniform_f64, HatRng};
         use rand::SeedableRng;
         use std::f64::consts::TAU;
-        let ulp = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+        let ulp = |x: f64| x.abs().next_up() - x.abs();
         // x / sqrt(n2) as an unevaluated sum `hi + lo`, to about 1e-30 relative: the norm
         // and the quotient each with the remainder an exact fused multiply-add gives.
         let exact = |x: f64, n2: f64| {
