@@ -10,7 +10,10 @@
 //! The map is the one `total_cmp` documents (IEEE 754 totalOrder): the bits as a signed
 //! integer, with the magnitude bits flipped when the sign bit is set, so that negative values
 //! count down. It is its own inverse. A bucket sort by value was tried as well and lost on
-//! this machine: its scatter passes are bound by memory writes (156 ms against 131 ms).
+//! this machine: its scatter passes are bound by memory writes (156 ms against 131 ms). On a
+//! Zen 1 machine, where scattered writes cost more still, neither buckets by value (staged
+//! through a cache line a bucket or not) nor LSD radix sorts beat this one by more than 1%
+//! (212-368 ms against 214-215 ms, 4e6 values; the README's "On Zen 1").
 
 /// `x`'s place in the total order, as an integer: `a.total_cmp(&b) == key(a).cmp(&key(b))`.
 #[inline(always)]
