@@ -2,7 +2,7 @@
 
 use super::stdout::{say, say_raw};
 use super::Outcome;
-use hatbox::checks::power::{samples_to_reject, PowerRow};
+use hatbox::checks::power::{samples_to_reject, PowerRow, SearchUntil};
 use hatbox::real::Precision;
 use hatbox::samplers::catalog;
 use hatbox::HatboxError;
@@ -88,9 +88,9 @@ pub fn run(args: &PowerArgs) -> anyhow::Result<Outcome> {
             sampler.as_ref(),
             Precision::F64,
             args.alpha,
-            args.min_log2,
-            args.max_log2,
+            (args.min_log2, args.max_log2),
             args.seed,
+            SearchUntil::EveryTestRejects,
         )?);
     }
     if args.json {

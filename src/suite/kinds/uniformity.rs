@@ -12,7 +12,7 @@
 //! family rejects within itself at the suite's alpha).
 
 use crate::checks::distance::total_variation_from_target;
-use crate::checks::power::samples_to_reject;
+use crate::checks::power::{samples_to_reject, SearchUntil};
 use crate::checks::uniformity::{
     FamilyData, FamilyResult, FamilySpec, UniformityFamily, DEFAULT_MARGINAL_CAP,
 };
@@ -273,9 +273,9 @@ fn vectors_row(
             sampler,
             unit.precision,
             ctx.alpha(),
-            8,
-            max_log2,
+            (8, max_log2),
             ctx.seed(),
+            SearchUntil::FamilyRejects,
         )?;
         row.metrics
             .insert("samples_to_reject".into(), json!(power.family));
