@@ -9,7 +9,7 @@
 //!   constant (to round-off) for the equal-area samplers;
 //! - [`lit_texel`]: a single-lit-texel map must be sampled only inside that texel;
 //! - exact probabilities for chi-square: of zone sectors under the map's density
-//!   ([`map_probability_of_zone_sector`]) and of any partition's cells under a texel sampler
+//!   ([`map_probabilities_of_zone_sectors`]) and of any partition's cells under a texel sampler
 //!   by texel subdivision with an error estimate ([`cell_probabilities_by_subdivision`]).
 
 use super::map::EnvMap;
@@ -210,8 +210,25 @@ pub fn lit_texel(
 }
 
 /// The exact probability of a zone sector (phi within [0, 2 pi]) under the map's density
-/// `Y / P`: `sum Y_ij |texel_ij and sector| / P`, for every parametrization.
+/// `Y / P`: `sum Y_ij |texel_ij and sector| / P`, for every parametrization. For many sectors
+/// use [`map_probabilities_of_zone_sectors`]: the total power `P` is a sum over every texel.
 pub fn map_probability_of_zone_sector(map: &EnvMap, s: &ZoneSector) -> Option<f64> {
+    Some(map_power_of_zone_sector(map, s)? / map.total_power())
+}
+
+/// [`map_probability_of_zone_sector`] of each of `sectors`, the same values, with the map's
+/// total power summed once rather than once a sector (the chi-square's 73 x 37 cells of a
+/// 1024 x 512 lat-long map would otherwise sum 1.4e9 texel solid angles).
+pub fn map_probabilities_of_zone_sectors(map: &EnvMap, sectors: &[ZoneSector]) -> Option<Vec<f64>> {
+    let power = map.total_power();
+    sectors
+        .iter()
+        .map(|s| Some(map_power_of_zone_sector(map, s)? / power))
+        .collect()
+}
+
+/// `sum Y_ij |texel_ij and sector|`: the map's power in a zone sector.
+fn map_power_of_zone_sector(map: &EnvMap, s: &ZoneSector) -> Option<f64> {
     let p = map.parametrization();
     let (w, h) = (map.width(), map.height());
     if !p.has_zone_sector_texels() {
@@ -220,7 +237,7 @@ pub fn map_probability_of_zone_sector(map: &EnvMap, s: &ZoneSector) -> Option<f6
             .iter()
             .map(|&(i, j, f)| map.luminance(i, j) * map.texel_solid_angle(i, j) * f)
             .sum();
-        return Some(acc / map.total_power());
+        return Some(acc);
     }
     let mut acc = 0.0;
     for j in 0..h {
@@ -236,7 +253,7 @@ pub fn map_probability_of_zone_sector(map: &EnvMap, s: &ZoneSector) -> Option<f6
             }
         }
     }
-    Some(acc / map.total_power())
+    Some(acc)
 }
 
 /// Cell probabilities of any partition under a texel sampler: each texel's probability is

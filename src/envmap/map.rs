@@ -317,7 +317,8 @@ impl EnvMap {
 
     /// The map's own density of directions, `Y(omega) / total_power`: what an ideal
     /// importance sampler of this map would have, and the density a chi-square test of its
-    /// samples compares against.
+    /// samples compares against. Each call sums the total power over every texel; for many
+    /// directions, divide [`EnvMap::lookup_luminance`] by one [`EnvMap::total_power`].
     pub fn radiance_density(&self, omega: Vec3<f64>) -> f64 {
         self.lookup_luminance(omega) / self.total_power()
     }

@@ -111,9 +111,7 @@ fn lat_long_sin_against_the_map_density_at_1e8() {
             };
             let map = scene.to_map(LL, w, h).unwrap();
             let s = build_sampler(EnvSamplerKind::LatLongSin, &map, SamplingMethod::Alias).unwrap();
-            let p: Vec<f64> = (0..grid.len())
-                .map(|c| map_probability_of_zone_sector(&map, &grid.sector(c)).unwrap())
-                .collect();
+            let p: Vec<f64> = map_probabilities_of_zone_sectors(&map, &grid.sectors()).unwrap();
             let q: Vec<f64> = (0..grid.len())
                 .map(|c| s.probability_of_zone_sector(&grid.sector(c)).unwrap())
                 .collect();

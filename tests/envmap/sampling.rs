@@ -22,9 +22,7 @@ fn samplers_follow_the_map_density_and_the_defect_does_not() {
         let map = scene
             .to_map(kind.parametrization().unwrap(), 64, 32)
             .unwrap();
-        let p: Vec<f64> = (0..grid.len())
-            .map(|c| map_probability_of_zone_sector(&map, &grid.sector(c)).unwrap())
-            .collect();
+        let p: Vec<f64> = map_probabilities_of_zone_sectors(&map, &grid.sectors()).unwrap();
         assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         for method in [SamplingMethod::BinarySearch, SamplingMethod::Alias] {
             let s = build_sampler(kind, &map, method).unwrap();
@@ -67,9 +65,7 @@ fn samplers_follow_the_map_density_and_the_defect_does_not() {
     // The octahedral sampler, against the map's exact cell probabilities (polygon overlaps),
     // and the subdivision estimate of its own probabilities against those.
     let map = scene.to_map(OCT, 48, 48).unwrap();
-    let p: Vec<f64> = (0..grid.len())
-        .map(|c| map_probability_of_zone_sector(&map, &grid.sector(c)).unwrap())
-        .collect();
+    let p: Vec<f64> = map_probabilities_of_zone_sectors(&map, &grid.sectors()).unwrap();
     assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     for method in [SamplingMethod::BinarySearch, SamplingMethod::Alias] {
         let s = build_sampler(EnvSamplerKind::EqualAreaOctahedral, &map, method).unwrap();

@@ -21,7 +21,7 @@
 //! excess over its degrees of freedom at this n), beside the test.
 
 use crate::checks::binning::{count_source, Draw, Generated, Tally};
-use crate::envmap::checks::map_probability_of_zone_sector;
+use crate::envmap::checks::map_probabilities_of_zone_sectors;
 use crate::envmap::parametrization::{lat_long_row_z, ZoneSector};
 use crate::envmap::{EnvMap, EnvSampler};
 use crate::error::HatboxError;
@@ -155,12 +155,7 @@ pub fn fill_row(
         );
     }
     if !map.parametrization().is_equal_area() {
-        let sectors = cell_sectors();
-        let density: Option<Vec<f64>> = sectors
-            .iter()
-            .map(|s| map_probability_of_zone_sector(map, s))
-            .collect();
-        if let Some(d) = density {
+        if let Some(d) = map_probabilities_of_zone_sectors(map, &cell_sectors()) {
             let own = cell_probabilities(sampler)?;
             row.metrics.insert(
                 "noncentrality_vs_map_density".into(),
