@@ -45,7 +45,8 @@ pub use crate::envmap::efficiency::Contestant;
 pub const SAMPLES_PER_ESTIMATE: u64 = 1 << 14;
 /// Fewest repeats, whatever the budget.
 pub const MIN_REPEATS: u64 = 8;
-/// Sample counts of the RMSE-against-time curve, and its repeats at each.
+/// Sample counts of the RMSE-against-time curve, and its most repeats at each: it takes as
+/// many as the measurement has (the unit's budget, as `--scale` sets it), up to these.
 pub const CURVE_SAMPLES: [u64; 5] = [1 << 8, 1 << 10, 1 << 12, 1 << 14, 1 << 16];
 pub const CURVE_REPEATS: u64 = 48;
 /// Sun positions of the `efficiency-sun-positions` rows.
@@ -139,7 +140,14 @@ pub fn measure(
             rows.push(row);
         }
     }
-    let artifacts = curves(contestants, scene, &known, out.scene_name, (seed, stream));
+    let curve_repeats = plan.repeats.min(CURVE_REPEATS);
+    let artifacts = curves(
+        contestants,
+        scene,
+        &known,
+        out.scene_name,
+        (curve_repeats, seed, stream),
+    );
     ((rows, typed), figures, artifacts)
 }
 
@@ -209,20 +217,20 @@ pub fn curve_name(label: &str) -> String {
 }
 
 /// Relative RMSE against the seconds per estimate on log-log axes, one picture per integral
-/// of `known`, one line per sampler, over [`CURVE_SAMPLES`].
+/// of `known`, one line per sampler, over [`CURVE_SAMPLES`], `repeats` estimates at each.
 fn curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
     known: &[Known<'_>],
     scene_name: &str,
-    (seed, stream): (u64, u64),
+    (repeats, seed, stream): (u64, u64, u64),
 ) -> Vec<Artifact> {
     let curves = error_curves(
         contestants,
         scene,
         known,
         &CURVE_SAMPLES,
-        (CURVE_REPEATS, seed),
+        (repeats, seed),
         stream ^ 0xc0,
     );
     known
@@ -240,7 +248,7 @@ fn curves(
             rmse_picture(
                 &curve_name(kn.label),
                 format!(
-                    "{scene_name}: relative RMSE of {} against the wall time of one estimate ({CURVE_REPEATS} repeats at each of N = 2^8 .. 2^16 samples). Log-log axes: an unbiased estimator falls with slope -1/2; lower is better at equal time.",
+                    "{scene_name}: relative RMSE of {} against the wall time of one estimate ({repeats} repeats at each of N = 2^8 .. 2^16 samples). Log-log axes: an unbiased estimator falls with slope -1/2; lower is better at equal time.",
                     integral_words(kn.label)
                 ),
                 format!("{scene_name}: {}", kn.label),
