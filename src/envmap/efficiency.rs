@@ -17,6 +17,9 @@
 //! each is an [`EfficiencyEvidence`].
 
 use super::map::EnvMap;
+pub use super::quadrature_variance::{
+    variance_by_quadrature, variances_by_quadrature, QuadratureVariance,
+};
 use super::samplers::{EnvSampler, EnvSamplerKind};
 use super::scenes::{Integral, Scene};
 use super::zone::map_irradiance;
@@ -378,7 +381,7 @@ pub(crate) struct SunPositionStudy {
 pub(crate) type Rebuild<'a> =
     dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
 
-/// [`variance_by_quadrature`] of the sampler `rebuild` makes for each of `scenes` (`None`:
+/// [`variances_by_quadrature`] of the sampler `rebuild` makes for each of `scenes` (`None`:
 /// a sampler without a table, and the study stops there), on each of `integrals`; the
 /// efficiency at `ns_per_sample`. `None` when no pair had a variance.
 pub(crate) fn sun_position_study(
@@ -392,11 +395,12 @@ pub(crate) fn sun_position_study(
     let mut rel_variance_each = Vec::new();
     for scene in scenes {
         let Some(s) = rebuild(scene)? else { break };
-        for &integral in integrals {
-            if let Some(q) = variance_by_quadrature(s.as_ref(), scene, integral) {
-                log_inv_var.push(-q.variance_per_sample.ln());
-                rel_variance_each.push(q.rel_variance);
-            }
+        for q in variances_by_quadrature(s.as_ref(), scene, integrals)
+            .into_iter()
+            .flatten()
+        {
+            log_inv_var.push(-q.variance_per_sample.ln());
+            rel_variance_each.push(q.rel_variance);
         }
     }
     if log_inv_var.is_empty() {
@@ -483,89 +487,4 @@ impl EfficiencyEvidence {
             ns_per_sample: finite(s.ns_per_sample),
         }
     }
-}
-
-/// The variance of one sample's estimate, by quadrature rather than by repeats.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct QuadratureVariance {
-    /// The sampler's name.
-    pub sampler: String,
-    /// The integral's label.
-    pub integral: String,
-    /// The known value of the integral, `int f w dOmega`.
-    pub exact: f64,
-    /// `int (f w)^2 / pdf dOmega`.
-    pub(crate) second_moment: f64,
-    /// `second_moment - exact^2`.
-    pub variance_per_sample: f64,
-    /// `variance_per_sample / exact^2`.
-    pub rel_variance: f64,
-}
-
-/// `Var = int (L w)^2 / pdf dOmega - I^2` for a texel sampler of a scene, by the midpoint
-/// rule on equal-solid-angle subtexels of every texel: 2 x 2 where the scene is smooth, and
-/// for a sun-and-sky scene K x K (K from 16 to 256, subtexel <= 1/32 of the disk radius) on
-/// the texels the disk may touch. Heavy tails make repeat-based variance estimates of the sun
-/// noisy (the texels the disk barely touches); this is the figure to compare samplers by.
-/// `None` for the baseline (no texels) or an integral without a known value.
-pub fn variance_by_quadrature(
-    sampler: &dyn EnvSampler,
-    scene: &Scene,
-    integral: Integral,
-) -> Option<QuadratureVariance> {
-    use super::parametrization::Parametrization;
-    use super::quadrature::{disk_texels, for_each_subtexel};
-    use rayon::prelude::*;
-    let exact = scene.integral(integral)?;
-    let dist = sampler.distribution()?;
-    let param = sampler.info().parametrization?;
-    let (w, h) = (dist.width(), dist.height());
-    let mut fine = std::collections::HashMap::new();
-    if let Scene::SunAndSky {
-        sun, half_angle, ..
-    } = *scene
-    {
-        for (i, j, k) in disk_texels(param, w, h, sun, half_angle) {
-            fine.insert((i, j), k);
-        }
-    }
-    let second_moment: f64 = (0..h)
-        .into_par_iter()
-        .map(|j| {
-            let mut row = 0.0;
-            for i in 0..w {
-                let k = fine.get(&(i, j)).copied().unwrap_or(2);
-                let pdf_t = dist.pdf_texel(i, j);
-                let omega_t = param.texel_solid_angle(w, h, i, j);
-                let mut acc = 0.0;
-                for_each_subtexel(param, w, h, i, j, k, &mut |o| {
-                    let f = scene.radiance(o) * integral.weight(o);
-                    if f != 0.0 {
-                        let jac = match param {
-                            Parametrization::LatLong => {
-                                2.0 * std::f64::consts::PI.powi(2) * o[0].hypot(o[1])
-                            }
-                            _ => 4.0 * std::f64::consts::PI,
-                        };
-                        acc += f * f * jac / pdf_t;
-                    }
-                });
-                row += acc * omega_t / (k * k) as f64;
-            }
-            row
-        })
-        .collect::<Vec<f64>>()
-        // Summed in row order: a parallel sum's order, and so its last bits, would depend on
-        // how the rows were split between threads.
-        .iter()
-        .sum();
-    let variance = second_moment - exact * exact;
-    Some(QuadratureVariance {
-        sampler: sampler.info().name.to_string(),
-        integral: integral.label(),
-        exact,
-        second_moment,
-        variance_per_sample: variance,
-        rel_variance: variance / (exact * exact),
-    })
 }

@@ -16,7 +16,8 @@
 //! - [`zone`] and `octahedral_cells`: exact overlaps of zone sectors (phi x z ranges) with
 //!   texels, for known integrals and exact chi-square cell probabilities; [`quadrature`]: the
 //!   midpoint rules where no closed form exists (`texel_discs`: each texel's bounding disc,
-//!   which the sun disk is tested against); [`catalog`]: names for lists and suites.
+//!   which the sun disk is tested against), and `quadrature_variance` the variance of one
+//!   sample by them; [`catalog`]: names for lists and suites.
 //!
 //! Texel (i, j) of a W x H map covers `u in [i/W, (i+1)/W)`, `v in [j/H, (j+1)/H)` of its
 //! parametrization (`crate::maps`): lat-long has v = 0 at the north pole z = 1, the
@@ -34,6 +35,7 @@ pub mod map;
 pub(crate) mod octahedral_cells;
 pub mod parametrization;
 pub mod quadrature;
+pub(crate) mod quadrature_variance;
 pub mod resample;
 pub mod samplers;
 pub mod scenes;

@@ -290,6 +290,45 @@ fn variance_by_quadrature_matches_sample_variance() {
 }
 
 #[test]
+fn variances_by_quadrature_together_are_those_one_at_a_time() {
+    // One pass over the subtexels for several integrals gives each the bits of its own pass,
+    // on the lat-long map (whose Jacobian varies) with the sun's finer subtexels, and an
+    // integral without a known value stays without a figure.
+    use hatbox::envmap::efficiency::{variance_by_quadrature, variances_by_quadrature};
+    let scene = Scene::sun_and_sky();
+    let map = scene.to_map(Parametrization::LatLong, 64, 32).unwrap();
+    let s = build_sampler(EnvSamplerKind::LatLongSin, &map, SamplingMethod::Alias).unwrap();
+    let tilted = 1.0 / 3f64.sqrt();
+    let integrals = [
+        Integral::TotalPower,
+        Integral::Irradiance {
+            normal: [0.0, 0.0, 1.0],
+        },
+        Integral::Irradiance {
+            normal: [tilted, tilted, tilted],
+        },
+        Integral::Irradiance {
+            normal: [1.0, 0.0, 0.0],
+        },
+    ];
+    let together = variances_by_quadrature(s.as_ref(), &scene, &integrals);
+    assert_eq!(together.len(), integrals.len());
+    for (q, &integral) in together.iter().zip(&integrals) {
+        let alone = variance_by_quadrature(s.as_ref(), &scene, integral);
+        assert_eq!(
+            q.is_some(),
+            scene.integral(integral).is_some(),
+            "{integral:?}"
+        );
+        let bits = |q: &Option<hatbox::envmap::efficiency::QuadratureVariance>| {
+            q.as_ref()
+                .map(|q| (q.exact.to_bits(), q.variance_per_sample.to_bits()))
+        };
+        assert_eq!(bits(q), bits(&alone), "{integral:?}");
+    }
+}
+
+#[test]
 fn variance_by_quadrature_is_the_same_on_any_thread_count() {
     // The rows' sums are added in row order, so the figure keeps its bits however rayon
     // splits the rows (a parallel sum gave run-to-run differences in the last bits).

@@ -27,8 +27,8 @@
 //! quadrature variance and of the efficiency at the sampler's measured ns per sample.
 
 use crate::envmap::efficiency::{
-    error_curves, side_by_side, sun_position_study, variance_by_quadrature, EfficiencyEvidence,
-    ErrorVsTime, Integrand, Known, Repeats, SunPositionStudy,
+    error_curves, side_by_side, sun_position_study, variances_by_quadrature, EfficiencyEvidence,
+    ErrorVsTime, Integrand, Known, QuadratureVariance, Repeats, SunPositionStudy,
 };
 use crate::envmap::figures::sun_positions;
 use crate::envmap::{EnvSampler, EnvSamplerKind, Integral, Scene};
@@ -125,10 +125,16 @@ pub fn measure(
         seed,
     };
     let figures = side_by_side(contestants, Integrand::Scene(scene), &known, plan, stream);
+    // Every integral of a contestant from one pass over its subtexels: `quadrature[si][k]`.
+    let integrals_known: Vec<Integral> = known.iter().map(|kn| kn.integral).collect();
+    let quadrature: Vec<Vec<Option<QuadratureVariance>>> = contestants
+        .iter()
+        .map(|c| variances_by_quadrature(c.sampler, scene, &integrals_known))
+        .collect();
     let (mut rows, mut typed) = (Vec::new(), Vec::new());
-    for (kn, of_k) in known.iter().zip(&figures) {
-        for (si, (c, r)) in contestants.iter().zip(of_k).enumerate() {
-            let q = variance_by_quadrature(c.sampler, scene, kn.integral);
+    for (k, (kn, of_k)) in known.iter().zip(&figures).enumerate() {
+        for (si, r) in of_k.iter().enumerate() {
+            let q = &quadrature[si][k];
             let row = row_of(kn, r, q.as_ref(), out, si);
             let ev = EfficiencyEvidence::of_integral(
                 out.kinds[si],
@@ -155,7 +161,7 @@ pub fn measure(
 fn row_of(
     kn: &Known<'_>,
     r: &ErrorVsTime,
-    q: Option<&crate::envmap::efficiency::QuadratureVariance>,
+    q: Option<&QuadratureVariance>,
     out: &Rows<'_>,
     si: usize,
 ) -> CheckResult {
