@@ -3,7 +3,7 @@
 
 use hatbox::envmap::checks::{
     cell_probabilities_by_subdivision, lit_texel, map_probabilities_of_zone_sectors,
-    map_probability_of_zone_sector, pdf_consistency, pdf_integral, zero_variance,
+    pdf_consistency, pdf_integral, zero_variance,
 };
 use hatbox::envmap::efficiency::{error_vs_time, Integrand};
 use hatbox::envmap::parametrization::ZoneSector;
@@ -378,30 +378,6 @@ impl ZoneGrid {
         (0..self.n_phi * self.n_theta)
             .map(|c| self.sector(c))
             .collect()
-    }
-}
-
-/// The zone sectors' probabilities taken together (the map's power summed once) are those
-/// taken one at a time, bit for bit, in every parametrization.
-#[test]
-fn zone_sector_probabilities_together_are_those_one_at_a_time() {
-    let grid = ZoneGrid {
-        n_phi: 12,
-        n_theta: 6,
-    };
-    for param in [LL, CYL, OCT] {
-        let (w, h) = if param == OCT { (16, 16) } else { (32, 16) };
-        let map = Scene::gradient_sky().to_map(param, w, h).unwrap();
-        let together = map_probabilities_of_zone_sectors(&map, &grid.sectors()).unwrap();
-        let one_at_a_time: Vec<f64> = (0..grid.len())
-            .map(|c| map_probability_of_zone_sector(&map, &grid.sector(c)).unwrap())
-            .collect();
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&together), bits(&one_at_a_time), "{param:?}");
-        assert!(
-            (together.iter().sum::<f64>() - 1.0).abs() < 1e-12,
-            "{param:?}"
-        );
     }
 }
 

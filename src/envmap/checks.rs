@@ -209,16 +209,11 @@ pub fn lit_texel(
     out
 }
 
-/// The exact probability of a zone sector (phi within [0, 2 pi]) under the map's density
-/// `Y / P`: `sum Y_ij |texel_ij and sector| / P`, for every parametrization. For many sectors
-/// use [`map_probabilities_of_zone_sectors`]: the total power `P` is a sum over every texel.
-pub fn map_probability_of_zone_sector(map: &EnvMap, s: &ZoneSector) -> Option<f64> {
-    Some(map_power_of_zone_sector(map, s)? / map.total_power())
-}
-
-/// [`map_probability_of_zone_sector`] of each of `sectors`, the same values, with the map's
-/// total power summed once rather than once a sector (the chi-square's 73 x 37 cells of a
-/// 1024 x 512 lat-long map would otherwise sum 1.4e9 texel solid angles).
+/// The exact probabilities of zone sectors (phi within [0, 2 pi]) under the map's density
+/// `Y / P`: `sum Y_ij |texel_ij and sector| / P` for each of `sectors`, for every
+/// parametrization. The total power `P`, a sum over every texel, is summed once for all of
+/// them: the chi-square's 73 x 37 cells of a 1024 x 512 lat-long map share one sum of 524288
+/// texel solid angles.
 pub fn map_probabilities_of_zone_sectors(map: &EnvMap, sectors: &[ZoneSector]) -> Option<Vec<f64>> {
     let power = map.total_power();
     sectors

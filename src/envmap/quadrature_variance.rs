@@ -48,17 +48,12 @@ pub fn variances_by_quadrature(
     use super::parametrization::Parametrization;
     use super::quadrature::{disk_texels, for_each_subtexel};
     use rayon::prelude::*;
-    let exact: Vec<Option<f64>> = integrals.iter().map(|&i| scene.integral(i)).collect();
     let (Some(dist), Some(param)) = (sampler.distribution(), sampler.info().parametrization) else {
         return vec![None; integrals.len()];
     };
-    // Only the integrals with a known value are summed.
-    let known: Vec<Integral> = integrals
-        .iter()
-        .zip(&exact)
-        .filter_map(|(&i, e)| e.map(|_| i))
-        .collect();
-    let m = known.len();
+    // Every integral is summed; one without a known value is dropped at the end (callers
+    // pass the known ones).
+    let m = integrals.len();
     let (w, h) = (dist.width(), dist.height());
     let mut fine = std::collections::HashMap::new();
     if let Scene::SunAndSky {
@@ -81,13 +76,17 @@ pub fn variances_by_quadrature(
                 acc.fill(0.0);
                 for_each_subtexel(param, w, h, i, j, k, &mut |o| {
                     let radiance = scene.radiance(o);
+                    if radiance == 0.0 {
+                        // Every integrand is 0 here (a dark scene's texels are most of it).
+                        return;
+                    }
                     let jac = match param {
                         Parametrization::LatLong => {
                             2.0 * std::f64::consts::PI.powi(2) * o[0].hypot(o[1])
                         }
                         _ => 4.0 * std::f64::consts::PI,
                     };
-                    for (a, integral) in acc.iter_mut().zip(&known) {
+                    for (a, integral) in acc.iter_mut().zip(integrals) {
                         let f = radiance * integral.weight(o);
                         if f != 0.0 {
                             *a += f * f * jac / pdf_t;
@@ -101,14 +100,11 @@ pub fn variances_by_quadrature(
             row
         })
         .collect();
-    let mut known_at = 0;
     integrals
         .iter()
-        .zip(&exact)
-        .map(|(integral, exact)| {
-            let exact = (*exact)?;
-            let q = known_at;
-            known_at += 1;
+        .enumerate()
+        .map(|(q, integral)| {
+            let exact = scene.integral(*integral)?;
             // Summed in row order: a parallel sum's order, and so its last bits, would depend
             // on how the rows were split between threads.
             let second_moment: f64 = rows.iter().map(|r| r[q]).sum();
