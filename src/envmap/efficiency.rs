@@ -9,13 +9,14 @@
 //! efficiency `1 / (MSE t)` (Veach's thesis, 1997, sec. 2.4.2 "efficiency": the inverse of
 //! variance times cost), which does not depend on N for an unbiased estimator.
 //!
-//! `side_by_side` times several samplers together, the repeats interleaved (repeat r of
+//! `side_by_side_runs` times several samplers together, the repeats interleaved (repeat r of
 //! every integral and sampler before repeat r + 1) so that a change of a shared machine's load
 //! hits every sampler alike; [`error_vs_time`] is one sampler and one integral.
 //! [`variance_by_quadrature`] gives the variance of one sample without repeats, and
 //! `sun_position_study` its geometric mean over sun positions. What claim C7 compares of
 //! each is an [`EfficiencyEvidence`].
 
+pub(crate) use super::error_curves::{error_curves, CurvePoint, CurvePointSource};
 use super::map::EnvMap;
 pub use super::quadrature_variance::{
     variance_by_quadrature, variances_by_quadrature, QuadratureVariance,
@@ -245,22 +246,38 @@ fn interleaved(
     out
 }
 
+/// The `(estimate, seconds)` of each repeat of every contestant on every known integral:
+/// `runs[k][c]` for integral k and contestant c, repeats in order.
+pub(crate) type Runs = Vec<Vec<Vec<(f64, f64)>>>;
+
 /// Every contestant on every known integral, timed side by side (see the module doc):
-/// `out[k][c]` for integral k and contestant c. Repeat r of contestant c on integral k is
-/// chunk r of the stream `stream ^ stream_id("<short>/<label>/<samples>")`.
-pub(crate) fn side_by_side(
+/// `runs[k][c]` for integral k and contestant c. Repeat r of contestant c on integral k is
+/// chunk r of the stream `stream ^ stream_id("<short>/<label>/<samples>")`;
+/// [`figures_of_runs`] sums them up.
+pub(crate) fn side_by_side_runs(
     contestants: &[Contestant<'_>],
     integrand: Integrand<'_>,
     known: &[Known<'_>],
     plan: Repeats,
     stream: u64,
-) -> Vec<Vec<ErrorVsTime>> {
+) -> Runs {
     let samples = plan.samples;
     let streams = |c: usize, k: usize| {
         let (short, label) = (contestants[c].short, known[k].label);
         stream ^ stream_id(&format!("{short}/{label}/{samples}"))
     };
-    let runs = interleaved(contestants, integrand, known, plan, &streams);
+    interleaved(contestants, integrand, known, plan, &streams)
+}
+
+/// The figures of `runs` (as [`side_by_side_runs`] returns them), estimates of `samples`
+/// samples each: `out[k][c]`.
+pub(crate) fn figures_of_runs(
+    contestants: &[Contestant<'_>],
+    integrand: Integrand<'_>,
+    known: &[Known<'_>],
+    samples: u64,
+    runs: &Runs,
+) -> Vec<Vec<ErrorVsTime>> {
     runs.iter()
         .zip(known)
         .map(|(of_k, kn)| {
@@ -327,37 +344,6 @@ pub fn error_vs_time_curve(
         .iter()
         .filter_map(|&n| error_vs_time(sampler, integrand, integral, n, repeats, seed))
         .collect()
-}
-
-/// The RMSE-against-time curves of every contestant on each of `known`, timed side by side
-/// at each of `sample_counts` (`repeats` estimates at each, streams of `side_by_side`
-/// under `stream`): `out[k][c]` is contestant c's `(seconds per estimate, relative RMSE)` on
-/// integral k at each count where both are positive.
-pub(crate) fn error_curves(
-    contestants: &[Contestant<'_>],
-    scene: &Scene,
-    known: &[Known<'_>],
-    sample_counts: &[u64],
-    (repeats, seed): (u64, u64),
-    stream: u64,
-) -> Vec<Vec<Vec<(f64, f64)>>> {
-    let mut curves = vec![vec![Vec::new(); contestants.len()]; known.len()];
-    for &n in sample_counts {
-        let plan = Repeats {
-            samples: n,
-            repeats,
-            seed,
-        };
-        let figures = side_by_side(contestants, Integrand::Scene(scene), known, plan, stream);
-        for (of_k, curves_k) in figures.iter().zip(curves.iter_mut()) {
-            for (r, curve) in of_k.iter().zip(curves_k.iter_mut()) {
-                if r.seconds > 0.0 && r.rmse > 0.0 {
-                    curve.push((r.seconds, r.rel_rmse));
-                }
-            }
-        }
-    }
-    curves
 }
 
 /// One sampler's variance by quadrature over sun positions: geometric means over the

@@ -29,6 +29,7 @@ pub mod catalog;
 pub mod checks;
 pub mod distribution;
 pub mod efficiency;
+pub(crate) mod error_curves;
 pub mod figures;
 pub mod io;
 pub mod map;

@@ -27,8 +27,9 @@
 //! quadrature variance and of the efficiency at the sampler's measured ns per sample.
 
 use crate::envmap::efficiency::{
-    error_curves, side_by_side, sun_position_study, variances_by_quadrature, EfficiencyEvidence,
-    ErrorVsTime, Integrand, Known, QuadratureVariance, Repeats, SunPositionStudy,
+    error_curves, figures_of_runs, side_by_side_runs, sun_position_study, variances_by_quadrature,
+    CurvePoint, CurvePointSource, EfficiencyEvidence, ErrorVsTime, Integrand, Known,
+    QuadratureVariance, Repeats, Runs, SunPositionStudy,
 };
 use crate::envmap::figures::sun_positions;
 use crate::envmap::{EnvSampler, EnvSamplerKind, Integral, Scene};
@@ -46,7 +47,9 @@ pub const SAMPLES_PER_ESTIMATE: u64 = 1 << 14;
 /// Fewest repeats, whatever the budget.
 pub const MIN_REPEATS: u64 = 8;
 /// Sample counts of the RMSE-against-time curve, and its most repeats at each: it takes as
-/// many as the measurement has (the unit's budget, as `--scale` sets it), up to these.
+/// many as the measurement has (the unit's budget, as `--scale` sets it), up to these. The
+/// counts from [`SAMPLES_PER_ESTIMATE`] up come from the measurement's own estimates where it
+/// has enough of them ([`crate::envmap::error_curves`]).
 pub const CURVE_SAMPLES: [u64; 5] = [1 << 8, 1 << 10, 1 << 12, 1 << 14, 1 << 16];
 pub const CURVE_REPEATS: u64 = 48;
 /// Sun positions of the `efficiency-sun-positions` rows.
@@ -124,7 +127,9 @@ pub fn measure(
         repeats: (budget / n).max(MIN_REPEATS),
         seed,
     };
-    let figures = side_by_side(contestants, Integrand::Scene(scene), &known, plan, stream);
+    let integrand = Integrand::Scene(scene);
+    let runs = side_by_side_runs(contestants, integrand, &known, plan, stream);
+    let figures = figures_of_runs(contestants, integrand, &known, n, &runs);
     // Every integral of a contestant from one pass over its subtexels: `quadrature[si][k]`.
     let integrals_known: Vec<Integral> = known.iter().map(|kn| kn.integral).collect();
     let quadrature: Vec<Vec<Option<QuadratureVariance>>> = contestants
@@ -153,6 +158,7 @@ pub fn measure(
         &known,
         out.scene_name,
         (curve_repeats, seed, stream),
+        (n, &runs),
     );
     ((rows, typed), figures, artifacts)
 }
@@ -223,22 +229,26 @@ pub fn curve_name(label: &str) -> String {
 }
 
 /// Relative RMSE against the seconds per estimate on log-log axes, one picture per integral
-/// of `known`, one line per sampler, over [`CURVE_SAMPLES`], `repeats` estimates at each.
+/// of `known`, one line per sampler, over [`CURVE_SAMPLES`]: `repeats` estimates at each
+/// count that `measured` (the unit's estimates of N0 samples) does not give.
 fn curves(
     contestants: &[Contestant<'_>],
     scene: &Scene,
     known: &[Known<'_>],
     scene_name: &str,
     (repeats, seed, stream): (u64, u64, u64),
+    measured: (u64, &Runs),
 ) -> Vec<Artifact> {
-    let curves = error_curves(
+    let (curves, points) = error_curves(
         contestants,
         scene,
         known,
         &CURVE_SAMPLES,
         (repeats, seed),
         stream ^ 0xc0,
+        measured,
     );
+    let sources = curve_point_words(&points);
     known
         .iter()
         .zip(curves)
@@ -254,7 +264,7 @@ fn curves(
             rmse_picture(
                 &curve_name(kn.label),
                 format!(
-                    "{scene_name}: relative RMSE of {} against the wall time of one estimate ({repeats} repeats at each of N = 2^8 .. 2^16 samples). Log-log axes: an unbiased estimator falls with slope -1/2; lower is better at equal time.",
+                    "{scene_name}: relative RMSE of {} against the wall time of one estimate, at N = 2^8 .. 2^16 samples ({sources}). Log-log axes: an unbiased estimator falls with slope -1/2; lower is better at equal time.",
                     integral_words(kn.label)
                 ),
                 format!("{scene_name}: {}", kn.label),
@@ -262,6 +272,39 @@ fn curves(
             )
         })
         .collect()
+}
+
+/// Where the curve's points came from, in words: "N = 2^8, 2^10, 2^12: 48 estimates each,
+/// timed side by side; N = 2^14: the unit's 256 estimates; N = 2^16: those pooled by fours
+/// (64 estimates, each timed as the sum of its four)".
+fn curve_point_words(points: &[CurvePoint]) -> String {
+    let power = |n: u64| format!("2^{}", n.trailing_zeros());
+    let mut parts: Vec<(Vec<u64>, CurvePointSource)> = Vec::new();
+    for p in points {
+        match parts.last_mut() {
+            Some((counts, source)) if *source == p.source => counts.push(p.samples),
+            _ => parts.push((vec![p.samples], p.source)),
+        }
+    }
+    parts
+        .iter()
+        .map(|(counts, source)| {
+            let ns = counts.iter().map(|&n| power(n)).collect::<Vec<_>>().join(", ");
+            let each = if counts.len() > 1 { " each" } else { "" };
+            match *source {
+                CurvePointSource::Timed { repeats } => {
+                    format!("N = {ns}: {repeats} estimates{each}, timed side by side")
+                }
+                CurvePointSource::Measured { repeats } => {
+                    format!("N = {ns}: the unit's {repeats} estimates")
+                }
+                CurvePointSource::Pooled { group, repeats } => format!(
+                    "N = {ns}: the unit's estimates pooled by {group}s ({repeats} estimates, each timed as the sum of its {group})"
+                ),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// What the integral labelled `label` is, in words.
