@@ -48,9 +48,11 @@ pub fn write_all(
 ) -> Result<Vec<PlotFile>, HatboxError> {
     prepare_dir(dir)?;
     let summary = summary::plots(results);
+    let all: Vec<&UnitArtifact> = summary.iter().chain(artifacts).collect();
+    let pngs = render_all(&all, results.run.as_ref().map_or(0, |r| r.threads))?;
     let mut files = Vec::new();
-    for a in summary.iter().chain(artifacts) {
-        let error = match plots::render(&a.artifact.plot) {
+    for (a, png) in all.into_iter().zip(pngs) {
+        let error = match png {
             Ok(png) => {
                 atomic::write_atomic(&dir.join(&a.file), &png)?;
                 None
@@ -68,6 +70,26 @@ pub fn write_all(
     html::write(dir, results, &files, artifacts)?;
     json::write(dir, results)?;
     Ok(files)
+}
+
+/// The PNG bytes of each plot (or why it could not be drawn), in order, drawn on `threads`
+/// threads (0: one per core), as many as the run had: each plot is drawn on its own canvas,
+/// so the bytes do not depend on the threads.
+fn render_all(
+    artifacts: &[&UnitArtifact],
+    threads: usize,
+) -> Result<Vec<Result<Vec<u8>, HatboxError>>, HatboxError> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| HatboxError::Invalid(format!("cannot start {threads} threads: {e}")))?;
+    Ok(pool.install(|| {
+        artifacts
+            .par_iter()
+            .map(|a| plots::render(&a.artifact.plot))
+            .collect()
+    }))
 }
 
 /// Writes a report into `dir` by the protocol of [`swap`]: `write` is given a sibling staging
