@@ -49,7 +49,7 @@ pub const MIN_REPEATS: u64 = 8;
 /// Sample counts of the RMSE-against-time curve, and its most repeats at each: it takes as
 /// many as the measurement has (the unit's budget, as `--scale` sets it), up to these. The
 /// counts from [`SAMPLES_PER_ESTIMATE`] up come from the measurement's own estimates where it
-/// has enough of them ([`crate::envmap::error_curves`]).
+/// has enough of them (`crate::envmap::error_curves`).
 pub const CURVE_SAMPLES: [u64; 5] = [1 << 8, 1 << 10, 1 << 12, 1 << 14, 1 << 16];
 pub const CURVE_REPEATS: u64 = 48;
 /// Sun positions of the `efficiency-sun-positions` rows.
@@ -275,8 +275,8 @@ fn curves(
 }
 
 /// Where the curve's points came from, in words: "N = 2^8, 2^10, 2^12: 48 estimates each,
-/// timed side by side; N = 2^14: the unit's 256 estimates; N = 2^16: those pooled by fours
-/// (64 estimates, each timed as the sum of its four)".
+/// timed side by side; N = 2^14: the unit's 256 estimates; N = 2^16: the unit's estimates
+/// pooled in groups of 4 (64 estimates, ...)".
 fn curve_point_words(points: &[CurvePoint]) -> String {
     let power = |n: u64| format!("2^{}", n.trailing_zeros());
     let mut parts: Vec<(Vec<u64>, CurvePointSource)> = Vec::new();
@@ -299,7 +299,7 @@ fn curve_point_words(points: &[CurvePoint]) -> String {
                     format!("N = {ns}: the unit's {repeats} estimates")
                 }
                 CurvePointSource::Pooled { group, repeats } => format!(
-                    "N = {ns}: the unit's estimates pooled by {group}s ({repeats} estimates, each timed as the sum of its {group})"
+                    "N = {ns}: the unit's estimates pooled in groups of {group} ({repeats} estimates, each the mean of its group and timed as the sum of its group's times)"
                 ),
             }
         })
@@ -459,6 +459,31 @@ fn study_row(study: &SunPositionStudy, out: &Rows<'_>, si: usize) -> CheckResult
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_caption_names_where_each_point_came_from() {
+        let point = |samples, source| CurvePoint { samples, source };
+        let timed = CurvePointSource::Timed { repeats: 48 };
+        let points = [
+            point(1 << 8, timed),
+            point(1 << 10, timed),
+            point(1 << 14, CurvePointSource::Measured { repeats: 256 }),
+            point(
+                1 << 16,
+                CurvePointSource::Pooled {
+                    group: 4,
+                    repeats: 64,
+                },
+            ),
+        ];
+        let words = curve_point_words(&points);
+        assert!(
+            words.starts_with(
+                "N = 2^8, 2^10: 48 estimates each, timed side by side; N = 2^14: the unit's 256 estimates; N = 2^16: the unit's estimates pooled in groups of 4 (64 estimates,"
+            ),
+            "{words}"
+        );
+    }
 
     #[test]
     fn every_integral_has_its_own_picture_name() {
