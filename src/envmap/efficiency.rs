@@ -363,6 +363,20 @@ pub(crate) struct SunPositionStudy {
     pub seconds: f64,
 }
 
+impl SunPositionStudy {
+    /// The same variances with the efficiency at another sampler's `ns_per_sample` (the
+    /// quadrature depends on the texels' pdf alone, which either table method shares), and
+    /// `seconds` the time it took to get them.
+    pub(crate) fn at_ns_per_sample(&self, ns_per_sample: f64, seconds: f64) -> SunPositionStudy {
+        SunPositionStudy {
+            ns_per_sample,
+            efficiency: self.inverse_variance_per_sample / (ns_per_sample * 1e-9),
+            seconds,
+            ..self.clone()
+        }
+    }
+}
+
 /// Builds the sampler of a scene: `None` for a sampler without a table.
 pub(crate) type Rebuild<'a> =
     dyn Fn(&Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;

@@ -329,6 +329,40 @@ fn variances_by_quadrature_together_are_those_one_at_a_time() {
 }
 
 #[test]
+fn variances_by_quadrature_do_not_depend_on_the_table_method() {
+    // The suite shares one sun-position study between units that differ only in the table
+    // method: the quadrature reads the texels' pdf, which binary search and alias tables
+    // must give bit for bit.
+    use hatbox::envmap::efficiency::variances_by_quadrature;
+    let scene = Scene::sun_and_sky();
+    let integrals = [
+        Integral::TotalPower,
+        Integral::Irradiance {
+            normal: [0.0, 0.0, 1.0],
+        },
+    ];
+    let bits = |s: &dyn hatbox::envmap::EnvSampler| -> Vec<Option<u64>> {
+        variances_by_quadrature(s, &scene, &integrals)
+            .iter()
+            .map(|q| q.as_ref().map(|q| q.variance_per_sample.to_bits()))
+            .collect()
+    };
+    for kind in [
+        EnvSamplerKind::LatLongSin,
+        EnvSamplerKind::EqualAreaCylindrical,
+        EnvSamplerKind::EqualAreaOctahedral,
+    ] {
+        let p = kind.parametrization().unwrap();
+        let map = scene.to_map(p, 64, 32).unwrap();
+        let by_search = build_sampler(kind, &map, SamplingMethod::BinarySearch).unwrap();
+        let by_alias = build_sampler(kind, &map, SamplingMethod::Alias).unwrap();
+        let (a, b) = (bits(by_search.as_ref()), bits(by_alias.as_ref()));
+        assert!(a.iter().all(Option::is_some), "{kind:?}");
+        assert_eq!(a, b, "{kind:?}");
+    }
+}
+
+#[test]
 fn variance_by_quadrature_is_the_same_on_any_thread_count() {
     // The rows' sums are added in row order, so the figure keeps its bits however rayon
     // splits the rows (a parallel sum gave run-to-run differences in the last bits).

@@ -49,6 +49,7 @@ mod unit_rows;
 use unit_rows::UnitRun;
 
 use crate::envmap::catalog::scene_by_name;
+use crate::envmap::efficiency::SunPositionStudy;
 use crate::envmap::resample::default_size;
 use crate::envmap::{
     build_sampler, EnvMap, EnvSampler, EnvSamplerKind, Parametrization, SamplingMethod, Scene,
@@ -386,22 +387,33 @@ impl EnvmapKind {
             let ns: Vec<f64> = (0..built.len())
                 .map(|si| efficiency::median_ns_per_sample(&figures, si))
                 .collect();
-            let rebuild =
-                |si: usize, s: &Scene| -> Result<Option<Box<dyn EnvSampler>>, HatboxError> {
-                    let k = built[si].kind;
-                    let Some(p) = k.parametrization() else {
-                        return Ok(None);
-                    };
-                    let (w, h) = size_of(unit, p);
-                    Ok(Some(build_sampler(
-                        k,
-                        &s.to_map(p, w, h)?,
-                        unit.envmap.method,
-                    )?))
+            // The study's variances by quadrature depend on the texels' pdf alone
+            // (`PiecewiseConstant2D::pdf_texel`), which either table method shares, so units
+            // that differ only in the method share one study through the run's cache; each
+            // takes its efficiency at its own measured time.
+            let study_of = |si: usize, ns: f64| -> Result<Option<SunPositionStudy>, HatboxError> {
+                let k = built[si].kind;
+                let Some(p) = k.parametrization() else {
+                    return Ok(None);
                 };
+                let (w, h) = size_of(unit, p);
+                let method = unit.envmap.method;
+                let rebuild = |s: &Scene| -> Result<Option<Box<dyn EnvSampler>>, HatboxError> {
+                    Ok(Some(build_sampler(k, &s.to_map(p, w, h)?, method)?))
+                };
+                let t0 = Instant::now();
+                let key = format!("envmap-sun-positions:{}:{w}x{h}", k.name());
+                let study: Arc<Option<SunPositionStudy>> =
+                    ctx.cached(&key, || efficiency::study_sun_positions(&rebuild, ns))?;
+                let seconds = t0.elapsed().as_secs_f64();
+                Ok(study
+                    .as_ref()
+                    .as_ref()
+                    .map(|st| st.at_ns_per_sample(ns, seconds)))
+            };
             let shorts: Vec<&str> = contestants.iter().map(|c| c.short).collect();
             let ((study_rows, study_typed), picture) =
-                efficiency::sun_position_rows(&ns, &shorts, &rebuild, &out)?;
+                efficiency::sun_position_rows(&ns, &shorts, &study_of, &out)?;
             rows.extend(study_rows);
             typed.extend(study_typed);
             artifacts.extend(picture);

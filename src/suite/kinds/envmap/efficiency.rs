@@ -32,7 +32,7 @@ use crate::envmap::efficiency::{
     QuadratureVariance, Repeats, Runs, SunPositionStudy,
 };
 use crate::envmap::figures::sun_positions;
-use crate::envmap::{EnvSampler, EnvSamplerKind, Integral, Scene};
+use crate::envmap::{EnvSamplerKind, Integral, Scene};
 use crate::error::HatboxError;
 use crate::figures::{Artifact, LinePlot, Plot, Series};
 use crate::geometry::normalize;
@@ -367,10 +367,31 @@ fn sun_position_curve(studies: &[(&str, &SunPositionStudy)], scene_name: &str) -
     )
 }
 
-/// Builds a sampler of the kind of contestant `index` for a scene (its map in the
-/// contestant's parametrization at the unit's size); `None` for a contestant without a table.
-pub type Rebuild<'a> =
-    dyn Fn(usize, &Scene) -> Result<Option<Box<dyn EnvSampler>>, HatboxError> + 'a;
+/// Contestant `index`'s [`SunPositionStudy`] at its measured ns per sample (`None` for a
+/// contestant without a table): the kind makes it with [`study_sun_positions`].
+pub type StudyOf<'a> = dyn Fn(usize, f64) -> Result<Option<SunPositionStudy>, HatboxError> + 'a;
+
+/// The integrals of the sun-position study.
+const STUDIED: [Integral; 2] = [
+    Integral::TotalPower,
+    Integral::Irradiance {
+        normal: [0.0, 0.0, 1.0],
+    },
+];
+
+/// The sun-position study (see the module doc) of the sampler `rebuild` makes for a scene,
+/// with its efficiency at `ns_per_sample`.
+pub fn study_sun_positions(
+    rebuild: &crate::envmap::efficiency::Rebuild<'_>,
+    ns_per_sample: f64,
+) -> Result<Option<SunPositionStudy>, HatboxError> {
+    sun_position_study(
+        &sun_positions(SUN_POSITIONS),
+        &STUDIED,
+        ns_per_sample,
+        rebuild,
+    )
+}
 
 /// Contestant s's ns per sample at the scene's own sun position: the median over its
 /// integrals' figures (`figures[k][s]`) of the finite ones.
@@ -391,20 +412,12 @@ pub fn median_ns_per_sample(figures: &[Vec<ErrorVsTime>], s: usize) -> f64 {
 pub fn sun_position_rows(
     ns_per_sample: &[f64],
     shorts: &[&str],
-    rebuild: &Rebuild<'_>,
+    study_of: &StudyOf<'_>,
     out: &Rows<'_>,
 ) -> Result<(Measured, Option<Artifact>), HatboxError> {
-    let scenes = sun_positions(SUN_POSITIONS);
-    let studied = [
-        Integral::TotalPower,
-        Integral::Irradiance {
-            normal: [0.0, 0.0, 1.0],
-        },
-    ];
     let (mut rows, mut typed, mut studies) = (Vec::new(), Vec::new(), Vec::new());
     for (si, &ns) in ns_per_sample.iter().enumerate() {
-        let rebuild_one = |scene: &Scene| rebuild(si, scene);
-        let Some(study) = sun_position_study(&scenes, &studied, ns, &rebuild_one)? else {
+        let Some(study) = study_of(si, ns)? else {
             continue;
         };
         let row = study_row(&study, out, si);
