@@ -387,30 +387,40 @@ impl Target {
     /// once a direction.
     #[inline]
     pub(crate) fn own_polar_within(&self, omega: Vec3<f64>, support_versine: f64) -> f64 {
-        let h = versine_to_axis(omega, self.axis());
+        let mut w = [versine_to_axis(omega, self.axis())];
+        self.polar_within_of_versines(&mut w, support_versine);
+        w[0]
+    }
+
+    /// [`Target::own_polar_within`] of each direction of a block, given in place by its
+    /// versine to the axis `h = |omega - axis|^2 / 2`. The target's kind is decided once a
+    /// block, so that each kind's loop is its arithmetic alone, in vector lanes where that is
+    /// branch-free (a cap's is one division); [`Target::own_polar_within`] is this on a block
+    /// of one, so the two give the same bits.
+    #[inline(always)]
+    pub(crate) fn polar_within_of_versines(&self, hs: &mut [f64], support_versine: f64) {
         match *self {
-            Target::UniformSphere => 0.5 * h,
-            Target::UniformHemisphere { .. } => h,
-            Target::CosineHemisphere { .. } => {
-                if h <= 1.0 {
-                    // sin^2 = (1 - cos)(1 + cos) = h (2 - h)
-                    h * (2.0 - h)
-                } else {
-                    h
-                }
-            }
-            Target::Cap { .. } => h / support_versine,
+            Target::UniformSphere => hs.iter_mut().for_each(|h| *h *= 0.5),
+            Target::UniformHemisphere { .. } => {}
+            // sin^2 = (1 - cos)(1 + cos) = h (2 - h)
+            Target::CosineHemisphere { .. } => hs.iter_mut().for_each(|h| {
+                *h = if *h <= 1.0 { *h * (2.0 - *h) } else { *h };
+            }),
+            Target::Cap { .. } => hs.iter_mut().for_each(|h| *h /= support_versine),
             Target::Lobe { lobe, .. } => {
                 let lobe = lobe.canonical().1;
-                if h <= lobe.support_versine() {
-                    lobe.cdf_versine(h)
-                } else {
-                    1.0 + h
+                let hm = lobe.support_versine();
+                for h in hs {
+                    *h = if *h <= hm {
+                        lobe.cdf_versine(*h)
+                    } else {
+                        1.0 + *h
+                    };
                 }
             }
             // No transform: the uniform sphere's coordinates, which the family never uses
             // as a PIT for such a target ([`Target::has_pit`]).
-            Target::Density { .. } => 0.5 * h,
+            Target::Density { .. } => hs.iter_mut().for_each(|h| *h *= 0.5),
         }
     }
 

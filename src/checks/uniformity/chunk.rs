@@ -5,13 +5,13 @@
 use super::{Space, UniformityFamily, CHUNK, HARMONICS};
 use crate::checks::binning::{add_counts, Spares, Tally};
 use crate::fastmath::with_widest_vectors;
-use crate::geometry::{to_f64, to_frame, Vec3};
+use crate::geometry::{to_f64, to_frame, versine_to_axis, Vec3};
 use crate::real::Real;
 use crate::stats::serial::{SerialMoments, FEATURES};
 use crate::stats::sobolev::SobolevAccumulator;
 use crate::stats::vectors::{norm_tolerance, VectorStats};
 use crate::targets::{
-    azimuth_about_z, uniform_with_azimuth_of, uniform_with_azimuth_of_block, Target,
+    azimuth_about_z, uniform_with_azimuth_of, uniform_with_azimuth_of_block, Target, Z_AXIS,
 };
 use std::f64::consts::TAU;
 
@@ -162,11 +162,13 @@ impl UniformityFamily {
         if usual {
             if in_place {
                 let support_tol = target.support_versine() * tol + tol;
-                for (i, l) in local.iter_mut().enumerate() {
-                    if !target.in_support(*l, support_tol) {
-                        vectors.record_out_of_support(first + i as u64);
+                if !self.inside_support_by_versines(local, keep, support_tol, pit, mw) {
+                    for (i, l) in local.iter_mut().enumerate() {
+                        if !target.in_support(*l, support_tol) {
+                            vectors.record_out_of_support(first + i as u64);
+                        }
+                        *l = self.in_target_frame(*l, i < keep, true, pit, (mw, &mut *mphi));
                     }
-                    *l = self.in_target_frame(*l, i < keep, true, pit, (mw, &mut *mphi));
                 }
                 // The transforms are a vector pass of their own; their entries hold w until
                 // here, one for each direction of `local`.
@@ -200,6 +202,74 @@ impl UniformityFamily {
             };
             local.push(self.in_target_frame(unit, i < keep, false, pit, (mw, &mut *mphi)));
         }
+    }
+
+    /// The usual block of a target about +z in vector passes: when every unit direction of
+    /// `local` lies strictly inside the support, where the support check counts none and the
+    /// nudge moves none, puts what [`Self::in_target_frame`] would in `pit` (`[w, 0, 0]`, for
+    /// [`uniform_with_azimuth_of_block`]) and `mw` (the first `keep` of `w`) and returns
+    /// true. Any other block (a frame to turn into, a direction on or past the support's
+    /// boundary) returns false with `mw` as it was, for the direction-by-direction pass.
+    ///
+    /// The same values: with the world and the target's own axis both +z, one versine
+    /// `h = |omega - z|^2 / 2` is the support check's (`h <= 1 - cos theta_max + tol`), the
+    /// nudge's (`h < 1 - cos theta_max` leaves the direction as it is) and `w`'s
+    /// ([`Target::polar_within_of_versines`]).
+    fn inside_support_by_versines(
+        &self,
+        local: &[Vec3<f64>],
+        keep: usize,
+        support_tol: f64,
+        pit: &mut Vec<Vec3<f64>>,
+        mw: &mut Vec<f64>,
+    ) -> bool {
+        let target = &self.spec.target;
+        if self.frame.is_some() || target.axis() != Z_AXIS || self.target_z.axis() != Z_AXIS {
+            return false;
+        }
+        // `Target::in_support` and `Target::nudge_into_support` as bounds on h; the uniform
+        // sphere has neither.
+        let (in_support_up_to, untouched_below) = (
+            match target {
+                Target::UniformSphere => f64::INFINITY,
+                _ => target.support_versine() + support_tol,
+            },
+            match self.target_z {
+                Target::UniformSphere => f64::INFINITY,
+                _ => self.support_versine_z,
+            },
+        );
+        let mut hs = [0.0; BLOCK];
+        let hs = &mut hs[..local.len()];
+        let inside = with_widest_vectors(
+            #[inline(always)]
+            || {
+                let mut inside = true;
+                for (h, &l) in hs.iter_mut().zip(local) {
+                    *h = versine_to_axis(l, Z_AXIS);
+                    inside &= (*h <= in_support_up_to) & (*h < untouched_below);
+                }
+                inside
+            },
+        );
+        if !inside {
+            return false;
+        }
+        if self.needs_pit || keep > 0 {
+            with_widest_vectors(
+                #[inline(always)]
+                || {
+                    self.target_z
+                        .polar_within_of_versines(hs, self.support_versine_z)
+                },
+            );
+            mw.extend_from_slice(&hs[..keep]);
+        }
+        if self.needs_pit {
+            pit.clear();
+            pit.extend(hs.iter().map(|&w| [w, 0.0, 0.0]));
+        }
+        true
     }
 
     /// A testable unit direction in the target's frame, nudged into its support; its
@@ -367,5 +437,125 @@ impl Tally for Partial<'_> {
         add_counts(&mut self.serial_counts, &o.serial_counts);
         self.chunks.append(&mut o.chunks);
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::checks::uniformity::FamilySpec;
+    use crate::real::Precision;
+    use crate::rng::{chunk_rng, uniform_f64};
+    use crate::targets::Lobe;
+
+    /// Unit directions of the whole sphere, uniform (the vector pass must take only those of
+    /// a block strictly inside the support).
+    fn sphere_directions(n: usize, seed: u64) -> Vec<Vec3<f64>> {
+        let mut rng = chunk_rng(seed, 0, 0);
+        (0..n)
+            .map(|_| {
+                let z = 1.0 - 2.0 * uniform_f64(&mut rng);
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                let (s, c) = (TAU * uniform_f64(&mut rng)).sin_cos();
+                [r * c, r * s, z]
+            })
+            .collect()
+    }
+
+    /// What the direction-by-direction pass puts in `pit` and the marginal `w`.
+    fn one_by_one(
+        family: &UniformityFamily,
+        local: &[Vec3<f64>],
+        keep: usize,
+    ) -> (Vec<Vec3<f64>>, Vec<f64>) {
+        let (mut pit, mut mw, mut mphi) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, &l) in local.iter().enumerate() {
+            let moved = family.in_target_frame(l, i < keep, true, &mut pit, (&mut mw, &mut mphi));
+            assert_eq!(moved, l, "a direction inside the support stays");
+        }
+        (pit, mw)
+    }
+
+    #[test]
+    fn directions_inside_the_support_in_vector_passes_as_one_by_one() {
+        let lobe = |family, x| Target::Lobe {
+            axis: Z_AXIS,
+            lobe: Lobe::new(family, x).unwrap(),
+        };
+        let targets = [
+            Target::UniformSphere,
+            Target::UniformHemisphere { axis: Z_AXIS },
+            Target::CosineHemisphere { axis: Z_AXIS },
+            Target::Cap {
+                axis: Z_AXIS,
+                theta_max: 1.0,
+            },
+            lobe("phong", 20.0),
+            lobe("hg", 0.7),
+        ];
+        let tol = norm_tolerance(Precision::F64);
+        for target in targets {
+            let family = UniformityFamily::new(FamilySpec::default_for(
+                target.clone(),
+                1 << 20,
+                Precision::F64,
+            ))
+            .unwrap();
+            let limit = target.support_versine();
+            let support_tol = limit * tol + tol;
+            // A block strictly inside the support (every versine below the nudge's bound).
+            let inside: Vec<Vec3<f64>> = sphere_directions(3 * BLOCK, 5)
+                .into_iter()
+                .filter(|&l| versine_to_axis(l, Z_AXIS) < family.support_versine_z)
+                .take(BLOCK - 3)
+                .collect();
+            assert!(inside.len() > 100, "{}", target.name());
+            for keep in [0, 17, inside.len()] {
+                let (mut pit, mut mw) = (Vec::new(), vec![-1.0]);
+                let took = family.inside_support_by_versines(
+                    &inside,
+                    keep,
+                    support_tol,
+                    &mut pit,
+                    &mut mw,
+                );
+                assert!(took, "{}", target.name());
+                let (pit_1, mw_1) = one_by_one(&family, &inside, keep);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&mw[1..]), bits(&mw_1), "{} keep {keep}", target.name());
+                assert_eq!(
+                    bits(&pit.concat()),
+                    bits(&pit_1.concat()),
+                    "{} keep {keep}",
+                    target.name()
+                );
+            }
+            // One direction past the support (or, for a support of the whole sphere, at its
+            // far end, which the nudge moves): the block goes one by one, and the vector pass
+            // leaves the marginal values as they were.
+            if !matches!(target, Target::UniformSphere) {
+                let mut edge = inside.clone();
+                let h = (1.01 * limit).min(2.0);
+                let r = (h * (2.0 - h)).max(0.0).sqrt();
+                edge[40] = [r, 0.0, 1.0 - h];
+                let (mut pit, mut mw) = (Vec::new(), vec![-1.0]);
+                let took =
+                    family.inside_support_by_versines(&edge, 50, support_tol, &mut pit, &mut mw);
+                assert!(!took, "{}", target.name());
+                assert_eq!(mw, [-1.0], "{}", target.name());
+            }
+        }
+        // A target about another axis turns into its frame one by one.
+        let tilted = Target::Cap {
+            axis: [0.0, 1.0, 0.0],
+            theta_max: 1.0,
+        };
+        let family =
+            UniformityFamily::new(FamilySpec::default_for(tilted, 1 << 20, Precision::F64))
+                .unwrap();
+        let (mut pit, mut mw) = (Vec::new(), Vec::new());
+        let took =
+            family.inside_support_by_versines(&[[0.0, 1.0, 0.0]], 1, 1e-9, &mut pit, &mut mw);
+        assert!(!took);
     }
 }
