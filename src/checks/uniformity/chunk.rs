@@ -204,27 +204,30 @@ impl UniformityFamily {
         }
     }
 
-    /// The usual block of a target about +z in vector passes: when every unit direction of
-    /// `local` lies strictly inside the support, where the support check counts none and the
-    /// nudge moves none, puts what [`Self::in_target_frame`] would in `pit` (`[w, 0, 0]`, for
-    /// [`uniform_with_azimuth_of_block`]) and `mw` (the first `keep` of `w`) and returns
-    /// true. Any other block (a frame to turn into, a direction on or past the support's
-    /// boundary) returns false with `mw` as it was, for the direction-by-direction pass.
+    /// The usual block in vector passes: when every unit direction of `local` lies strictly
+    /// inside the support, where the support check counts none and the nudge moves none,
+    /// turns `local` into the target's frame and puts what [`Self::in_target_frame`] would in
+    /// `pit` (`[w, 0, 0]`, for [`uniform_with_azimuth_of_block`]) and `mw` (the first `keep`
+    /// of `w`), and returns true. A block with a direction on or past the support's boundary
+    /// returns false with `local`, `pit` and `mw` as they were, for the direction-by-direction
+    /// pass.
     ///
-    /// The same values: with the world and the target's own axis both +z, one versine
-    /// `h = |omega - z|^2 / 2` is the support check's (`h <= 1 - cos theta_max + tol`), the
-    /// nudge's (`h < 1 - cos theta_max` leaves the direction as it is) and `w`'s
-    /// ([`Target::polar_within_of_versines`]).
+    /// The same values: the support check's versine is the world direction's to the target's
+    /// axis (`h <= 1 - cos theta_max + tol`); the nudge's (`h < 1 - cos theta_max` leaves the
+    /// direction as it is) and `w`'s ([`Target::polar_within_of_versines`]) are one versine of
+    /// the direction in the target's frame (by the same [`to_frame`]) to +z. For a target about
+    /// +z, which has no frame, the three are one.
     fn inside_support_by_versines(
         &self,
-        local: &[Vec3<f64>],
+        local: &mut Vec<Vec3<f64>>,
         keep: usize,
         support_tol: f64,
         pit: &mut Vec<Vec3<f64>>,
         mw: &mut Vec<f64>,
     ) -> bool {
         let target = &self.spec.target;
-        if self.frame.is_some() || target.axis() != Z_AXIS || self.target_z.axis() != Z_AXIS {
+        let axis = target.axis();
+        if self.target_z.axis() != Z_AXIS || (self.frame.is_none() && axis != Z_AXIS) {
             return false;
         }
         // `Target::in_support` and `Target::nudge_into_support` as bounds on h; the uniform
@@ -243,18 +246,39 @@ impl UniformityFamily {
         let hs = &mut hs[..local.len()];
         let inside = with_widest_vectors(
             #[inline(always)]
-            || {
-                let mut inside = true;
-                for (h, &l) in hs.iter_mut().zip(local) {
-                    *h = versine_to_axis(l, Z_AXIS);
-                    inside &= (*h <= in_support_up_to) & (*h < untouched_below);
+            || match &self.frame {
+                None => {
+                    let mut inside = true;
+                    for (h, &l) in hs.iter_mut().zip(local.iter()) {
+                        *h = versine_to_axis(l, Z_AXIS);
+                        inside &= (*h <= in_support_up_to) & (*h < untouched_below);
+                    }
+                    inside
                 }
-                inside
+                // The directions in the target's frame go into `pit` until the block is known
+                // to be usual.
+                Some(f) => {
+                    pit.clear();
+                    pit.resize(local.len(), [0.0; 3]);
+                    let mut inside = true;
+                    for ((h, turned), &l) in hs.iter_mut().zip(pit.iter_mut()).zip(local.iter()) {
+                        *turned = to_frame(f, l);
+                        *h = versine_to_axis(*turned, Z_AXIS);
+                        inside &=
+                            (versine_to_axis(l, axis) <= in_support_up_to) & (*h < untouched_below);
+                    }
+                    inside
+                }
             },
         );
         if !inside {
+            pit.clear();
             return false;
         }
+        if self.frame.is_some() {
+            std::mem::swap(local, pit);
+        }
+        pit.clear();
         if self.needs_pit || keep > 0 {
             with_widest_vectors(
                 #[inline(always)]
@@ -266,7 +290,6 @@ impl UniformityFamily {
             mw.extend_from_slice(&hs[..keep]);
         }
         if self.needs_pit {
-            pit.clear();
             pit.extend(hs.iter().map(|&w| [w, 0.0, 0.0]));
         }
         true
@@ -462,26 +485,29 @@ mod tests {
             .collect()
     }
 
-    /// What the direction-by-direction pass puts in `pit` and the marginal `w`.
+    /// What the direction-by-direction pass makes of a block inside the support: the
+    /// directions in the target's frame, `pit` and the marginal `w`.
     fn one_by_one(
         family: &UniformityFamily,
         local: &[Vec3<f64>],
         keep: usize,
-    ) -> (Vec<Vec3<f64>>, Vec<f64>) {
+    ) -> (Vec<Vec3<f64>>, Vec<Vec3<f64>>, Vec<f64>) {
         let (mut pit, mut mw, mut mphi) = (Vec::new(), Vec::new(), Vec::new());
-        for (i, &l) in local.iter().enumerate() {
-            let moved = family.in_target_frame(l, i < keep, true, &mut pit, (&mut mw, &mut mphi));
-            assert_eq!(moved, l, "a direction inside the support stays");
-        }
-        (pit, mw)
+        let turned = (local.iter().enumerate())
+            .map(|(i, &l)| {
+                family.in_target_frame(l, i < keep, true, &mut pit, (&mut mw, &mut mphi))
+            })
+            .collect();
+        (turned, pit, mw)
     }
 
     #[test]
     fn directions_inside_the_support_in_vector_passes_as_one_by_one() {
-        let lobe = |family, x| Target::Lobe {
-            axis: Z_AXIS,
+        let lobe = |family, x, axis| Target::Lobe {
+            axis,
             lobe: Lobe::new(family, x).unwrap(),
         };
+        let oblique = crate::geometry::normalize([0.3, -0.5, 0.8]);
         let targets = [
             Target::UniformSphere,
             Target::UniformHemisphere { axis: Z_AXIS },
@@ -490,11 +516,21 @@ mod tests {
                 axis: Z_AXIS,
                 theta_max: 1.0,
             },
-            lobe("phong", 20.0),
-            lobe("hg", 0.7),
+            lobe("phong", 20.0, Z_AXIS),
+            lobe("hg", 0.7, Z_AXIS),
+            // Targets about other axes, turned into their frames.
+            Target::UniformHemisphere { axis: oblique },
+            Target::Cap {
+                axis: [0.0, 1.0, 0.0],
+                theta_max: 1.0,
+            },
+            lobe("phong", 20.0, oblique),
+            lobe("hg", -0.7, oblique),
         ];
         let tol = norm_tolerance(Precision::F64);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         for target in targets {
+            let name = target.name();
             let family = UniformityFamily::new(FamilySpec::default_for(
                 target.clone(),
                 1 << 20,
@@ -503,59 +539,57 @@ mod tests {
             .unwrap();
             let limit = target.support_versine();
             let support_tol = limit * tol + tol;
+            let in_frame = |l| family.frame.map_or(l, |f| to_frame(&f, l));
             // A block strictly inside the support (every versine below the nudge's bound).
             let inside: Vec<Vec3<f64>> = sphere_directions(3 * BLOCK, 5)
                 .into_iter()
-                .filter(|&l| versine_to_axis(l, Z_AXIS) < family.support_versine_z)
+                .filter(|&l| versine_to_axis(in_frame(l), Z_AXIS) < family.support_versine_z)
                 .take(BLOCK - 3)
                 .collect();
-            assert!(inside.len() > 100, "{}", target.name());
+            assert!(inside.len() > 100, "{name}");
             for keep in [0, 17, inside.len()] {
-                let (mut pit, mut mw) = (Vec::new(), vec![-1.0]);
+                let (mut local, mut pit, mut mw) = (inside.clone(), Vec::new(), vec![-1.0]);
                 let took = family.inside_support_by_versines(
-                    &inside,
+                    &mut local,
                     keep,
                     support_tol,
                     &mut pit,
                     &mut mw,
                 );
-                assert!(took, "{}", target.name());
-                let (pit_1, mw_1) = one_by_one(&family, &inside, keep);
-                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&mw[1..]), bits(&mw_1), "{} keep {keep}", target.name());
+                assert!(took, "{name}");
+                let (local_1, pit_1, mw_1) = one_by_one(&family, &inside, keep);
+                assert_eq!(
+                    bits(&local.concat()),
+                    bits(&local_1.concat()),
+                    "{name} keep {keep}"
+                );
+                assert_eq!(bits(&mw[1..]), bits(&mw_1), "{name} keep {keep}");
                 assert_eq!(
                     bits(&pit.concat()),
                     bits(&pit_1.concat()),
-                    "{} keep {keep}",
-                    target.name()
+                    "{name} keep {keep}"
                 );
             }
             // One direction past the support (or, for a support of the whole sphere, at its
             // far end, which the nudge moves): the block goes one by one, and the vector pass
-            // leaves the marginal values as they were.
+            // leaves the block and the marginal values as they were.
             if !matches!(target, Target::UniformSphere) {
                 let mut edge = inside.clone();
                 let h = (1.01 * limit).min(2.0);
                 let r = (h * (2.0 - h)).max(0.0).sqrt();
-                edge[40] = [r, 0.0, 1.0 - h];
-                let (mut pit, mut mw) = (Vec::new(), vec![-1.0]);
-                let took =
-                    family.inside_support_by_versines(&edge, 50, support_tol, &mut pit, &mut mw);
-                assert!(!took, "{}", target.name());
-                assert_eq!(mw, [-1.0], "{}", target.name());
+                let [t, b, n] = crate::geometry::frame_from_axis(target.axis());
+                edge[40] = std::array::from_fn(|k| r * t[k] + 0.0 * b[k] + (1.0 - h) * n[k]);
+                let (mut local, mut pit, mut mw) = (edge.clone(), Vec::new(), vec![-1.0]);
+                let took = family.inside_support_by_versines(
+                    &mut local,
+                    50,
+                    support_tol,
+                    &mut pit,
+                    &mut mw,
+                );
+                assert!(!took, "{name}");
+                assert_eq!((local, pit, mw), (edge, vec![], vec![-1.0]), "{name}");
             }
         }
-        // A target about another axis turns into its frame one by one.
-        let tilted = Target::Cap {
-            axis: [0.0, 1.0, 0.0],
-            theta_max: 1.0,
-        };
-        let family =
-            UniformityFamily::new(FamilySpec::default_for(tilted, 1 << 20, Precision::F64))
-                .unwrap();
-        let (mut pit, mut mw) = (Vec::new(), Vec::new());
-        let took =
-            family.inside_support_by_versines(&[[0.0, 1.0, 0.0]], 1, 1e-9, &mut pit, &mut mw);
-        assert!(!took);
     }
 }
