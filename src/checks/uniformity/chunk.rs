@@ -467,6 +467,7 @@ impl Tally for Partial<'_> {
 mod tests {
     use super::*;
     use crate::checks::uniformity::FamilySpec;
+    use crate::maps::EqualAreaCylindrical;
     use crate::real::Precision;
     use crate::rng::{chunk_rng, uniform_f64};
     use crate::targets::Lobe;
@@ -477,10 +478,8 @@ mod tests {
         let mut rng = chunk_rng(seed, 0, 0);
         (0..n)
             .map(|_| {
-                let z = 1.0 - 2.0 * uniform_f64(&mut rng);
-                let r = (1.0 - z * z).max(0.0).sqrt();
-                let (s, c) = (TAU * uniform_f64(&mut rng)).sin_cos();
-                [r * c, r * s, z]
+                let u = uniform_f64(&mut rng);
+                EqualAreaCylindrical::forward(u, uniform_f64(&mut rng))
             })
             .collect()
     }
@@ -577,8 +576,8 @@ mod tests {
                 let mut edge = inside.clone();
                 let h = (1.01 * limit).min(2.0);
                 let r = (h * (2.0 - h)).max(0.0).sqrt();
-                let [t, b, n] = crate::geometry::frame_from_axis(target.axis());
-                edge[40] = std::array::from_fn(|k| r * t[k] + 0.0 * b[k] + (1.0 - h) * n[k]);
+                let [t, _, n] = crate::geometry::frame_from_axis(target.axis());
+                edge[40] = std::array::from_fn(|k| r * t[k] + (1.0 - h) * n[k]);
                 let (mut local, mut pit, mut mw) = (edge.clone(), Vec::new(), vec![-1.0]);
                 let took = family.inside_support_by_versines(
                     &mut local,
