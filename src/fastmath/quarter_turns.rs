@@ -17,6 +17,7 @@
 //! within it of a cell edge, about one direction in `1e7 / (4 N)` for HEALPix at `N`, so a
 //! shorter series costs nothing there. `tests` measures the error against libm on a dense sweep.
 
+use super::select_f64;
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_4};
 
 /// A bound on `|quarter_turns(x, y) - 2 atan2(y, x) / pi|` for finite `(x, y)` not both zero,
@@ -35,7 +36,10 @@ const TAN_PI_8: f64 = std::f64::consts::SQRT_2 - 1.0;
 #[inline]
 pub(crate) fn quarter_turns(x: f64, y: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    let (a, b) = (ax.min(ay), ax.max(ay));
+    // Comparisons rather than `f64::min` and `max`, whose NaN rules cost a compare and a
+    // blend each in vector lanes; the inputs are finite.
+    let steep = ay > ax;
+    let (a, b) = (select_f64(steep, ax, ay), select_f64(steep, ay, ax));
     // The first-octant angle atan(a / b), in radians.
     let small = a <= TAN_PI_8 * b;
     let (num, den, base) = if small {
@@ -45,7 +49,7 @@ pub(crate) fn quarter_turns(x: f64, y: f64) -> f64 {
     };
     let q = (base + atan_series(num / den)) * FRAC_2_PI;
     // Into the first quadrant, the upper half plane, then [0, 4).
-    let q = if ay > ax { 1.0 - q } else { q };
+    let q = if steep { 1.0 - q } else { q };
     let q = if x < 0.0 { 2.0 - q } else { q };
     if y < 0.0 {
         4.0 - q
@@ -54,16 +58,19 @@ pub(crate) fn quarter_turns(x: f64, y: f64) -> f64 {
     }
 }
 
-/// `atan u` for `|u| <= tan(pi/8)` by its Taylor series to `u^13`, in Horner form in `u^2`.
+/// `atan u` for `|u| <= tan(pi/8)` by its Taylor series to `u^13`, `u (c0 - c1 s + c2 s^2 -
+/// ... + c6 s^6)` with `s = u^2` and `c_k = 1 / (2k + 1)`, grouped by powers of `s^2` (Estrin's
+/// scheme) rather than nested (Horner's): the same terms, in a dependency chain about half as
+/// long, so that a block's azimuth pass is not held up by the latency of its multiplies.
 #[inline(always)]
 fn atan_series(u: f64) -> f64 {
+    let c = |k: i32| 1.0 / (2 * k + 1) as f64;
     let s = u * u;
-    let mut p = 1.0 / 13.0;
-    for k in (0..6).rev() {
-        // atan(u) / u = 1 - s (1/3 - s (1/5 - ...)).
-        p = 1.0 / (2 * k + 1) as f64 - s * p;
-    }
-    u * p
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    let low = (c(0) - s * c(1)) + s2 * (c(2) - s * c(3));
+    let high = (c(4) - s * c(5)) + s2 * c(6);
+    u * (low + s4 * high)
 }
 
 #[cfg(test)]

@@ -125,16 +125,19 @@ impl Healpix {
         let q = select_i32(q < 0, q + 4 * n, select_i32(q >= 4 * n, q - 4 * n, q));
         let equatorial_cell = self.ncap as i32 + (ir - 1) * 4 * n + q;
 
-        // Polar caps: the lines tp T and (1 - tp) T, and the step along the ring.
+        // Polar caps: the lines tp T and (1 - tp) T, and the step along the ring. Where the
+        // lane is certified, both ends lie in one quadrant (`floor(lo) = floor(hi)`) and on
+        // the same two lines, so the quadrant and the ring found at `lo` are those of `hi`
+        // too, and the exact path's operations at `hi` are these with them.
+        let quadrant = truncate_bounded(lo) as f64;
         let lines = |tt: f64| {
-            let tp = tt - truncate_bounded(tt) as f64;
-            let jp = truncate_bounded(tp * t);
-            let jm = truncate_bounded((1.0 - tp) * t);
-            let ring = (jp + jm + 1).clamp(1, n);
-            (jp, jm, ring, truncate_bounded(tt * ring as f64))
+            let tp = tt - quadrant;
+            (truncate_bounded(tp * t), truncate_bounded((1.0 - tp) * t))
         };
-        let (jp_lo, jm_lo, ring, step) = lines(lo);
-        let (jp_hi, jm_hi, _, step_hi) = lines(hi);
+        let ((jp_lo, jm_lo), (jp_hi, jm_hi)) = (lines(lo), lines(hi));
+        let ring = (jp_lo + jm_lo + 1).clamp(1, n);
+        let ring_f = ring as f64;
+        let (step, step_hi) = (truncate_bounded(lo * ring_f), truncate_bounded(hi * ring_f));
         let polar_certain = (jp_lo == jp_hi) & (jm_lo == jm_hi) & (step == step_hi);
         let step = select_i32(step >= 4 * ring, step - 4 * ring, step);
         let north_cell = 2 * ring * (ring - 1) + step;
