@@ -459,14 +459,12 @@ impl Target {
     /// reject a correct sampler. Moving it by at most the tolerance cannot hide a defect: the
     /// vector checks count every direction outside the support before this.
     pub(crate) fn nudge_into_support(&self, local: Vec3<f64>) -> Vec3<f64> {
-        if matches!(self, Target::UniformSphere) {
+        if matches!(self, Target::UniformSphere)
+            || versine_to_axis(local, Z_AXIS) < self.versine_left_unnudged()
+        {
             return local;
         }
-        let hm = self.support_versine();
-        if versine_to_axis(local, Z_AXIS) < hm {
-            return local;
-        }
-        let h = hm * (1.0 - 4.0 * f64::EPSILON);
+        let h = self.support_versine() * (1.0 - 4.0 * f64::EPSILON);
         let r = (h * (2.0 - h)).sqrt();
         let rho = local[0].hypot(local[1]);
         if rho > 0.0 {
@@ -476,11 +474,29 @@ impl Target {
         }
     }
 
+    /// The versine to +z below which [`Target::nudge_into_support`] leaves a direction as it
+    /// is: the support's own, and infinite for the uniform sphere, which it never moves.
+    #[inline]
+    pub(crate) fn versine_left_unnudged(&self) -> f64 {
+        match self {
+            Target::UniformSphere => f64::INFINITY,
+            _ => self.support_versine(),
+        }
+    }
+
     /// Whether `omega` lies in the support, allowing `tol` in `1 - cos theta`.
     pub fn in_support(&self, omega: Vec3<f64>, tol: f64) -> bool {
+        matches!(self, Target::UniformSphere)
+            || versine_to_axis(omega, self.axis()) <= self.largest_versine_in_support(tol)
+    }
+
+    /// The largest versine to the axis that [`Target::in_support`] accepts with tolerance
+    /// `tol`: infinite for the uniform sphere, whose support is every direction.
+    #[inline]
+    pub(crate) fn largest_versine_in_support(&self, tol: f64) -> f64 {
         match self {
-            Target::UniformSphere => true,
-            _ => versine_to_axis(omega, self.axis()) <= self.support_versine() + tol,
+            Target::UniformSphere => f64::INFINITY,
+            _ => self.support_versine() + tol,
         }
     }
 }

@@ -230,17 +230,10 @@ impl UniformityFamily {
         if self.target_z.axis() != Z_AXIS || (self.frame.is_none() && axis != Z_AXIS) {
             return false;
         }
-        // `Target::in_support` and `Target::nudge_into_support` as bounds on h; the uniform
-        // sphere has neither.
+        // `Target::in_support` and `Target::nudge_into_support` as bounds on h.
         let (in_support_up_to, untouched_below) = (
-            match target {
-                Target::UniformSphere => f64::INFINITY,
-                _ => target.support_versine() + support_tol,
-            },
-            match self.target_z {
-                Target::UniformSphere => f64::INFINITY,
-                _ => self.support_versine_z,
-            },
+            target.largest_versine_in_support(support_tol),
+            self.target_z.versine_left_unnudged(),
         );
         let mut hs = [0.0; BLOCK];
         let hs = &mut hs[..local.len()];
